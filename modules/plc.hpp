@@ -1,0 +1,151 @@
+// The piecewise linear complex (PLC): sharpmesh's input model.
+//
+// Points, segments (the edges of face polygons plus standalone edges, deduplicated) and
+// planar faces (outer loops, hole loops, interior segments, isolated points), with their
+// incidence, an O(1) disjointness query (the paper's 1-feature-size and lfs witnesses are
+// decided by it), the enclosing box as part of the complex, and the angles between
+// adjacent features (where a collar is needed). Built from a PlcInput by Plc::build, which
+// validates first (DESIGN.md, "Bad input") and throws InputError.
+#pragma once
+
+#include "modules/plc_input.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace sharpmesh {
+
+using Vec3 = Eigen::Vector3d;
+using Index = std::uint32_t;
+inline constexpr Index kNoIndex = ~Index(0);
+
+enum class FeatureDim : std::uint8_t { vertex = 0, segment = 1, face = 2, volume = 3 };
+
+// One input feature: a vertex, a segment or a face of the Plc (or the volume).
+struct FeatureRef {
+  FeatureDim dim = FeatureDim::volume;
+  Index id = kNoIndex;
+  friend bool operator==(const FeatureRef&, const FeatureRef&) = default;
+};
+
+struct PlcSegment {
+  Index a = kNoIndex, b = kNoIndex;  // endpoint vertex ids, a < b
+  bool box = false;                   // one of the 12 box edges
+  int marker = 0;                     // boundary marker from the file (0 if none)
+  int line = 0;                       // source line (0 if none or generated)
+};
+
+// A planar face. Its frame is orthonormal: x = origin + s*u + t*v, normal = u x v.
+struct PlcFace {
+  Vec3 origin = Vec3::Zero(), u = Vec3::UnitX(), v = Vec3::UnitY(), normal = Vec3::UnitZ();
+  // Closed boundary loops, each a cyclic list of vertex ids. Outer loops run
+  // counterclockwise about `normal`, hole loops clockwise; the face is the region they
+  // bound (a face may have several outer loops when a facet has disjoint parts).
+  std::vector<std::vector<Index>> loops;
+  std::vector<Index> boundary_segments;  // segment ids along the loops
+  std::vector<Index> interior_segments;  // segment ids inside the face, face on both sides
+  std::vector<Index> isolated_points;    // vertex ids inside the face, on no segment of it
+  std::vector<Index> vertices;           // every vertex of the face, sorted
+  int marker = 0;                        // facet boundary marker from the file
+  Index facet = kNoIndex;                // index of the source facet in the PlcInput
+  int line = 0;                          // source line of the facet (0 if none)
+  bool box = false;                      // one of the 6 box faces
+};
+
+// Angles between adjacent input features, in degrees (180/none where a feature has no
+// adjacent pair of that kind).
+struct PlcAngles {
+  double min_segment_segment = 180;  // two segments at a shared vertex
+  double min_segment_face = 180;     // a segment and a face at a shared vertex, segment not in face
+  double min_face_face = 180;        // dihedral angle of two faces at a shared segment
+  double min_overall() const;
+  // Per feature: the smallest angle between that feature and any feature adjacent to it.
+  std::vector<double> per_vertex;   // smallest angle of any pair of features at the vertex
+  std::vector<double> per_segment;  // smallest angle involving the segment
+  std::vector<double> per_face;     // smallest angle involving the face
+};
+
+class Plc {
+ public:
+  struct Options {
+    // The enclosing box is the bounding box of the input enlarged on every side by
+    // box_margin times the length of its longest side (a positive number).
+    double box_margin = 0.1;
+    // Relative planarity tolerance: a face vertex may be off the face's best-fit plane by
+    // at most planarity_tolerance * (bounding box diagonal).
+    double planarity_tolerance = 1e-9;
+    bool add_box = true;
+  };
+
+  // Validates and builds. Throws InputError naming the file, line or feature ids and the
+  // measured quantity for every problem listed in DESIGN.md's "Bad input".
+  static Plc build(const PlcInput& input, const Options& options);
+  static Plc build(const PlcInput& input) { return build(input, Options{}); }
+
+  const std::string& source() const { return source_; }
+
+  // Vertices: input points first (ids 0..num_input_points()-1, in file order), then the
+  // 8 box corners (when the box was added).
+  std::span<const Vec3> points() const { return points_; }
+  const Vec3& point(Index v) const { return points_[v]; }
+  Index num_points() const { return static_cast<Index>(points_.size()); }
+  Index num_input_points() const { return num_input_points_; }
+  bool is_box_vertex(Index v) const { return v >= num_input_points_; }
+
+  std::span<const PlcSegment> segments() const { return segments_; }
+  const PlcSegment& segment(Index s) const { return segments_[s]; }
+  Index num_segments() const { return static_cast<Index>(segments_.size()); }
+
+  std::span<const PlcFace> faces() const { return faces_; }
+  const PlcFace& face(Index f) const { return faces_[f]; }
+  Index num_faces() const { return static_cast<Index>(faces_.size()); }
+
+  // The enclosing box [lo, hi] (when added; else the bounding box of the input).
+  const Vec3& box_lo() const { return box_lo_; }
+  const Vec3& box_hi() const { return box_hi_; }
+  // Bounding box of the input points alone.
+  const Vec3& input_lo() const { return input_lo_; }
+  const Vec3& input_hi() const { return input_hi_; }
+
+  // Incidence.
+  std::span<const Index> segments_at(Index v) const;        // segments with endpoint v
+  std::span<const Index> faces_at(Index v) const;           // faces having v as a vertex
+  std::span<const Index> faces_of_segment(Index s) const;   // faces containing segment s
+  Index find_segment(Index a, Index b) const;               // kNoIndex if none
+
+  // True when the two features share no point (after validation features meet only in
+  // shared vertices and segments, so this is "share no vertex"). Expected O(1).
+  bool disjoint(FeatureRef a, FeatureRef b) const;
+
+  const PlcAngles& angles() const { return angles_; }
+
+  // Region and hole points carried over from the input (for region ids by flood fill).
+  std::span<const PlcInput::Region> regions() const { return regions_; }
+  std::span<const Vec3> volume_holes() const { return volume_holes_; }
+
+ private:
+  friend class PlcBuilder;
+  std::string source_;
+  std::vector<Vec3> points_;
+  Index num_input_points_ = 0;
+  std::vector<PlcSegment> segments_;
+  std::vector<PlcFace> faces_;
+  Vec3 box_lo_ = Vec3::Zero(), box_hi_ = Vec3::Zero();
+  Vec3 input_lo_ = Vec3::Zero(), input_hi_ = Vec3::Zero();
+  // CSR incidence arrays.
+  std::vector<Index> seg_at_offset_, seg_at_;
+  std::vector<Index> face_at_offset_, face_at_;
+  std::vector<Index> face_of_seg_offset_, face_of_seg_;
+  // Non-disjoint pairs of (segment|face) x (segment|face), as sorted packed keys, for the
+  // O(1)-expected disjointness query (implementation detail).
+  std::vector<std::uint64_t> touching_pairs_;
+  PlcAngles angles_;
+  std::vector<PlcInput::Region> regions_;
+  std::vector<Vec3> volume_holes_;
+};
+
+}  // namespace sharpmesh

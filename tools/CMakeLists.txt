@@ -1,0 +1,40 @@
+# Generators of the paper's example inputs (used by the tool and the tests).
+file(GLOB _gen_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gen/*.cpp)
+if(_gen_src)
+  add_library(sharpmesh_gen STATIC ${_gen_src})
+  target_include_directories(sharpmesh_gen PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(sharpmesh_gen PUBLIC sharpmesh::sharpmesh)
+  sharpmesh_warnings(sharpmesh_gen)
+endif()
+
+# The sharpmesh command line tool.
+find_package(CLI11 REQUIRED)
+file(GLOB _tool_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sharpmesh/*.cpp)
+if(_tool_src)
+  add_executable(sharpmesh_tool ${_tool_src})
+  set_target_properties(sharpmesh_tool PROPERTIES OUTPUT_NAME sharpmesh)
+  target_link_libraries(sharpmesh_tool PRIVATE sharpmesh::sharpmesh CLI11::CLI11
+                        $<$<TARGET_EXISTS:sharpmesh_gen>:sharpmesh_gen>)
+  sharpmesh_warnings(sharpmesh_tool)
+  install(TARGETS sharpmesh_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# Benchmarks (not tests): sharpmesh-bench, and the optional CGAL comparison.
+file(GLOB _bench_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+if(_bench_src)
+  add_executable(sharpmesh_bench ${_bench_src})
+  set_target_properties(sharpmesh_bench PROPERTIES OUTPUT_NAME sharpmesh-bench)
+  target_link_libraries(sharpmesh_bench PRIVATE sharpmesh::sharpmesh CLI11::CLI11)
+  sharpmesh_warnings(sharpmesh_bench)
+endif()
+
+find_package(CGAL QUIET)
+file(GLOB _cgal_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_cgal/*.cpp)
+if(CGAL_FOUND AND _cgal_src)
+  add_executable(sharpmesh_bench_cgal ${_cgal_src})
+  set_target_properties(sharpmesh_bench_cgal PROPERTIES OUTPUT_NAME sharpmesh-bench-cgal)
+  target_link_libraries(sharpmesh_bench_cgal PRIVATE CGAL::CGAL)
+  if(TARGET sharpmesh_bench)
+    add_dependencies(sharpmesh_bench sharpmesh_bench_cgal)
+  endif()
+endif()

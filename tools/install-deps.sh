@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs everything sharpmesh needs to build, test and benchmark on Debian 12.
+# Idempotent; apt-get only. Run as root.
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+packages=(
+  g++ cmake ninja-build pkg-config
+  libeigen3-dev libtbb-dev libspdlog-dev libfmt-dev doctest-dev libcli11-dev
+  libgmp-dev            # tests only: exact rational reference arithmetic
+  tetgen                # benchmarks: the peer we compare against
+  libcgal-dev           # benchmarks: optional CGAL Delaunay_triangulation_3 comparison
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+echo "install-deps: all ${#packages[@]} packages present"
