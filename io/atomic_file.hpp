@@ -1,0 +1,20 @@
+// Writing a file so that a failure never leaves a half-written file over a good one
+// (DESIGN.md, "Bad input"): the body writes into a temporary file in the same directory,
+// which is flushed, synced and then renamed over the target in one step.
+#pragma once
+
+#include <functional>
+#include <ostream>
+#include <string>
+
+namespace sharpmesh {
+
+// Calls `body` with a stream writing to a new temporary file beside `path`, then
+// renames that file to `path` (atomic on POSIX file systems). The stream is binary (no
+// newline translation). If `body` throws, or writing, syncing or renaming fails, the
+// temporary file is removed, `path` is left as it was, and the exception propagates;
+// I/O failures are reported as std::system_error naming the path and the OS error.
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& body);
+
+}  // namespace sharpmesh
