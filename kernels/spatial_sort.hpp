@@ -1,0 +1,39 @@
+// Spatial sorting of points for incremental construction: Hilbert curve order and the
+// biased randomized insertion order BRIO (Amenta, Choi & Rote, "Incremental constructions
+// con BRIO", SoCG 2003), whose rounds are each sorted along the Hilbert curve. The Hilbert
+// index follows Skilling, "Programming the Hilbert curve" (AIP Conf. Proc. 707, 2004).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace sharpmesh {
+
+struct BrioOptions {
+  // Rounds: the last round holds the fraction (1 - ratio) of the points, the round before
+  // it (1 - ratio) of the rest, and so on; a set of at most `min_round` points is one round.
+  double ratio = 0.125;
+  std::size_t min_round = 64;
+  std::uint64_t seed = 0x5eed5eedULL;  // deterministic pseudo-random round assignment
+};
+
+// Hilbert index of a point on the 2^21 x 2^21 x 2^21 grid laid over the box [lo, hi]
+// (coordinates are clamped into the box): consecutive indices are adjacent grid cells.
+std::uint64_t hilbert_index(const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
+                            const Eigen::Vector3d& hi);
+
+// Sorts `indices` (into `points`) by the Hilbert index over the bounding box of all of
+// `points`; ties keep a deterministic order (by coordinates, then by index).
+void hilbert_sort(std::span<const Eigen::Vector3d> points, std::span<std::uint32_t> indices);
+
+// A permutation of 0..points.size()-1 in BRIO order, each round Hilbert-sorted (over the
+// bounding box of all points, so the rounds follow the same curve). Equal points end up
+// consecutive within a round. Temporary memory: about 16 bytes per point, freed on return.
+std::vector<std::uint32_t> brio_order(std::span<const Eigen::Vector3d> points,
+                                      const BrioOptions& options = BrioOptions());
+
+}  // namespace sharpmesh
