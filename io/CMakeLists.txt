@@ -1,2 +1,4 @@
 sharpmesh_library(io)
-target_link_libraries(sharpmesh_io PUBLIC sharpmesh::modules)
+if(TARGET sharpmesh_io)
+  target_link_libraries(sharpmesh_io PUBLIC sharpmesh::modules)
+endif()

@@ -1,2 +1,4 @@
 sharpmesh_library(modules)
-target_link_libraries(sharpmesh_modules PUBLIC sharpmesh::kernels spdlog::spdlog TBB::tbb)
+if(TARGET sharpmesh_modules)
+  target_link_libraries(sharpmesh_modules PUBLIC sharpmesh::kernels spdlog::spdlog TBB::tbb)
+endif()

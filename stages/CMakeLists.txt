@@ -1,5 +1,4 @@
-file(GLOB _stage_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(_stage_src)
-  sharpmesh_library(stages)
+sharpmesh_library(stages)
+if(TARGET sharpmesh_stages)
   target_link_libraries(sharpmesh_stages PUBLIC sharpmesh::modules sharpmesh::kernels)
 endif()
