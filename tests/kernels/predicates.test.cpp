@@ -185,3 +185,338 @@ TEST_CASE("predicates: near-degenerate inputs moved by a few ulps, all magnitude
   CHECK(n.incircle_exact > 100);
   CHECK(n.insphere_exact > 100);
 }
+
+namespace {
+
+// A double with a random mantissa and a random binary exponent in [lo, hi], random sign.
+double wild(Rng& rng, int lo, int hi) {
+  const double m = rng.uniform(1.0, 2.0);
+  const double x = std::ldexp(m, rng.integer(lo, hi));
+  return rng.integer(0, 1) ? x : -x;
+}
+
+}  // namespace
+
+TEST_CASE("predicates: coordinates of wildly mixed magnitudes (long double and scaled paths)") {
+  Rng rng(3);
+  for (int it = 0; it < 3000; ++it) {
+    // Exponent windows: everything tiny, everything huge, or a mixture of both.
+    const int mode = it % 5;
+    const int lo = mode == 0 ? -1074 : mode == 1 ? 900 : mode == 2 ? -1074 : mode == 3 ? -600 : -200;
+    const int hi = mode == 0 ? -900 : mode == 1 ? 1020 : mode == 2 ? 1020 : mode == 3 ? 600 : 200;
+    std::array<P3, 5> p;
+    for (auto& x : p)
+      for (auto& c : x) c = rng.integer(0, 5) == 0 ? 0.0 : wild(rng, lo, hi);
+    // Make some inputs share coordinates so that differences cancel exactly.
+    if (it % 3 == 0) p[3][2] = p[0][2], p[4][0] = p[1][0], p[2][1] = p[4][1];
+    const double *a = p[0].data(), *b = p[1].data(), *c = p[2].data(), *d = p[3].data(),
+                 *e = p[4].data();
+    REQUIRE(si(sharpmesh::orient2d(a, b, c)) == ref_orient2d(a, b, c));
+    REQUIRE(si(sharpmesh::orient3d(a, b, c, d)) == ref_orient3d(a, b, c, d));
+    REQUIRE(si(sharpmesh::incircle(a, b, c, d)) == ref_incircle(a, b, c, d));
+    REQUIRE(si(sharpmesh::insphere(a, b, c, d, e)) == ref_insphere(a, b, c, d, e));
+  }
+}
+
+TEST_CASE("predicates: lopsided magnitudes where products underflow next to huge factors") {
+  // A product of two tiny differences underflows (absolute error up to 2^-1075) and is
+  // then multiplied by a huge difference: the filter's underflow guard must send these
+  // to the exact path whenever the result could be wrong.
+  Rng rng(4);
+  for (int it = 0; it < 3000; ++it) {
+    const int tiny = -rng.integer(500, 560), huge = rng.integer(300, 620);
+    P3 a, b, c, d{0, 0, 0};
+    for (P3* p : {&a, &b, &c}) {
+      (*p)[0] = wild(rng, tiny - 3, tiny + 3);
+      (*p)[1] = wild(rng, tiny - 3, tiny + 3);
+      (*p)[2] = wild(rng, huge - 3, huge);
+    }
+    // Sometimes add a moderate term so the permanent is not tiny.
+    if (it % 2) b[0] = wild(rng, -300, -250), c[1] = wild(rng, -300, -250);
+    REQUIRE(si(sharpmesh::orient3d(a.data(), b.data(), c.data(), d.data())) ==
+            ref_orient3d(a.data(), b.data(), c.data(), d.data()));
+    P3 e{0, 0, 0};
+    REQUIRE(si(sharpmesh::insphere(a.data(), b.data(), c.data(), d.data(), e.data())) ==
+            ref_insphere(a.data(), b.data(), c.data(), d.data(), e.data()));
+    REQUIRE(si(sharpmesh::incircle(a.data(), b.data(), c.data(), d.data())) ==
+            ref_incircle(a.data(), b.data(), c.data(), d.data()));
+  }
+}
+
+TEST_CASE("predicates: exactly degenerate configurations at every magnitude give zero") {
+  Rng rng(5);
+  for (int it = 0; it < 2000; ++it) {
+    // Scaling by a power of two keeps exact degeneracies exact; 2^+-498 ~ 1e+-150.
+    const int k = rng.integer(-1000, 1000) / (it % 2 ? 1 : 2);
+    auto s = [&](double x) { return std::ldexp(x, k); };
+    // Cross through the origin: (+-X, 0), (0, +-X) are cocircular, the six points
+    // (+-X, 0, 0), ... cospherical, the four with z = 0 coplanar.
+    const double X = s(rng.uniform(1, 2)), Y = s(rng.uniform(1, 2));
+    const double p[6][3] = {{X, 0, 0}, {0, X, 0}, {-X, 0, 0}, {0, -X, 0}, {0, 0, X}, {0, 0, -X}};
+    CHECK(sharpmesh::incircle(p[0], p[1], p[2], p[3]) == Sign::zero);
+    CHECK(sharpmesh::insphere(p[0], p[1], p[4], p[2], p[5]) == Sign::zero);
+    CHECK(sharpmesh::insphere(p[0], p[1], p[4], p[3], p[2]) == Sign::zero);
+    CHECK(sharpmesh::orient3d(p[0], p[1], p[2], p[3]) == Sign::zero);
+    // Collinear: a, a + v, a + 2v with exactly representable sums (integers * 2^k).
+    const double a[3] = {s(rng.integer(-1000, 1000)), s(rng.integer(-1000, 1000)),
+                         s(rng.integer(-1000, 1000))};
+    const double v[3] = {s(rng.integer(-50, 50)), s(rng.integer(-50, 50)), s(rng.integer(-50, 50))};
+    const double b[3] = {a[0] + v[0], a[1] + v[1], a[2] + v[2]};
+    const double c[3] = {a[0] + 2 * v[0], a[1] + 2 * v[1], a[2] + 2 * v[2]};
+    CHECK(sharpmesh::orient2d(a, b, c) == Sign::zero);
+    CHECK(sharpmesh::orient3d(a, b, c, p[4]) == Sign::zero);
+    const double q[3] = {X, Y, s(0.5)};
+    CHECK(si(sharpmesh::orient3d(a, b, p[0], q)) == ref_orient3d(a, b, p[0], q));
+  }
+}
+
+namespace {
+
+// All integer points with x^2 + y^2 + z^2 = r2 (or x^2 + y^2 = r2 in 2D, z = 0).
+std::vector<P3> lattice_sphere(int r2, bool planar) {
+  std::vector<P3> out;
+  const int r = static_cast<int>(std::sqrt(static_cast<double>(r2))) + 1;
+  for (int x = -r; x <= r; ++x)
+    for (int y = -r; y <= r; ++y)
+      for (int z = planar ? 0 : -r; z <= (planar ? 0 : r); ++z)
+        if (x * x + y * y + z * z == r2) out.push_back({double(x), double(y), double(z)});
+  return out;
+}
+
+// Sign of a permutation given as an index array.
+int perm_sign(const int* p, int n) {
+  int s = 1;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (p[i] > p[j]) s = -s;
+  return s;
+}
+
+bool lex_less(const P3& p, const P3& q) { return p < q; }
+
+// The perturbed determinant evaluated with a concrete tiny t instead of an infinitesimal:
+// rows (coords, |p|^2 + t^w(p), 1), w(p) = 1 + #points lexicographically greater than p.
+// For integer coordinates of moderate size, t = 2^-64 is small enough that the sign is
+// the symbolic one.
+int ref_perturbed(const std::vector<P3>& pts, int dim) {
+  const mpq_class t = mpq_class(1, 1) / mpq_class(mpz_class(1) << 64);
+  std::vector<std::vector<mpq_class>> m;
+  for (const P3& p : pts) {
+    int w = 1;
+    for (const P3& o : pts)
+      if (lex_less(p, o)) ++w;
+    mpq_class tw = 1;
+    for (int i = 0; i < w; ++i) tw *= t;
+    std::vector<mpq_class> row;
+    mpq_class lift = tw;
+    for (int i = 0; i < dim; ++i) {
+      row.push_back(q(p[i]));
+      lift += q(p[i]) * q(p[i]);
+    }
+    row.push_back(lift);
+    row.push_back(1);
+    m.push_back(row);
+  }
+  return sgn_of(det(m));
+}
+
+int perturbed(const std::vector<P3>& p, int dim) {
+  if (dim == 3)
+    return si(sharpmesh::insphere_perturbed(p[0].data(), p[1].data(), p[2].data(), p[3].data(),
+                                            p[4].data()));
+  return si(sharpmesh::incircle_perturbed(p[0].data(), p[1].data(), p[2].data(), p[3].data()));
+}
+
+int orientation(const std::vector<const double*>& q, int dim) {
+  if (dim == 3) return si(sharpmesh::orient3d(q[0], q[1], q[2], q[3]));
+  return si(sharpmesh::orient2d(q[0], q[1], q[2]));
+}
+
+// For n = dim + 2 points in general position (every dim+1 of them affinely independent)
+// the affine dependency lambda_i = (-1)^i orient(others) splits them into I+ and I-, and
+// the point set has exactly two triangulations: the simplices P \ {i} for i in I+, or
+// those for i in I- (Radon). The (perturbed) Delaunay triangulation must be one of them:
+// the simplices P \ {i} whose (perturbed) circumsphere does not contain p_i.
+// Returns false if some orientation is zero (not in general position).
+bool check_delaunay_is_a_triangulation(const std::vector<P3>& p, int dim, bool use_perturbed) {
+  const int n = dim + 2;
+  std::vector<int> plus, minus, empty;
+  for (int i = 0; i < n; ++i) {
+    std::vector<const double*> others;
+    for (int j = 0; j < n; ++j)
+      if (j != i) others.push_back(p[j].data());
+    const int o = orientation(others, dim);
+    if (o == 0) return false;
+    ((i % 2 == 0 ? o : -o) > 0 ? plus : minus).push_back(i);
+    others.push_back(p[i].data());
+    int in;
+    if (dim == 3) {
+      in = si(use_perturbed ? sharpmesh::insphere_perturbed(others[0], others[1], others[2],
+                                                            others[3], others[4])
+                            : sharpmesh::insphere(others[0], others[1], others[2], others[3],
+                                                  others[4]));
+    } else {
+      in = si(use_perturbed
+                  ? sharpmesh::incircle_perturbed(others[0], others[1], others[2], others[3])
+                  : sharpmesh::incircle(others[0], others[1], others[2], others[3]));
+    }
+    if (in * o < 0) empty.push_back(i);  // p_i strictly outside
+  }
+  CHECK((empty == plus || empty == minus));
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("perturbed predicates: cospherical lattice points get consistent nonzero signs") {
+  Rng rng(6);
+  for (int dim : {2, 3}) {
+    const std::vector<int> radii2 = dim == 3 ? std::vector<int>{25, 50, 75, 125, 225}
+                                             : std::vector<int>{25, 65, 325, 1105};
+    int checked_triangulations = 0;
+    for (int r2 : radii2) {
+      const std::vector<P3> sphere = lattice_sphere(r2, dim == 2);
+      REQUIRE(sphere.size() >= 8);
+      for (int it = 0; it < 150; ++it) {
+        const int n = dim + 2;
+        std::vector<int> idx(sphere.size());
+        std::iota(idx.begin(), idx.end(), 0);
+        std::shuffle(idx.begin(), idx.end(), rng.gen);
+        const P3 shift = {double(rng.integer(-9, 9)), double(rng.integer(-9, 9)),
+                          dim == 3 ? double(rng.integer(-9, 9)) : 0.0};
+        std::vector<P3> p(n);
+        for (int i = 0; i < n; ++i)
+          for (int j = 0; j < 3; ++j) p[i][j] = sphere[idx[i]][j] + shift[j];
+        const sharpmesh::PredicateCounters before = sharpmesh::predicate_counters();
+        const int base = perturbed(p, dim);
+        // Exactly cocircular/cospherical: the plain predicate is zero, the tie is counted.
+        if (dim == 3) {
+          REQUIRE(ref_insphere(p[0].data(), p[1].data(), p[2].data(), p[3].data(), p[4].data()) == 0);
+          REQUIRE(sharpmesh::insphere(p[0].data(), p[1].data(), p[2].data(), p[3].data(),
+                                      p[4].data()) == Sign::zero);
+        } else {
+          REQUIRE(ref_incircle(p[0].data(), p[1].data(), p[2].data(), p[3].data()) == 0);
+          REQUIRE(sharpmesh::incircle(p[0].data(), p[1].data(), p[2].data(), p[3].data()) ==
+                  Sign::zero);
+        }
+        CHECK(sharpmesh::predicate_counters().perturbed_ties == before.perturbed_ties + 1);
+        std::vector<const double*> first;
+        for (int i = 0; i < n - 1; ++i) first.push_back(p[i].data());
+        if (orientation(first, dim) != 0) REQUIRE(base != 0);
+        // The symbolic sign is the sign of the determinant with a concrete tiny lift.
+        REQUIRE(base == ref_perturbed(p, dim));
+        // It is a determinant of the points: antisymmetric under every permutation.
+        std::vector<int> perm(n);
+        std::iota(perm.begin(), perm.end(), 0);
+        do {
+          std::vector<P3> pp(n);
+          for (int i = 0; i < n; ++i) pp[i] = p[perm[i]];
+          REQUIRE(perturbed(pp, dim) == perm_sign(perm.data(), n) * base);
+        } while (std::next_permutation(perm.begin(), perm.end()));
+        // Invariant under exact scaling by powers of two (far into both ranges) and
+        // translation by integers.
+        for (int k : {-900, -400, 300, 900}) {
+          std::vector<P3> ps = p;
+          for (P3& x : ps)
+            for (double& c : x) c = std::ldexp(c, k);
+          REQUIRE(perturbed(ps, dim) == base);
+        }
+        // The perturbed Delaunay triangulation of the n points is one of their two
+        // triangulations (exactly one of the two diagonals / of the 2-3 configurations).
+        if (check_delaunay_is_a_triangulation(p, dim, true)) ++checked_triangulations;
+      }
+    }
+    CHECK(checked_triangulations > 100);
+  }
+}
+
+TEST_CASE("perturbed predicates: equal to the plain ones away from ties") {
+  Rng rng(7);
+  int triangulations = 0;
+  for (int it = 0; it < 3000; ++it) {
+    std::vector<P3> p(5);
+    for (P3& x : p) x = rng.point(10);
+    if (it % 2) {
+      // Integer points: frequent ties, not all of them cospherical.
+      for (P3& x : p)
+        for (double& c : x) c = std::round(c / 4);
+    }
+    const int plain = si(sharpmesh::insphere(p[0].data(), p[1].data(), p[2].data(), p[3].data(),
+                                             p[4].data()));
+    if (plain != 0) REQUIRE(perturbed(p, 3) == plain);
+    const int plain2 = si(sharpmesh::incircle(p[0].data(), p[1].data(), p[2].data(), p[3].data()));
+    if (plain2 != 0) REQUIRE(perturbed(p, 2) == plain2);
+    if (it % 2 && (plain == 0 || plain2 == 0)) {
+      bool distinct = true;
+      for (int i = 0; i < 5; ++i)
+        for (int j = i + 1; j < 5; ++j) distinct = distinct && p[i] != p[j];
+      if (distinct) REQUIRE(perturbed(p, 3) == ref_perturbed(p, 3));
+      std::vector<P3> p4(p.begin(), p.begin() + 4);
+      for (P3& x : p4) x[2] = 0;  // the 2D predicates ignore z; so must the reference
+      bool distinct2 = true;
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) distinct2 = distinct2 && p4[i] != p4[j];
+      if (distinct2) REQUIRE(perturbed(p4, 2) == ref_perturbed(p4, 2));
+    }
+    if (check_delaunay_is_a_triangulation(p, 3, it % 2 == 1)) ++triangulations;
+    std::vector<P3> p4(p.begin(), p.begin() + 4);
+    check_delaunay_is_a_triangulation(p4, 2, it % 2 == 1);
+  }
+  CHECK(triangulations > 1000);
+}
+
+TEST_CASE("perturbed predicates: coplanar and duplicate points") {
+  // Five coplanar points: every cofactor vanishes, so the result is zero.
+  const double a[3] = {0, 0, 1}, b[3] = {1, 0, 1}, c[3] = {0, 1, 1}, d[3] = {1, 1, 1},
+               e[3] = {3, 7, 1};
+  CHECK(sharpmesh::insphere_perturbed(a, b, c, d, e) == Sign::zero);
+  const double a2[2] = {0, 0}, b2[2] = {1, 1}, c2[2] = {2, 2}, d2[2] = {5, 5};
+  CHECK(sharpmesh::incircle_perturbed(a2, b2, c2, d2) == Sign::zero);
+  // Four coplanar (on a circle), e off the plane: a..d is flat, yet e decides.
+  const double f[3] = {0, 0, 0}, g[3] = {2, 0, 0}, h[3] = {0, 2, 0}, k[3] = {2, 2, 0},
+               top[3] = {1, 1, 5};
+  CHECK(sharpmesh::insphere(f, g, h, k, top) == Sign::zero);
+  CHECK(sharpmesh::insphere_perturbed(f, g, h, k, top) != Sign::zero);
+  // Duplicates: deterministic, no crash.
+  CHECK(sharpmesh::insphere_perturbed(f, g, h, top, f) ==
+        sharpmesh::insphere_perturbed(f, g, h, top, f));
+  CHECK(sharpmesh::orient3d(f, f, g, h) == Sign::zero);
+  CHECK(sharpmesh::insphere(f, g, h, top, g) == Sign::zero);
+}
+
+TEST_CASE("predicate counters move on the exact paths only") {
+  const double o[3] = {0, 0, 0}, x[3] = {1, 0, 0}, y[3] = {0, 1, 0}, z[3] = {0, 0, 1},
+               w[3] = {0.25, 0.25, 0.25}, xy[3] = {1, 1, 0};
+  sharpmesh::reset_predicate_counters();
+  for (int i = 0; i < 10; ++i) {
+    (void)sharpmesh::orient2d(o, x, y);
+    (void)sharpmesh::orient3d(o, x, y, z);
+    (void)sharpmesh::incircle(o, x, y, w);
+    (void)sharpmesh::insphere(o, y, x, z, w);
+    (void)sharpmesh::insphere_perturbed(o, y, x, z, w);
+  }
+  sharpmesh::PredicateCounters n = sharpmesh::predicate_counters();
+  CHECK(n.orient2d_exact == 0);
+  CHECK(n.orient3d_exact == 0);
+  CHECK(n.incircle_exact == 0);
+  CHECK(n.insphere_exact == 0);
+  CHECK(n.perturbed_ties == 0);
+  const double half[3] = {0.5, 0.5, 0};
+  CHECK(sharpmesh::orient2d(x, y, half) == Sign::zero);
+  CHECK(sharpmesh::orient3d(o, x, y, xy) == Sign::zero);
+  CHECK(sharpmesh::incircle(o, x, y, xy) == Sign::zero);
+  const double xyz[3] = {1, 1, 1};
+  CHECK(sharpmesh::insphere(o, y, x, z, xyz) == Sign::zero);
+  n = sharpmesh::predicate_counters();
+  CHECK(n.orient2d_exact == 1);
+  CHECK(n.orient3d_exact == 1);
+  CHECK(n.incircle_exact == 1);
+  CHECK(n.insphere_exact == 1);
+  CHECK(sharpmesh::insphere_perturbed(o, y, x, z, xyz) != Sign::zero);
+  n = sharpmesh::predicate_counters();
+  CHECK(n.insphere_exact == 2);
+  CHECK(n.perturbed_ties == 1);
+  sharpmesh::reset_predicate_counters();
+  n = sharpmesh::predicate_counters();
+  CHECK(n.orient3d_exact + n.insphere_exact + n.perturbed_ties == 0);
+}
