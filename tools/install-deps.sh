@@ -9,6 +9,7 @@ packages=(
   libgmp-dev            # tests only: exact rational reference arithmetic
   tetgen                # benchmarks: the peer we compare against
   libcgal-dev           # benchmarks: optional CGAL Delaunay_triangulation_3 comparison
+  gmsh python3-meshio   # tests: the written .msh/.mesh/.vtu files load in gmsh and meshio
 )
 missing=()
 for p in "${packages[@]}"; do
