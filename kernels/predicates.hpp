@@ -106,11 +106,11 @@ inline constexpr double kInsphereBound = filter_coefficient(16);
 // cofactor magnitude H of that product): the bound adds kUnderflowGuard * (H + 1).
 inline constexpr double kUnderflowGuard = DBL_MIN;  // 2^-1022
 
-inline Sign filter_result(double det, double bound) {
-  // NaN or infinite bounds (overflow) make both comparisons false.
-  if (det > bound) return Sign::positive;
-  if (-det > bound) return Sign::negative;
-  return Sign::zero;  // undecided
+// +1 / -1 if |det| > bound decides the sign, 0 if undecided. Branch-free, so that the
+// caller's only branch (decided or not) is almost always predicted right. NaN or
+// infinite bounds (overflow) make both comparisons false.
+inline int filter_result(double det, double bound) {
+  return static_cast<int>(det > bound) - static_cast<int>(-det > bound);
 }
 
 }  // namespace detail
@@ -122,8 +122,9 @@ inline Sign orient2d(const double* a, const double* b, const double* c) {
   const double det = l - r;
   const double perm = std::fabs(l) + std::fabs(r);
   const double bound = detail::kOrient2dBound * perm + detail::kUnderflowGuard;
-  const Sign s = detail::filter_result(det, bound);
-  return s != Sign::zero ? s : detail::orient2d_exact(a, b, c);
+  const int s = detail::filter_result(det, bound);
+  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  return detail::orient2d_exact(a, b, c);
 }
 
 inline Sign orient3d(const double* a, const double* b, const double* c, const double* d) {
@@ -141,8 +142,9 @@ inline Sign orient3d(const double* a, const double* b, const double* c, const do
                       (std::fabs(adxbdy) + std::fabs(bdxady)) * cz;
   const double bound = detail::kOrient3dBound * perm +
                        detail::kUnderflowGuard * (az + bz + cz + 1.0);
-  const Sign s = detail::filter_result(det, bound);
-  return s != Sign::zero ? s : detail::orient3d_exact(a, b, c, d);
+  const int s = detail::filter_result(det, bound);
+  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  return detail::orient3d_exact(a, b, c, d);
 }
 
 inline Sign incircle(const double* a, const double* b, const double* c, const double* d) {
@@ -161,8 +163,9 @@ inline Sign incircle(const double* a, const double* b, const double* c, const do
                       (std::fabs(adxbdy) + std::fabs(bdxady)) * clift;
   const double bound = detail::kIncircleBound * perm +
                        detail::kUnderflowGuard * (alift + blift + clift + 1.0);
-  const Sign s = detail::filter_result(det, bound);
-  return s != Sign::zero ? s : detail::incircle_exact(a, b, c, d);
+  const int s = detail::filter_result(det, bound);
+  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  return detail::incircle_exact(a, b, c, d);
 }
 
 inline Sign insphere(const double* a, const double* b, const double* c, const double* d,
@@ -203,8 +206,9 @@ inline Sign insphere(const double* a, const double* b, const double* c, const do
   const double lifts = alift + blift + clift + dlift;
   const double bound = detail::kInsphereBound * perm +
                        detail::kUnderflowGuard * ((az + bz + cz + dz + 1.0) * lifts + 1.0);
-  const Sign s = detail::filter_result(det, bound);
-  return s != Sign::zero ? s : detail::insphere_exact(a, b, c, d, e);
+  const int s = detail::filter_result(det, bound);
+  if (s != 0) [[likely]] return static_cast<Sign>(s);
+  return detail::insphere_exact(a, b, c, d, e);
 }
 
 }  // namespace sharpmesh
