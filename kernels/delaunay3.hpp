@@ -126,6 +126,7 @@ class Delaunay3 {
 
   // The tets insert(p) would remove (same walk, same perturbed predicates) and their
   // vertices, without modifying anything. Safe to call concurrently on a const object.
+  // While dimension() < 3 there are no tets: `vertices` is then every stored vertex.
   void conflict_region(const Vec3& p, VertexId hint, ConflictRegion& out) const;
 
   // Finite vertices adjacent to v (sorted); the infinite vertex too if include_infinite.
@@ -245,12 +246,11 @@ class Delaunay3 {
   void free_tet(TetId t);
   VertexId add_vertex(const double* p);
   bool build_initial(VertexId a, VertexId b, VertexId c, VertexId d);
-  bool try_build_from_pending(std::vector<VertexId>* neighbors, VertexId newest);
   Location locate_from(const double* p, TetId start, std::uint64_t seed) const;
   TetId start_tet(VertexId hint) const;
   InsertResult insert_point(const double* p, TetId start, std::vector<VertexId>* neighbors);
-  void insert_existing_vertex(VertexId v, TetId start);
-  void insert_batch(std::span<const Vec3> points, std::vector<VertexId>* vertex_of);
+  InsertResult insert_pending(const double* p, std::vector<VertexId>* neighbors);
+  void insert_existing_vertex(VertexId v, TetId t0, std::vector<VertexId>* neighbors);
 };
 
 }  // namespace sharpmesh

@@ -1,0 +1,1183 @@
+// Delaunay3: incremental Bowyer-Watson tetrahedralization. Design notes, error bounds of
+// the inline filters and measured figures: docs/delaunay.md.
+#include "kernels/delaunay3.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <utility>
+
+#include "kernels/predicates.hpp"
+#include "kernels/spatial_sort.hpp"
+
+namespace sharpmesh {
+
+static_assert(sizeof(Delaunay3::Tet) == 32, "a tet is two uint32 quadruples");
+
+namespace {
+
+using VertexId = Delaunay3::VertexId;
+using TetId = Delaunay3::TetId;
+using Tet = Delaunay3::Tet;
+constexpr VertexId kInf = Delaunay3::kInfinite;
+constexpr std::uint32_t kMask = Delaunay3::kRefMask;
+constexpr std::uint32_t kMark = ~Delaunay3::kRefMask;  // top bit of a neighbour reference
+// Scratch marks during a cavity search: top bit of n[0] = in the cavity, top bit of n[1] =
+// tested, not in conflict. All marks are cleared before insert() returns.
+constexpr std::size_t kMaxTets = std::size_t{1} << 29;  // tet*4+face must fit in 31 bits
+
+// ---------------------------------------------------------------------------------------
+// Inline semi-static filters (docs/delaunay.md, "Filters", proves the constants).
+// They return +1 / -1 when the sign is certain and 0 when the exact predicate must decide.
+
+constexpr double kO3Bound = 5.4e-15;  // > 48.001 u, u = 2^-53
+constexpr double kO3Lo = 1e-97;
+constexpr double kO3Hi = 1e100;
+constexpr double kISBound = 4.3e-14;  // > 384.01 u
+constexpr double kISLo = 1e-58;
+constexpr double kISHi = 1e60;
+
+inline double max3(double a, double b, double c) { return std::max(a, std::max(b, c)); }
+inline double max4(double a, double b, double c, double d) {
+  return std::max(std::max(a, b), std::max(c, d));
+}
+
+// det[r0; r1; r2] with Shewchuk's orient3d evaluation order.
+inline double det3(const double* r0, const double* r1, const double* r2) {
+  return r0[0] * (r1[1] * r2[2] - r1[2] * r2[1]) + r1[0] * (r2[1] * r0[2] - r2[2] * r0[1]) +
+         r2[0] * (r0[1] * r1[2] - r0[2] * r1[1]);
+}
+
+// Sign of orient3d(a,b,c,d) = sign det[a-d; b-d; c-d].
+inline int orient3d_filter(const double* a, const double* b, const double* c, const double* d) {
+  const double ad[3] = {a[0] - d[0], a[1] - d[1], a[2] - d[2]};
+  const double bd[3] = {b[0] - d[0], b[1] - d[1], b[2] - d[2]};
+  const double cd[3] = {c[0] - d[0], c[1] - d[1], c[2] - d[2]};
+  const double mx = max3(std::fabs(ad[0]), std::fabs(bd[0]), std::fabs(cd[0]));
+  const double my = max3(std::fabs(ad[1]), std::fabs(bd[1]), std::fabs(cd[1]));
+  const double mz = max3(std::fabs(ad[2]), std::fabs(bd[2]), std::fabs(cd[2]));
+  const double lo = std::min(mx, std::min(my, mz));
+  const double hi = std::max(mx, std::max(my, mz));
+  if (!(lo >= kO3Lo && hi <= kO3Hi)) return 0;
+  const double det = det3(ad, bd, cd);
+  const double bound = kO3Bound * (mx * my * mz);
+  if (det > bound) return 1;
+  if (det < -bound) return -1;
+  return 0;
+}
+
+inline int orient3d_sign(const double* a, const double* b, const double* c, const double* d) {
+  const int s = orient3d_filter(a, b, c, d);
+  return s != 0 ? s : to_int(orient3d(a, b, c, d));
+}
+
+// Sign of insphere(a,b,c,d,e), Shewchuk's evaluation order (translation to e).
+inline int insphere_filter(const double* a, const double* b, const double* c, const double* d,
+                           const double* e) {
+  const double aex = a[0] - e[0], aey = a[1] - e[1], aez = a[2] - e[2];
+  const double bex = b[0] - e[0], bey = b[1] - e[1], bez = b[2] - e[2];
+  const double cex = c[0] - e[0], cey = c[1] - e[1], cez = c[2] - e[2];
+  const double dex = d[0] - e[0], dey = d[1] - e[1], dez = d[2] - e[2];
+  const double mx = max4(std::fabs(aex), std::fabs(bex), std::fabs(cex), std::fabs(dex));
+  const double my = max4(std::fabs(aey), std::fabs(bey), std::fabs(cey), std::fabs(dey));
+  const double mz = max4(std::fabs(aez), std::fabs(bez), std::fabs(cez), std::fabs(dez));
+  const double lo = std::min(mx, std::min(my, mz));
+  const double hi = std::max(mx, std::max(my, mz));
+  if (!(lo >= kISLo && hi <= kISHi)) return 0;
+  const double ab = aex * bey - bex * aey;
+  const double bc = bex * cey - cex * bey;
+  const double cd = cex * dey - dex * cey;
+  const double da = dex * aey - aex * dey;
+  const double ac = aex * cey - cex * aey;
+  const double bd = bex * dey - dex * bey;
+  const double abc = aez * bc - bez * ac + cez * ab;
+  const double bcd = bez * cd - cez * bd + dez * bc;
+  const double cda = cez * da + dez * ac + aez * cd;
+  const double dab = dez * ab + aez * bd + bez * da;
+  const double alift = aex * aex + aey * aey + aez * aez;
+  const double blift = bex * bex + bey * bey + bez * bez;
+  const double clift = cex * cex + cey * cey + cez * cez;
+  const double dlift = dex * dex + dey * dey + dez * dez;
+  const double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+  const double bound = kISBound * (mx * my * mz * (mx * mx + my * my + mz * mz));
+  if (det > bound) return 1;
+  if (det < -bound) return -1;
+  return 0;
+}
+
+// p strictly inside the perturbed circumsphere of the positively oriented (a,b,c,d)?
+inline bool in_sphere(const double* a, const double* b, const double* c, const double* d,
+                      const double* p) {
+  const int s = insphere_filter(a, b, c, d, p);
+  if (s != 0) return s > 0;
+  return insphere_perturbed(a, b, c, d, p) == Sign::positive;
+}
+
+// ---------------------------------------------------------------------------------------
+// Small helpers.
+
+inline std::uint64_t mix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+inline std::uint64_t seed_of(const double* p) {
+  std::uint64_t h = 0x243F6A8885A308D3ULL;
+  for (int k = 0; k < 3; ++k) {
+    std::uint64_t bits;
+    std::memcpy(&bits, p + k, sizeof bits);
+    h = mix64(h ^ bits);
+  }
+  return h | 1;
+}
+
+// Vertices of face i of a tet: the indices other than i.
+constexpr int kFaceIdx[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+
+// Open-addressing set of tet ids with two states, cleared in O(1) by a generation stamp.
+// Used by the const queries (one per thread).
+class TetMarks {
+ public:
+  // 0 = unseen, else the state stored.
+  int get(TetId t) const {
+    std::size_t h = hash(t);
+    for (;;) {
+      const Slot& s = slots_[h];
+      if (s.stamp != stamp_) return 0;
+      if (s.tet == t) return s.state;
+      h = (h + 1) & mask_;
+    }
+  }
+  void set(TetId t, int state) {
+    if (2 * (count_ + 1) > slots_.size()) grow();
+    std::size_t h = hash(t);
+    for (;;) {
+      Slot& s = slots_[h];
+      if (s.stamp != stamp_) {
+        s = Slot{t, stamp_, state};
+        ++count_;
+        return;
+      }
+      if (s.tet == t) {
+        s.state = state;
+        return;
+      }
+      h = (h + 1) & mask_;
+    }
+  }
+  void clear() {
+    count_ = 0;
+    if (++stamp_ == 0) {  // wrapped: really clear
+      for (Slot& s : slots_) s.stamp = 0;
+      stamp_ = 1;
+    }
+  }
+
+ private:
+  struct Slot {
+    TetId tet;
+    std::uint32_t stamp;
+    int state;
+  };
+  std::size_t hash(TetId t) const {
+    return static_cast<std::size_t>((static_cast<std::uint64_t>(t) * 0x9E3779B97F4A7C15ULL) >> 40) &
+           mask_;
+  }
+  void grow() {
+    std::vector<Slot> old;
+    old.swap(slots_);
+    const std::size_t n = old.empty() ? 256 : 2 * old.size();
+    slots_.assign(n, Slot{0, 0, 0});
+    mask_ = n - 1;
+    const std::uint32_t st = stamp_;
+    count_ = 0;
+    for (const Slot& s : old)
+      if (s.stamp == st) set(s.tet, s.state);
+  }
+  std::vector<Slot> slots_;
+  std::size_t mask_ = 0;
+  std::size_t count_ = 0;
+  std::uint32_t stamp_ = 1;
+};
+
+struct QueryScratch {
+  TetMarks marks;
+  std::vector<TetId> stack;
+};
+
+QueryScratch& query_scratch() {
+  thread_local QueryScratch s;
+  return s;
+}
+
+// Realloc-based growth: glibc moves large blocks with mremap (no copy, no doubled peak).
+// The returned pointer is 64-byte aligned inside the block; `offset` remembers where.
+void* grow_aligned(void* block, std::size_t& offset, std::size_t used_bytes,
+                   std::size_t new_bytes) {
+  void* nb = std::realloc(block, new_bytes + 64);
+  if (nb == nullptr) throw std::bad_alloc();
+  const auto base = reinterpret_cast<std::uintptr_t>(nb);
+  const std::size_t want = (64 - (base & 63)) & 63;
+  if (want != offset) {
+    std::memmove(static_cast<char*>(nb) + want, static_cast<char*>(nb) + offset, used_bytes);
+    offset = want;
+  }
+  return nb;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// insert()'s scratch (owned, never shared between threads).
+struct Delaunay3::Scratch {
+  std::vector<TetId> cavity;
+  std::vector<TetId> rejected;
+  std::vector<std::uint32_t> boundary;  // face refs c*4+j of the cavity's boundary
+  std::vector<TetId> created;
+  struct EdgeSlot {
+    std::uint64_t key;
+    std::uint32_t ref;
+    std::uint32_t stamp;
+  };
+  std::vector<EdgeSlot> edges;
+  std::uint32_t edge_stamp = 0;
+  std::vector<VertexId> nbr;
+  // Raw blocks behind the aligned arrays (see grow_aligned).
+  void* tet_block = nullptr;
+  std::size_t tet_offset = 0;
+  void* point_block = nullptr;
+  std::size_t point_offset = 0;
+  void* vtet_block = nullptr;
+  std::size_t vtet_offset = 0;
+  // While the vertices span less than 3 dimensions: exact-coordinate index for
+  // duplicates, and the affinely independent vertices found so far.
+  struct KeyHash {
+    std::size_t operator()(const std::array<std::uint64_t, 3>& k) const {
+      return static_cast<std::size_t>(mix64(k[0] ^ mix64(k[1] ^ mix64(k[2]))));
+    }
+  };
+  std::unordered_map<std::array<std::uint64_t, 3>, VertexId, KeyHash> pending_index;
+  VertexId basis[3] = {kNoVertex, kNoVertex, kNoVertex};
+  int basis_size = 0;
+  std::uint64_t walk_state = 0x9E3779B97F4A7C15ULL;
+
+  std::size_t bytes() const {
+    return cavity.capacity() * 4 + rejected.capacity() * 4 + boundary.capacity() * 4 +
+           created.capacity() * 4 + edges.capacity() * sizeof(EdgeSlot) + nbr.capacity() * 4 +
+           pending_index.size() * 48;
+  }
+};
+
+namespace {
+std::array<std::uint64_t, 3> coord_key(const double* p) {
+  std::array<std::uint64_t, 3> k{};
+  for (int i = 0; i < 3; ++i) {
+    const double x = p[i] + 0.0;  // -0.0 -> +0.0
+    std::memcpy(&k[i], &x, sizeof x);
+  }
+  return k;
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// Construction, storage.
+
+Delaunay3::Delaunay3() : scratch_(new Scratch) {}
+
+Delaunay3::Delaunay3(std::span<const Vec3> points, std::vector<VertexId>* vertex_of,
+                     const Options& options)
+    : options_(options), scratch_(new Scratch) {
+  insert(points, vertex_of);
+}
+
+Delaunay3::~Delaunay3() {
+  clear_storage();
+  delete scratch_;
+}
+
+void Delaunay3::clear_storage() {
+  if (scratch_ != nullptr) {
+    std::free(scratch_->tet_block);
+    std::free(scratch_->point_block);
+    std::free(scratch_->vtet_block);
+    scratch_->tet_block = scratch_->point_block = scratch_->vtet_block = nullptr;
+    scratch_->tet_offset = scratch_->point_offset = scratch_->vtet_offset = 0;
+  }
+  tets_ = nullptr;
+  points_ = nullptr;
+  vertex_tet_ = nullptr;
+  num_tet_slots_ = tet_capacity_ = 0;
+  num_vertices_ = vertex_capacity_ = 0;
+  free_head_ = kNoTet;
+  num_free_ = num_alive_tets_ = num_finite_tets_ = 0;
+  infinite_tet_ = kNoTet;
+  num_duplicates_ = 0;
+  last_vertex_ = kNoVertex;
+}
+
+void Delaunay3::copy_from(const Delaunay3& o) {
+  grow_tets(o.num_tet_slots_);
+  grow_vertices(o.num_vertices_);
+  if (o.num_tet_slots_ > 0) std::memcpy(tets_, o.tets_, o.num_tet_slots_ * sizeof(Tet));
+  if (o.num_vertices_ > 0) {
+    std::memcpy(points_, o.points_, o.num_vertices_ * 3 * sizeof(double));
+    std::memcpy(vertex_tet_, o.vertex_tet_, o.num_vertices_ * sizeof(TetId));
+  }
+  num_tet_slots_ = o.num_tet_slots_;
+  free_head_ = o.free_head_;
+  num_free_ = o.num_free_;
+  num_alive_tets_ = o.num_alive_tets_;
+  num_finite_tets_ = o.num_finite_tets_;
+  num_vertices_ = o.num_vertices_;
+  infinite_tet_ = o.infinite_tet_;
+  num_duplicates_ = o.num_duplicates_;
+  last_vertex_ = o.last_vertex_;
+  peak_used_bytes_ = o.peak_used_bytes_;
+  options_ = o.options_;
+  scratch_->pending_index = o.scratch_->pending_index;
+  std::copy(o.scratch_->basis, o.scratch_->basis + 3, scratch_->basis);
+  scratch_->basis_size = o.scratch_->basis_size;
+}
+
+Delaunay3::Delaunay3(const Delaunay3& o) : scratch_(new Scratch) { copy_from(o); }
+
+Delaunay3& Delaunay3::operator=(const Delaunay3& o) {
+  if (this != &o) {
+    clear_storage();
+    scratch_->pending_index.clear();
+    copy_from(o);
+  }
+  return *this;
+}
+
+Delaunay3::Delaunay3(Delaunay3&& o) noexcept { *this = std::move(o); }
+
+Delaunay3& Delaunay3::operator=(Delaunay3&& o) noexcept {
+  if (this != &o) {
+    clear_storage();
+    delete scratch_;
+    tets_ = o.tets_;
+    num_tet_slots_ = o.num_tet_slots_;
+    tet_capacity_ = o.tet_capacity_;
+    free_head_ = o.free_head_;
+    num_free_ = o.num_free_;
+    num_alive_tets_ = o.num_alive_tets_;
+    num_finite_tets_ = o.num_finite_tets_;
+    points_ = o.points_;
+    vertex_tet_ = o.vertex_tet_;
+    num_vertices_ = o.num_vertices_;
+    vertex_capacity_ = o.vertex_capacity_;
+    infinite_tet_ = o.infinite_tet_;
+    num_duplicates_ = o.num_duplicates_;
+    last_vertex_ = o.last_vertex_;
+    peak_used_bytes_ = o.peak_used_bytes_;
+    options_ = o.options_;
+    scratch_ = o.scratch_;
+    o.scratch_ = new (std::nothrow) Scratch;
+    o.tets_ = nullptr;
+    o.points_ = nullptr;
+    o.vertex_tet_ = nullptr;
+    o.num_tet_slots_ = o.tet_capacity_ = o.num_vertices_ = o.vertex_capacity_ = 0;
+    o.free_head_ = o.infinite_tet_ = kNoTet;
+    o.num_free_ = o.num_alive_tets_ = o.num_finite_tets_ = o.num_duplicates_ = 0;
+    o.last_vertex_ = kNoVertex;
+  }
+  return *this;
+}
+
+void Delaunay3::grow_tets(std::size_t min_capacity) {
+  if (min_capacity <= tet_capacity_) return;
+  if (min_capacity > kMaxTets)
+    throw std::length_error("Delaunay3: more than 2^29 tetrahedra (" +
+                            std::to_string(min_capacity) + ")");
+  std::size_t cap = std::max<std::size_t>(min_capacity, tet_capacity_ + tet_capacity_ / 2);
+  cap = std::min(std::max<std::size_t>(cap, 64), kMaxTets);
+  scratch_->tet_block = grow_aligned(scratch_->tet_block, scratch_->tet_offset,
+                                     num_tet_slots_ * sizeof(Tet), cap * sizeof(Tet));
+  tets_ = reinterpret_cast<Tet*>(static_cast<char*>(scratch_->tet_block) + scratch_->tet_offset);
+  tet_capacity_ = cap;
+}
+
+void Delaunay3::grow_vertices(std::size_t min_capacity) {
+  if (min_capacity <= vertex_capacity_) return;
+  if (min_capacity >= kNoVertex - 1)
+    throw std::length_error("Delaunay3: too many vertices (" + std::to_string(min_capacity) + ")");
+  std::size_t cap = std::max<std::size_t>(min_capacity, vertex_capacity_ + vertex_capacity_ / 2);
+  cap = std::max<std::size_t>(cap, 16);
+  scratch_->point_block = grow_aligned(scratch_->point_block, scratch_->point_offset,
+                                       num_vertices_ * 3 * sizeof(double),
+                                       cap * 3 * sizeof(double));
+  points_ = reinterpret_cast<double*>(static_cast<char*>(scratch_->point_block) +
+                                      scratch_->point_offset);
+  scratch_->vtet_block = grow_aligned(scratch_->vtet_block, scratch_->vtet_offset,
+                                      num_vertices_ * sizeof(TetId), cap * sizeof(TetId));
+  vertex_tet_ = reinterpret_cast<TetId*>(static_cast<char*>(scratch_->vtet_block) +
+                                         scratch_->vtet_offset);
+  vertex_capacity_ = cap;
+}
+
+void Delaunay3::reserve(std::size_t num_points) {
+  grow_vertices(num_points);
+  // About 6.5 tets per point for uniform points, a little more near degeneracy; slack
+  // beyond it is virtual memory only (untouched pages are not resident).
+  grow_tets(std::min(kMaxTets, num_points * 7 + 64));
+}
+
+void Delaunay3::note_peak() {
+  const std::size_t used = num_tet_slots_ * sizeof(Tet) +
+                           num_vertices_ * (3 * sizeof(double) + sizeof(TetId)) +
+                           scratch_->bytes();
+  peak_used_bytes_ = std::max(peak_used_bytes_, used);
+}
+
+Delaunay3::MemoryStats Delaunay3::memory_stats() const {
+  MemoryStats s;
+  s.tet_bytes = num_tet_slots_ * sizeof(Tet);
+  s.vertex_bytes = num_vertices_ * (3 * sizeof(double) + sizeof(TetId));
+  s.scratch_bytes = scratch_->bytes();
+  s.used_bytes = s.tet_bytes + s.vertex_bytes + s.scratch_bytes;
+  s.capacity_bytes = tet_capacity_ * sizeof(Tet) +
+                     vertex_capacity_ * (3 * sizeof(double) + sizeof(TetId)) + s.scratch_bytes;
+  s.peak_used_bytes = std::max(peak_used_bytes_, s.used_bytes);
+  s.tet_slots = num_tet_slots_;
+  s.free_tets = num_free_;
+  return s;
+}
+
+int Delaunay3::dimension() const {
+  if (num_alive_tets_ > 0) return 3;
+  return scratch_->basis_size - 1;
+}
+
+inline TetId Delaunay3::new_tet() {
+  if (free_head_ != kNoTet) {
+    const TetId t = free_head_;
+    free_head_ = tets_[t].n[0];
+    --num_free_;
+    return t;
+  }
+  if (num_tet_slots_ == tet_capacity_) grow_tets(num_tet_slots_ + 1);
+  return static_cast<TetId>(num_tet_slots_++);
+}
+
+inline void Delaunay3::free_tet(TetId t) {
+  tets_[t].v[0] = kDeadMark;
+  tets_[t].n[0] = free_head_;
+  free_head_ = t;
+  ++num_free_;
+}
+
+VertexId Delaunay3::add_vertex(const double* p) {
+  if (num_vertices_ == vertex_capacity_) grow_vertices(num_vertices_ + 1);
+  const auto v = static_cast<VertexId>(num_vertices_++);
+  double* q = points_ + 3 * static_cast<std::size_t>(v);
+  q[0] = p[0];
+  q[1] = p[1];
+  q[2] = p[2];
+  vertex_tet_[v] = kNoTet;
+  return v;
+}
+
+// ---------------------------------------------------------------------------------------
+// The first tetrahedron and its four infinite neighbours.
+
+bool Delaunay3::build_initial(VertexId a, VertexId b, VertexId c, VertexId d) {
+  const int o = to_int(orient3d(point_data(a), point_data(b), point_data(c), point_data(d)));
+  if (o == 0) return false;
+  if (o < 0) std::swap(a, b);
+  const TetId t0 = new_tet();
+  Tet& f = tets_[t0];
+  f.v[0] = a;
+  f.v[1] = b;
+  f.v[2] = c;
+  f.v[3] = d;
+  TetId inf[4];
+  for (int j = 0; j < 4; ++j) {
+    // The hull face opposite v_j, oriented so that v_j is on its inner side.
+    VertexId w[3] = {tets_[t0].v[kFaceIdx[j][0]], tets_[t0].v[kFaceIdx[j][1]],
+                     tets_[t0].v[kFaceIdx[j][2]]};
+    if (orient3d_sign(point_data(w[0]), point_data(w[1]), point_data(w[2]),
+                      point_data(tets_[t0].v[j])) > 0)
+      std::swap(w[0], w[1]);
+    inf[j] = new_tet();
+    Tet& g = tets_[inf[j]];
+    g.v[0] = w[0];
+    g.v[1] = w[1];
+    g.v[2] = w[2];
+    g.v[3] = kInf;
+    tets_[t0].n[j] = inf[j] * 4 + 3;
+    g.n[3] = t0 * 4 + static_cast<std::uint32_t>(j);
+  }
+  // Infinite tets meet along the faces (edge of t0, infinite vertex).
+  for (int j = 0; j < 4; ++j) {
+    for (int i = 0; i < 3; ++i) {  // face i of inf[j]: the edge without g.v[i], plus inf
+      const Tet& g = tets_[inf[j]];
+      const VertexId e0 = g.v[kFaceIdx[i][0]], e1 = g.v[kFaceIdx[i][1]];  // both finite
+      for (int k = 0; k < 4; ++k) {
+        if (k == j) continue;
+        const Tet& h = tets_[inf[k]];
+        for (int m = 0; m < 3; ++m) {
+          const VertexId x0 = h.v[kFaceIdx[m][0]], x1 = h.v[kFaceIdx[m][1]];
+          if ((x0 == e0 && x1 == e1) || (x0 == e1 && x1 == e0))
+            tets_[inf[j]].n[i] = inf[k] * 4 + static_cast<std::uint32_t>(m);
+        }
+      }
+    }
+  }
+  num_alive_tets_ = 5;
+  num_finite_tets_ = 1;
+  infinite_tet_ = inf[0];
+  for (int j = 0; j < 4; ++j) vertex_tet_[tets_[t0].v[j]] = t0;
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------
+// Point location: remembering stochastic visibility walk (Devillers, Pion & Teillaud,
+// "Walking in a triangulation", 2002). On a (perturbed) Delaunay tetrahedralization the
+// visibility walk cannot cycle (Edelsbrunner 1989); the step limit and exhaustive scan are
+// a guard that never triggers on a valid mesh.
+
+TetId Delaunay3::start_tet(VertexId hint) const {
+  if (num_alive_tets_ == 0) return kNoTet;
+  if (hint < num_vertices_ && vertex_tet_[hint] != kNoTet) return vertex_tet_[hint];
+  if (last_vertex_ < num_vertices_ && vertex_tet_[last_vertex_] != kNoTet)
+    return vertex_tet_[last_vertex_];
+  return infinite_tet_;
+}
+
+Delaunay3::Location Delaunay3::locate_from(const double* p, TetId t, std::uint64_t seed) const {
+  Location loc;
+  if (t == kNoTet) return loc;
+  std::uint64_t rnd = seed | 1;
+  int bits_left = 0;
+  std::uint64_t bits = 0;
+  int came = -1;  // face of t we entered through (p strictly on t's side of it)
+  const std::size_t max_steps = 4 * num_alive_tets_ + 1000;
+  for (std::size_t step = 0; step < max_steps; ++step) {
+    const Tet& T = tets_[t];
+    if (T.v[3] == kInf) {
+      const int o = orient3d_sign(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]), p);
+      if (o > 0) {
+        loc.tet = t;
+        loc.type = LocateType::outside_hull;
+        return loc;
+      }
+      t = (T.n[3] & kMask) >> 2;
+      came = -1;  // p may lie on the hull face's plane: test every face
+      continue;
+    }
+    const double* q[4] = {point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]),
+                          point_data(T.v[3])};
+    double D[4][3];
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 3; ++k) D[i][k] = q[i][k] - p[k];
+    const double mx = max4(std::fabs(D[0][0]), std::fabs(D[1][0]), std::fabs(D[2][0]),
+                           std::fabs(D[3][0]));
+    const double my = max4(std::fabs(D[0][1]), std::fabs(D[1][1]), std::fabs(D[2][1]),
+                           std::fabs(D[3][1]));
+    const double mz = max4(std::fabs(D[0][2]), std::fabs(D[1][2]), std::fabs(D[2][2]),
+                           std::fabs(D[3][2]));
+    const double lo = std::min(mx, std::min(my, mz));
+    const double hi = std::max(mx, std::max(my, mz));
+    const bool filter_ok = lo >= kO3Lo && hi <= kO3Hi;
+    const double bound = kO3Bound * (mx * my * mz);
+    if (bits_left == 0) {
+      rnd ^= rnd << 13;
+      rnd ^= rnd >> 7;
+      rnd ^= rnd << 17;
+      bits = rnd;
+      bits_left = 32;
+    }
+    const int first = static_cast<int>(bits & 3);
+    bits >>= 2;
+    --bits_left;
+    int zero_mask = 0;
+    int next = -1;
+    for (int kk = 0; kk < 4; ++kk) {
+      const int j = (first + kk) & 3;
+      if (j == came) continue;
+      // orient3d(T with v_j := p) = (-1)^(j+1) det3 of the other rows of D.
+      int s = 0;
+      if (filter_ok) {
+        const int* f = kFaceIdx[j];
+        double det = det3(D[f[0]], D[f[1]], D[f[2]]);
+        if (j == 0 || j == 2) det = -det;
+        s = det > bound ? 1 : (det < -bound ? -1 : 0);
+      }
+      if (s == 0) {
+        const double* w[4] = {q[0], q[1], q[2], q[3]};
+        w[j] = p;
+        s = to_int(orient3d(w[0], w[1], w[2], w[3]));
+      }
+      if (s < 0) {
+        next = j;
+        break;
+      }
+      if (s == 0) zero_mask |= 1 << j;
+    }
+    if (next >= 0) {
+      const std::uint32_t r = T.n[next] & kMask;
+      t = r >> 2;
+      came = static_cast<int>(r & 3);
+      continue;
+    }
+    loc.tet = t;
+    const int zeros = __builtin_popcount(static_cast<unsigned>(zero_mask));
+    if (zeros == 0) {
+      loc.type = LocateType::in_tet;
+    } else if (zeros == 1) {
+      loc.type = LocateType::on_face;
+      loc.i = static_cast<std::uint8_t>(__builtin_ctz(static_cast<unsigned>(zero_mask)));
+    } else if (zeros == 2) {
+      loc.type = LocateType::on_edge;  // the edge's endpoints are the two nonzero faces
+      const int nz = ~zero_mask & 15;
+      loc.i = static_cast<std::uint8_t>(__builtin_ctz(static_cast<unsigned>(nz)));
+      loc.j = static_cast<std::uint8_t>(31 - __builtin_clz(static_cast<unsigned>(nz)));
+    } else {
+      loc.type = LocateType::on_vertex;
+      loc.i = static_cast<std::uint8_t>(__builtin_ctz(static_cast<unsigned>(~zero_mask & 15)));
+    }
+    return loc;
+  }
+  // Guard (never reached on a valid mesh): exhaustive search, exact predicates.
+  for (TetId u = 0; u < num_tet_slots_; ++u) {
+    if (!is_alive(u)) continue;
+    const Tet& T = tets_[u];
+    if (T.v[3] == kInf) continue;
+    int zero_mask = 0;
+    bool inside = true;
+    for (int j = 0; j < 4 && inside; ++j) {
+      const double* w[4] = {point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]),
+                            point_data(T.v[3])};
+      w[j] = p;
+      const int s = to_int(orient3d(w[0], w[1], w[2], w[3]));
+      if (s < 0) inside = false;
+      if (s == 0) zero_mask |= 1 << j;
+    }
+    if (!inside) continue;
+    // Re-run the classification from this tet (no steps needed).
+    Location l2 = locate_from(p, u, seed);
+    return l2;
+  }
+  for (TetId u = 0; u < num_tet_slots_; ++u) {
+    if (!is_alive(u) || !is_infinite(u)) continue;
+    const Tet& T = tets_[u];
+    if (orient3d_sign(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]), p) > 0) {
+      loc.tet = u;
+      loc.type = LocateType::outside_hull;
+      return loc;
+    }
+  }
+  return loc;
+}
+
+Delaunay3::Location Delaunay3::locate(const Vec3& p, VertexId hint) const {
+  const double q[3] = {p[0], p[1], p[2]};
+  return locate_from(q, start_tet(hint), seed_of(q));
+}
+
+// ---------------------------------------------------------------------------------------
+// Conflict test shared by insert() and conflict_region(): a finite tet is in conflict if p
+// is strictly inside its perturbed circumsphere; an infinite tet (hull face abc) if p is
+// strictly outside abc's plane, or on it and inside the perturbed circumcircle of abc in
+// that plane, which is the perturbed insphere of the finite tet across abc (the lifting
+// perturbation of p's coplanar configuration does not depend on that tet's 4th vertex).
+
+namespace {
+inline bool tet_conflict(const Tet* tets, const double* pts, TetId t, const double* p) {
+  const Tet& T = tets[t];
+  const double* a = pts + 3 * static_cast<std::size_t>(T.v[0]);
+  const double* b = pts + 3 * static_cast<std::size_t>(T.v[1]);
+  const double* c = pts + 3 * static_cast<std::size_t>(T.v[2]);
+  if (T.v[3] != kInf) return in_sphere(a, b, c, pts + 3 * static_cast<std::size_t>(T.v[3]), p);
+  const int o = orient3d_sign(a, b, c, p);
+  if (o != 0) return o > 0;
+  const Tet& U = tets[(T.n[3] & kMask) >> 2];
+  return in_sphere(pts + 3 * static_cast<std::size_t>(U.v[0]),
+                   pts + 3 * static_cast<std::size_t>(U.v[1]),
+                   pts + 3 * static_cast<std::size_t>(U.v[2]),
+                   pts + 3 * static_cast<std::size_t>(U.v[3]), p);
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// Insertion.
+
+// Bowyer-Watson step: p = point of vertex v, t0 a tet in conflict with p.
+void Delaunay3::insert_existing_vertex(VertexId v, TetId t0, std::vector<VertexId>* neighbors) {
+  Scratch& s = *scratch_;
+  const double* p = point_data(v);
+  Tet* const tets = tets_;
+  std::vector<TetId>& cavity = s.cavity;
+  std::vector<TetId>& rejected = s.rejected;
+  std::vector<std::uint32_t>& boundary = s.boundary;
+  cavity.clear();
+  rejected.clear();
+  boundary.clear();
+
+  // 1. The cavity: breadth-first over tets in conflict, marked in the top bit of n[0].
+  tets[t0].n[0] |= kMark;
+  cavity.push_back(t0);
+  for (std::size_t i = 0; i < cavity.size(); ++i) {
+    const TetId c = cavity[i];
+    for (std::uint32_t j = 0; j < 4; ++j) {
+      const TetId u = (tets[c].n[j] & kMask) >> 2;
+      if (tets[u].n[0] & kMark) continue;
+      if (tets[u].n[1] & kMark) {
+        boundary.push_back(c * 4 + j);
+        continue;
+      }
+      if (tet_conflict(tets, points_, u, p)) {
+        tets[u].n[0] |= kMark;
+        cavity.push_back(u);
+      } else {
+        tets[u].n[1] |= kMark;
+        rejected.push_back(u);
+        boundary.push_back(c * 4 + j);
+      }
+    }
+  }
+  for (TetId u : rejected) tets_[u].n[1] &= kMask;
+
+  // 2. One new tet per boundary face (c, j): c's vertices with v_j := v.
+  const std::size_t nb = boundary.size();
+  if (nb > num_free_ && num_tet_slots_ + (nb - num_free_) > tet_capacity_)
+    grow_tets(num_tet_slots_ + (nb - num_free_));
+  Tet* const T = tets_;  // (grow_tets may have moved the array)
+  // Edge table: the faces of new tets through v are matched by their edge on the cavity
+  // boundary; each such edge is shared by exactly two boundary faces.
+  std::size_t tsize = 64;
+  while (tsize < 3 * nb) tsize *= 2;
+  if (s.edges.size() < tsize) {
+    s.edges.assign(tsize, Scratch::EdgeSlot{0, 0, 0});
+    s.edge_stamp = 0;
+  }
+  if (++s.edge_stamp == 0) {
+    for (auto& e : s.edges) e.stamp = 0;
+    s.edge_stamp = 1;
+  }
+  const std::uint32_t stamp = s.edge_stamp;
+  const std::size_t hmask = tsize - 1;
+  Scratch::EdgeSlot* const edges = s.edges.data();
+  std::size_t finite_new = 0;
+  std::size_t finite_old = 0;
+  for (TetId c : cavity)
+    if (T[c].v[3] != kInf) ++finite_old;
+  std::vector<TetId>& created = s.created;
+  created.clear();
+  for (std::size_t b = 0; b < nb; ++b) {
+    const TetId c = boundary[b] >> 2;
+    const std::uint32_t j = boundary[b] & 3;
+    const TetId nt = new_tet();
+    Tet& N = T[nt];
+    const Tet& C = T[c];
+    N.v[0] = C.v[0];
+    N.v[1] = C.v[1];
+    N.v[2] = C.v[2];
+    N.v[3] = C.v[3];
+    N.v[j] = v;
+    const std::uint32_t outer = C.n[j] & kMask;
+    N.n[j] = outer;
+    T[outer >> 2].n[outer & 3] = nt * 4 + j;
+    created.push_back(nt);
+    if (N.v[3] != kInf) ++finite_new;
+    for (std::uint32_t i = 0; i < 4; ++i) {
+      if (i == j) continue;
+      // Face i of N contains v and the edge {N.v[k] : k != i, j}.
+      VertexId e0 = kNoVertex, e1 = kNoVertex;
+      for (std::uint32_t k = 0; k < 4; ++k) {
+        if (k == i || k == j) continue;
+        if (e0 == kNoVertex)
+          e0 = N.v[k];
+        else
+          e1 = N.v[k];
+      }
+      if (e0 > e1) std::swap(e0, e1);
+      const std::uint64_t key = (static_cast<std::uint64_t>(e0) << 32) | e1;
+      std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 40) & hmask;
+      for (;;) {
+        Scratch::EdgeSlot& e = edges[h];
+        if (e.stamp != stamp) {
+          e.key = key;
+          e.ref = nt * 4 + i;
+          e.stamp = stamp;
+          break;
+        }
+        if (e.key == key) {
+          N.n[i] = e.ref;
+          T[e.ref >> 2].n[e.ref & 3] = nt * 4 + i;
+          break;
+        }
+        h = (h + 1) & hmask;
+      }
+    }
+  }
+
+  // 3. Incident tets, neighbours, counts; the cavity's tets go to the free list.
+  for (TetId nt : created) {
+    const Tet& N = T[nt];
+    for (int k = 0; k < 4; ++k) {
+      if (N.v[k] != kInf)
+        vertex_tet_[N.v[k]] = nt;
+      else
+        infinite_tet_ = nt;
+    }
+  }
+  if (neighbors != nullptr) {
+    neighbors->clear();
+    for (TetId nt : created)
+      for (int k = 0; k < 4; ++k)
+        if (T[nt].v[k] != kInf && T[nt].v[k] != v) neighbors->push_back(T[nt].v[k]);
+    std::sort(neighbors->begin(), neighbors->end());
+    neighbors->erase(std::unique(neighbors->begin(), neighbors->end()), neighbors->end());
+  }
+  for (TetId c : cavity) free_tet(c);
+  num_alive_tets_ += nb - cavity.size();
+  num_finite_tets_ += finite_new - finite_old;
+}
+
+Delaunay3::InsertResult Delaunay3::insert_point(const double* p, TetId start,
+                                                std::vector<VertexId>* neighbors) {
+  if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
+    throw std::invalid_argument("Delaunay3::insert: non-finite coordinate (" +
+                                std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " +
+                                std::to_string(p[2]) + ")");
+  if (neighbors != nullptr) neighbors->clear();
+  if (num_alive_tets_ == 0) return insert_pending(p, neighbors);
+  const Location loc = locate_from(p, start, scratch_->walk_state);
+  scratch_->walk_state = mix64(scratch_->walk_state);
+  if (loc.type == LocateType::on_vertex) {
+    ++num_duplicates_;
+    return InsertResult{tets_[loc.tet].v[loc.i], false};
+  }
+  const VertexId v = add_vertex(p);
+  insert_existing_vertex(v, loc.tet, neighbors);
+  last_vertex_ = v;
+  return InsertResult{v, true};
+}
+
+// Fewer than 4 affinely independent vertices so far: store p; build the mesh as soon as it
+// completes an affine basis.
+Delaunay3::InsertResult Delaunay3::insert_pending(const double* p,
+                                                  std::vector<VertexId>* neighbors) {
+  Scratch& s = *scratch_;
+  const auto key = coord_key(p);
+  if (auto it = s.pending_index.find(key); it != s.pending_index.end()) {
+    ++num_duplicates_;
+    return InsertResult{it->second, false};
+  }
+  const VertexId v = add_vertex(p);
+  last_vertex_ = v;
+  s.pending_index.emplace(key, v);
+  bool independent = false;
+  switch (s.basis_size) {
+    case 0:
+    case 1:
+      independent = true;  // distinct from the first vertex
+      break;
+    case 2: {
+      const double* a = point_data(s.basis[0]);
+      const double* b = point_data(s.basis[1]);
+      // Not collinear with a, b: some coordinate projection is not collinear.
+      const double pa[3][2] = {{a[0], a[1]}, {a[1], a[2]}, {a[2], a[0]}};
+      const double pb[3][2] = {{b[0], b[1]}, {b[1], b[2]}, {b[2], b[0]}};
+      const double pp[3][2] = {{p[0], p[1]}, {p[1], p[2]}, {p[2], p[0]}};
+      for (int k = 0; k < 3 && !independent; ++k)
+        independent = orient2d(pa[k], pb[k], pp[k]) != Sign::zero;
+      break;
+    }
+    default:
+      independent = orient3d(point_data(s.basis[0]), point_data(s.basis[1]),
+                             point_data(s.basis[2]), p) != Sign::zero;
+  }
+  if (!independent) return InsertResult{v, true};
+  if (s.basis_size < 3) {
+    s.basis[s.basis_size++] = v;
+    return InsertResult{v, true};
+  }
+  // A tetrahedron: build it, then insert every other stored vertex.
+  build_initial(s.basis[0], s.basis[1], s.basis[2], v);
+  s.basis_size = 4;
+  for (VertexId w = 0; w < num_vertices_; ++w) {
+    if (vertex_tet_[w] != kNoTet) continue;
+    const Location loc = locate_from(point_data(w), infinite_tet_, s.walk_state);
+    insert_existing_vertex(w, loc.tet, nullptr);
+  }
+  s.pending_index.clear();
+  s.pending_index.rehash(0);
+  if (neighbors != nullptr) this->neighbors(v, *neighbors);
+  return InsertResult{v, true};
+}
+
+Delaunay3::InsertResult Delaunay3::insert(const Vec3& p, VertexId hint,
+                                          std::vector<VertexId>* neighbors) {
+  const double q[3] = {p[0], p[1], p[2]};
+  const InsertResult r = insert_point(q, start_tet(hint), neighbors);
+  note_peak();
+  return r;
+}
+
+void Delaunay3::insert(std::span<const Vec3> points, std::vector<VertexId>* vertex_of) {
+  if (vertex_of != nullptr) vertex_of->assign(points.size(), kNoVertex);
+  if (points.empty()) return;
+  for (const Vec3& p : points)
+    if (!p.allFinite())
+      throw std::invalid_argument("Delaunay3: non-finite input coordinate at point " +
+                                  std::to_string(&p - points.data()));
+  reserve(num_vertices_ + points.size());
+  BrioOptions bo;
+  bo.seed = options_.seed;
+  std::vector<std::uint32_t> order = brio_order(points, bo);
+  peak_used_bytes_ = std::max(peak_used_bytes_, order.capacity() * sizeof(std::uint32_t));
+  for (std::uint32_t idx : order) {
+    const double q[3] = {points[idx][0], points[idx][1], points[idx][2]};
+    const TetId start =
+        last_vertex_ < num_vertices_ ? vertex_tet_[last_vertex_] : start_tet(kNoVertex);
+    const InsertResult r = insert_point(q, start, nullptr);
+    if (vertex_of != nullptr) (*vertex_of)[idx] = r.vertex;
+  }
+  const std::size_t extra = order.capacity() * sizeof(std::uint32_t);
+  note_peak();
+  peak_used_bytes_ = std::max(peak_used_bytes_, memory_stats().used_bytes + extra);
+}
+
+// ---------------------------------------------------------------------------------------
+// Const queries.
+
+void Delaunay3::conflict_region(const Vec3& p, VertexId hint, ConflictRegion& out) const {
+  out.tets.clear();
+  out.vertices.clear();
+  out.on_hull = false;
+  out.duplicate_of = kNoVertex;
+  const double q[3] = {p[0], p[1], p[2]};
+  if (num_alive_tets_ == 0) {  // no tets: every stored vertex is a prospective neighbour
+    for (VertexId v = 0; v < num_vertices_; ++v) {
+      const double* w = point_data(v);
+      if (w[0] == q[0] && w[1] == q[1] && w[2] == q[2]) {
+        out.duplicate_of = v;
+        out.vertices.clear();
+        return;
+      }
+      out.vertices.push_back(v);
+    }
+    return;
+  }
+  const Location loc = locate_from(q, start_tet(hint), seed_of(q));
+  if (loc.type == LocateType::on_vertex) {
+    out.duplicate_of = tets_[loc.tet].v[loc.i];
+    return;
+  }
+  QueryScratch& s = query_scratch();
+  s.marks.clear();
+  s.marks.set(loc.tet, 1);
+  out.tets.push_back(loc.tet);
+  for (std::size_t i = 0; i < out.tets.size(); ++i) {
+    const TetId c = out.tets[i];
+    for (int j = 0; j < 4; ++j) {
+      const TetId u = tet_neighbor(c, j);
+      if (s.marks.get(u) != 0) continue;
+      if (tet_conflict(tets_, points_, u, q)) {
+        s.marks.set(u, 1);
+        out.tets.push_back(u);
+      } else {
+        s.marks.set(u, 2);
+      }
+    }
+  }
+  for (TetId c : out.tets)
+    for (int k = 0; k < 4; ++k) {
+      const VertexId w = tets_[c].v[k];
+      if (w == kInf)
+        out.on_hull = true;
+      else
+        out.vertices.push_back(w);
+    }
+  std::sort(out.vertices.begin(), out.vertices.end());
+  out.vertices.erase(std::unique(out.vertices.begin(), out.vertices.end()), out.vertices.end());
+}
+
+void Delaunay3::incident_tets(VertexId v, std::vector<TetId>& out, bool include_infinite) const {
+  out.clear();
+  const TetId t0 = incident_tet(v);
+  if (t0 == kNoTet) return;
+  QueryScratch& s = query_scratch();
+  s.marks.clear();
+  std::vector<TetId>& stack = s.stack;
+  stack.clear();
+  stack.push_back(t0);
+  s.marks.set(t0, 1);
+  while (!stack.empty()) {
+    const TetId t = stack.back();
+    stack.pop_back();
+    if (include_infinite || !is_infinite(t)) out.push_back(t);
+    const Tet& T = tets_[t];
+    for (int j = 0; j < 4; ++j) {
+      if (T.v[j] == v) continue;  // the face opposite v does not contain v
+      const TetId u = (T.n[j] & kMask) >> 2;
+      if (s.marks.get(u) != 0) continue;
+      s.marks.set(u, 1);
+      stack.push_back(u);
+    }
+  }
+}
+
+void Delaunay3::neighbors(VertexId v, std::vector<VertexId>& out, bool include_infinite) const {
+  out.clear();
+  const TetId t0 = incident_tet(v);
+  if (t0 == kNoTet) return;
+  QueryScratch& s = query_scratch();
+  s.marks.clear();
+  std::vector<TetId>& stack = s.stack;
+  stack.clear();
+  stack.push_back(t0);
+  s.marks.set(t0, 1);
+  while (!stack.empty()) {
+    const TetId t = stack.back();
+    stack.pop_back();
+    const Tet& T = tets_[t];
+    for (int j = 0; j < 4; ++j) {
+      if (T.v[j] == v) continue;
+      if (T.v[j] != kInf || include_infinite) out.push_back(T.v[j]);
+      const TetId u = (T.n[j] & kMask) >> 2;
+      if (s.marks.get(u) != 0) continue;
+      s.marks.set(u, 1);
+      stack.push_back(u);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+// ---------------------------------------------------------------------------------------
+// Validity.
+
+bool Delaunay3::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& msg) {
+    if (why != nullptr) *why = msg;
+    return false;
+  };
+  const std::string ts = "tet ";
+  if (num_alive_tets_ == 0) {
+    if (num_finite_tets_ != 0 || num_tet_slots_ != num_free_)
+      return fail("no tets but counts say otherwise");
+    if (scratch_->basis_size >= 4) return fail("affine basis complete but no tets");
+    return true;
+  }
+  std::size_t alive = 0, finite = 0;
+  std::vector<std::uint32_t> count(num_vertices_, 0);
+  for (TetId t = 0; t < num_tet_slots_; ++t) {
+    if (!is_alive(t)) continue;
+    ++alive;
+    const Tet& T = tets_[t];
+    const bool inf = T.v[3] == kInf;
+    if (!inf) ++finite;
+    for (int i = 0; i < 4; ++i) {
+      const VertexId w = T.v[i];
+      if (w == kInf ? i != 3 : w >= num_vertices_)
+        return fail(ts + std::to_string(t) + ": bad vertex id at index " + std::to_string(i));
+      if (w != kInf) ++count[w];
+      for (int k = 0; k < i; ++k)
+        if (T.v[k] == w) return fail(ts + std::to_string(t) + ": repeated vertex");
+      if ((T.n[i] & kMark) != 0) return fail(ts + std::to_string(t) + ": stale scratch mark");
+      const std::uint32_t r = T.n[i];
+      const TetId u = r >> 2;
+      const int k = static_cast<int>(r & 3);
+      if (u >= num_tet_slots_ || !is_alive(u))
+        return fail(ts + std::to_string(t) + ": dead or bad neighbour across face " +
+                    std::to_string(i));
+      if (tets_[u].n[k] != t * 4 + static_cast<std::uint32_t>(i))
+        return fail(ts + std::to_string(t) + ": neighbour reference not symmetric, face " +
+                    std::to_string(i));
+      // Same three vertices on both sides, different opposite vertices.
+      for (int m = 0; m < 3; ++m) {
+        const VertexId x = T.v[kFaceIdx[i][m]];
+        if (tet_index(u, x) < 0 || tet_index(u, x) == k)
+          return fail(ts + std::to_string(t) + ": face " + std::to_string(i) +
+                      " not shared with its neighbour");
+      }
+      if (tet_index(u, T.v[i]) >= 0)
+        return fail(ts + std::to_string(t) + ": neighbour contains the opposite vertex");
+    }
+    if (!inf) {
+      if (orient3d(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]),
+                   point_data(T.v[3])) != Sign::positive)
+        return fail(ts + std::to_string(t) + ": not positively oriented");
+    }
+  }
+  if (alive != num_alive_tets_ || finite != num_finite_tets_)
+    return fail("tet counts wrong: alive " + std::to_string(alive) + " finite " +
+                std::to_string(finite));
+  std::size_t nfree = 0;
+  for (TetId t = free_head_; t != kNoTet; t = tets_[t].n[0]) {
+    if (t >= num_tet_slots_ || is_alive(t)) return fail("free list holds a live or bad tet");
+    if (++nfree > num_tet_slots_) return fail("free list cycles");
+  }
+  if (nfree != num_free_ || nfree + alive != num_tet_slots_) return fail("free list count wrong");
+  if (infinite_tet_ >= num_tet_slots_ || !is_alive(infinite_tet_) || !is_infinite(infinite_tet_))
+    return fail("infinite vertex's incident tet is not an infinite tet");
+  // Stars: every vertex's incident tet contains it, and its star (tets reached around it
+  // across faces containing it) holds every tet containing it: the link is connected.
+  std::vector<TetId> star;
+  std::size_t sum_deg = 0, inf_deg = 0;
+  std::vector<VertexId> nb;
+  for (VertexId w = 0; w < num_vertices_; ++w) {
+    const TetId t = vertex_tet_[w];
+    if (t >= num_tet_slots_ || !is_alive(t) || tet_index(t, w) < 0)
+      return fail("vertex " + std::to_string(w) + ": incident tet does not contain it");
+    incident_tets(w, star, true);
+    if (star.size() != count[w])
+      return fail("vertex " + std::to_string(w) + ": star has " + std::to_string(star.size()) +
+                  " tets, " + std::to_string(count[w]) + " contain it");
+    neighbors(w, nb, true);
+    sum_deg += nb.size();
+    if (std::binary_search(nb.begin(), nb.end(), kInf)) ++inf_deg;
+  }
+  // Euler characteristic of the 3-sphere: V - E + F - T = 0 with F = 2T.
+  const std::size_t V = num_vertices_ + 1;
+  if ((sum_deg + inf_deg) % 2 != 0 || (sum_deg + inf_deg) / 2 != V + alive)
+    return fail("Euler characteristic is not that of the 3-sphere");
+  // Empty (perturbed) spheres: across every face, the opposite vertex is not in conflict
+  // with the tet, by the exact rule insertion uses (hull convexity included).
+  for (TetId t = 0; t < num_tet_slots_; ++t) {
+    if (!is_alive(t)) continue;
+    const Tet& T = tets_[t];
+    for (int i = 0; i < 4; ++i) {
+      const TetId u = tet_neighbor(t, i);
+      const VertexId x = tets_[u].v[tet_neighbor_face(t, i)];
+      if (x == kInf) continue;  // t finite, u infinite: a hull face (checked from u)
+      const double* px = point_data(x);
+      if (T.v[3] != kInf) {
+        const Sign s = insphere(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]),
+                                point_data(T.v[3]), px);
+        if (s == Sign::positive)
+          return fail(ts + std::to_string(t) + ": vertex " + std::to_string(x) +
+                      " inside its circumsphere");
+        if (insphere_perturbed(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]),
+                               point_data(T.v[3]), px) != Sign::negative)
+          return fail(ts + std::to_string(t) + ": vertex " + std::to_string(x) +
+                      " inside its perturbed circumsphere");
+      } else {
+        const Sign o = orient3d(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]), px);
+        if (o == Sign::positive)
+          return fail(ts + std::to_string(t) + ": hull not convex at vertex " +
+                      std::to_string(x));
+        if (o == Sign::zero) {
+          const Tet& U = tets_[tet_neighbor(t, 3)];
+          if (insphere_perturbed(point_data(U.v[0]), point_data(U.v[1]), point_data(U.v[2]),
+                                 point_data(U.v[3]), px) != Sign::negative)
+            return fail(ts + std::to_string(t) + ": coplanar hull faces not Delaunay");
+        }
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace sharpmesh
