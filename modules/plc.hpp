@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -57,7 +58,19 @@ struct PlcFace {
 };
 
 // Angles between adjacent input features, in degrees (180/none where a feature has no
-// adjacent pair of that kind).
+// adjacent pair of that kind). Definitions (docs/plc.md):
+//  - segment-segment: the angle between two segments at a shared endpoint, in (0, 180].
+//  - segment-face: for a segment s with an endpoint v on a face f that does not contain s,
+//    the angle between s and f's plane, counted when the orthogonal projection of s onto
+//    the plane points into f at v (the closed wedge of f at v). When it points outside,
+//    the direction of f closest to s runs along a segment of f at v, and that angle is
+//    already a segment-segment angle. So min over both kinds = the smallest angle between
+//    s and any direction into f from v.
+//  - face-face: the dihedral angle between the half-planes of two faces at a shared
+//    segment, in (0, 180] (two coplanar faces on opposite sides of it: 180). Faces that
+//    share only a vertex contribute no face-face angle.
+// The overall minima cover input features only (the box is disjoint from the input, its
+// angles are all 90); the per-feature arrays cover every feature, box included.
 struct PlcAngles {
   double min_segment_segment = 180;  // two segments at a shared vertex
   double min_segment_face = 180;     // a segment and a face at a shared vertex, segment not in face
@@ -75,9 +88,13 @@ class Plc {
     // The enclosing box is the bounding box of the input enlarged on every side by
     // box_margin times the length of its longest side (a positive number).
     double box_margin = 0.1;
-    // Relative planarity tolerance: a face vertex may be off the face's best-fit plane by
-    // at most planarity_tolerance * (bounding box diagonal).
-    double planarity_tolerance = 1e-9;
+    // Relative planarity tolerance: a facet vertex may be off the facet's plane (Newell
+    // normal of its largest polygon, through that polygon's centroid) by at most
+    // planarity_tolerance * (diagonal of the input bounding box). Real models carry
+    // rounding from their generators (pittest1.poly: quads 1.4e-6 x diagonal off planar),
+    // so the default admits 1e-5. The face's geometry is its triangulation
+    // (face_triangles), which validation tests exactly.
+    double planarity_tolerance = 1e-5;
     bool add_box = true;
   };
 
@@ -116,10 +133,22 @@ class Plc {
   std::span<const Index> faces_at(Index v) const;           // faces having v as a vertex
   std::span<const Index> faces_of_segment(Index s) const;   // faces containing segment s
   Index find_segment(Index a, Index b) const;               // kNoIndex if none
+  bool face_has_vertex(Index f, Index v) const;             // v is a vertex of face f; O(1)
+  bool face_has_segment(Index f, Index s) const;            // s is a segment of face f
+
+  // A triangulation of face f in its plane, constrained by its loops and interior segments,
+  // with its isolated points as vertices; triangles run counterclockwise about the face
+  // normal. This is the face's geometry for validation and angles (exact even when the
+  // face is non-planar within the tolerance). Vertex ids are Plc vertex ids.
+  std::span<const std::array<Index, 3>> face_triangles(Index f) const;
 
   // True when the two features share no point (after validation features meet only in
-  // shared vertices and segments, so this is "share no vertex"). Expected O(1).
+  // shared vertices and segments, so this is "share no vertex"). The volume touches
+  // everything (disjoint(volume, x) is false), and a feature is never disjoint from
+  // itself. Expected O(1) (face-face pairs meeting only at a vertex with more than
+  // kHubDegree faces cost O(number of such vertices of the smaller face)).
   bool disjoint(FeatureRef a, FeatureRef b) const;
+  static constexpr Index kHubDegree = 32;
 
   const PlcAngles& angles() const { return angles_; }
 
@@ -140,9 +169,21 @@ class Plc {
   std::vector<Index> seg_at_offset_, seg_at_;
   std::vector<Index> face_at_offset_, face_at_;
   std::vector<Index> face_of_seg_offset_, face_of_seg_;
-  // Non-disjoint pairs of (segment|face) x (segment|face), as sorted packed keys, for the
-  // O(1)-expected disjointness query (implementation detail).
-  std::vector<std::uint64_t> touching_pairs_;
+  std::vector<Index> face_tri_offset_;
+  std::vector<std::array<Index, 3>> face_tris_;
+  // Open-addressing hash set/map of packed 64-bit keys (implementation in plc.cpp).
+  struct PairTable {
+    std::vector<std::uint64_t> keys;  // kEmpty marks a free slot
+    std::vector<Index> values;
+    static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
+    void build(std::span<const std::uint64_t> keys, std::span<const Index> values);
+    Index find(std::uint64_t key) const;  // kNoIndex if absent
+    bool contains(std::uint64_t key) const { return find(key) != kNoIndex; }
+  };
+  PairTable segment_table_;      // (a, b) -> segment id
+  PairTable vertex_face_table_;  // (v, f) -> 0 for every vertex v of face f
+  PairTable face_pair_table_;    // (f, g), f < g, faces sharing a vertex of <= kHubDegree faces
+  std::vector<Index> face_hub_offset_, face_hub_;  // per face: its vertices with > kHubDegree faces
   PlcAngles angles_;
   std::vector<PlcInput::Region> regions_;
   std::vector<Vec3> volume_holes_;
