@@ -10,6 +10,7 @@ packages=(
   tetgen                # benchmarks: the peer we compare against
   libcgal-dev           # benchmarks: optional CGAL Delaunay_triangulation_3 comparison
   gmsh python3-meshio   # tests: the written .msh/.mesh/.vtu files load in gmsh and meshio
+  python3-vtk9          # tests: the .vtu loads in VTK's XML reader (the one ParaView uses)
 )
 missing=()
 for p in "${packages[@]}"; do
