@@ -180,22 +180,23 @@ class Checker {
     const PlcSegment& seg = plc_.segment(s);
     const auto& tri = tris_[t.id];
     const int ia = index_in(tri, seg.a), ib = index_in(tri, seg.b);
-    const auto bad = [&](const std::string& how) {
-      return make(1, s, 2, t.face, seg.line, segment_name(s) + " " + how + " " + face_name(t.face));
+    const auto bad = [&](const std::string& how, const std::string& tail) {
+      return make(1, s, 2, t.face, seg.line,
+                  segment_name(s) + " " + how + " " + face_name(t.face) + tail);
     };
-    if (ia >= 0 && ib >= 0) return bad("lies inside, without being one of the segments of,");
+    if (ia >= 0 && ib >= 0) return bad("lies inside", " without being one of its segments");
     if (ia >= 0 || ib >= 0) {
       const int i = ia >= 0 ? ia : ib;
       const Index v = tri[i], x = ia >= 0 ? seg.b : seg.a;
       if (!detail::segment_enters_triangle_at(pt(v), pt(x), pt(tri[(i + 1) % 3]),
                                               pt(tri[(i + 2) % 3])))
         return std::nullopt;
-      return bad("runs, from its endpoint " + detail::vertex_name(in_, v) + " " +
-                 detail::fmt_point(pt(v)) + ", inside");
+      return bad("runs inside", " from its endpoint " + detail::vertex_name(in_, v) + " " +
+                                    detail::fmt_point(pt(v)));
     }
     const P3 &p = pt(seg.a), &q = pt(seg.b), &A = pt(tri[0]), &B = pt(tri[1]), &C = pt(tri[2]);
     if (!detail::segment_triangle_intersect(p, q, A, B, C)) return std::nullopt;
-    return bad("intersects near " + detail::fmt_point(approx_segment_plane(p, q, A, B, C)));
+    return bad("intersects", " near " + detail::fmt_point(approx_segment_plane(p, q, A, B, C)));
   }
 
   std::optional<Violation> triangle_triangle(const Prim& a, const Prim& b) const {
