@@ -104,6 +104,16 @@ inline bool scaling_for(const BitRange& r, DoubleRange ok, int& k) {
 // ----------------------------------------------------------------------- raw formulas
 using detail::Exp;
 
+// x + y = a - b exactly, x = fl(a - b) (Knuth).
+inline void two_diff(double a, double b, double& x, double& y) {
+  x = a - b;
+  const double bv = a - x;
+  const double av = x + bv;
+  const double br = bv - b;
+  const double ar = a - av;
+  y = ar + br;
+}
+
 // m = p_x q_y - p_y q_x (at most 4 components).
 template <class T>
 inline void minor2(const T* p, const T* q, Exp<T, 4>& m) {
@@ -240,6 +250,190 @@ inline int insphere_raw(const T* a, const T* b, const T* c, const T* d, const T*
   return detail::sign_of(*acc);
 }
 
+// ----------------------------------------------------------------------- translated
+// When every difference p_i - p_last is exact in double (two-diff has no tail: integer
+// and grid points, clustered points by Sterbenz's lemma), the determinants are
+// evaluated from the differences, which needs far fewer components than the raw form:
+// first, if the differences span few bits, by the plain floating-point formula, which
+// is then exact; otherwise by expansions of the translated formula.
+
+// Differences of the first P-1 points minus the last, their bit range, and whether
+// all of them are exact.
+template <int P, int Dim>
+struct Differences {
+  double v[P - 1][3] = {};
+  BitRange range;
+  bool exact = true;
+  explicit Differences(const double* const* pts) {
+    for (int i = 0; i < P - 1; ++i)
+      for (int j = 0; j < Dim; ++j) {
+        double x, tail;
+        two_diff(pts[i][j], pts[P - 1][j], x, tail);
+        exact = exact && tail == 0;
+        v[i][j] = x;
+        include(range, x);
+      }
+  }
+  void scale(int k) {
+    if (k == 0) return;
+    for (auto& p : v)
+      for (int j = 0; j < Dim; ++j) p[j] = std::ldexp(p[j], k);
+  }
+};
+
+// The floating-point formulas are exact when the differences are integer multiples of
+// 2^low below 2^(top+1), span = top + 1 - low bits, and every node of the evaluation is
+// then an integer multiple of 2^(j low) (j its degree) of magnitude below
+// N 2^(j span) (N its number of monomials): exactly representable if N 2^(d span) <=
+// 2^53 at the root (degree d), the worst node. N = 2, 6, 12, 72 for orient2d, orient3d,
+// incircle, insphere; the ranges kRange* rule out underflow and overflow.
+constexpr int kExactSpan2 = 26;  // 2 * 26 + 1 <= 53
+constexpr int kExactSpan3 = 16;  // 3 * 16 + 3 <= 53 (6 < 2^3)
+constexpr int kExactSpan4 = 12;  // 4 * 12 + 4 <= 53 (12 < 2^4)
+constexpr int kExactSpan5 = 9;   // 5 * 9 + 7 <= 53 (72 < 2^7)
+
+inline int span(const BitRange& r) { return r.top + 1 - r.low; }
+inline int sign_double(double x) { return (x > 0) - (x < 0); }
+
+inline int orient2d_fp(const double (*v)[3]) {
+  return sign_double(v[0][0] * v[1][1] - v[0][1] * v[1][0]);
+}
+inline int orient3d_fp(const double (*v)[3]) {
+  const double *a = v[0], *b = v[1], *c = v[2];
+  return sign_double(a[2] * (b[0] * c[1] - c[0] * b[1]) + b[2] * (c[0] * a[1] - a[0] * c[1]) +
+                     c[2] * (a[0] * b[1] - b[0] * a[1]));
+}
+inline int incircle_fp(const double (*v)[3]) {
+  const double *a = v[0], *b = v[1], *c = v[2];
+  const double al = a[0] * a[0] + a[1] * a[1], bl = b[0] * b[0] + b[1] * b[1],
+               cl = c[0] * c[0] + c[1] * c[1];
+  return sign_double(al * (b[0] * c[1] - c[0] * b[1]) + bl * (c[0] * a[1] - a[0] * c[1]) +
+                     cl * (a[0] * b[1] - b[0] * a[1]));
+}
+// det3(p, q, r) of rows p, q, r (translated), expanded along z with xy minors m.
+inline double det3_fp(const double* p, const double* q, const double* r) {
+  return p[2] * (q[0] * r[1] - q[1] * r[0]) - q[2] * (p[0] * r[1] - p[1] * r[0]) +
+         r[2] * (p[0] * q[1] - p[1] * q[0]);
+}
+inline int insphere_fp(const double (*v)[3]) {
+  double lift[4];
+  for (int i = 0; i < 4; ++i) lift[i] = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
+  return sign_double(-lift[0] * det3_fp(v[1], v[2], v[3]) + lift[1] * det3_fp(v[0], v[2], v[3]) -
+                     lift[2] * det3_fp(v[0], v[1], v[3]) + lift[3] * det3_fp(v[0], v[1], v[2]));
+}
+
+// Exact translated formulas on exact differences v_i = p_i - p_last.
+// det3 of rows v_i, v_j, v_k = z_i m(j,k) - z_j m(i,k) + z_k m(i,j) (at most 24 components).
+inline void det3_exp(const Exp<double, 4> (&m)[4][4], const double (*v)[3], int i, int j, int k,
+                     Exp<double, 24>& out) {
+  Exp<double, 8> t0, t1, t2;
+  detail::scale(m[j][k], v[i][2], t0);
+  detail::scale(m[i][k], -v[j][2], t1);
+  detail::scale(m[i][j], v[k][2], t2);
+  Exp<double, 16> s;
+  detail::sum(t0, t1, s);
+  detail::sum(s, t2, out);
+}
+
+template <int D>
+inline void lift_exp(const double* p, Exp<double, 2 * D>& out) {
+  Exp<double, 2> sq[3];
+  for (int i = 0; i < D; ++i) detail::product(p[i], p[i], sq[i]);
+  if constexpr (D == 2) {
+    detail::sum(sq[0], sq[1], out);
+  } else {
+    Exp<double, 4> xy;
+    detail::sum(sq[0], sq[1], xy);
+    detail::sum(xy, sq[2], out);
+  }
+}
+
+inline int orient2d_tr(const double (*v)[3]) {
+  Exp<double, 4> m;
+  minor2(v[0], v[1], m);
+  return detail::sign_of(m);
+}
+
+inline int orient3d_tr(const double (*v)[3]) {
+  Exp<double, 4> m[4][4];
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j) minor2(v[i], v[j], m[i][j]);
+  Exp<double, 24> d;
+  det3_exp(m, v, 0, 1, 2, d);
+  return detail::sign_of(d);
+}
+
+// det rows (v_i.x, v_i.y, L_i), i = 0..2, along the lift column:
+//   + L_0 m(1,2) - L_1 m(0,2) + L_2 m(0,1)  (at most 96 components).
+inline int incircle_tr(const double (*v)[3]) {
+  Exp<double, 4> m01, m02, m12, l0, l1, l2, nl1;
+  minor2(v[0], v[1], m01);
+  minor2(v[0], v[2], m02);
+  minor2(v[1], v[2], m12);
+  lift_exp<2>(v[0], l0);
+  lift_exp<2>(v[1], l1);
+  lift_exp<2>(v[2], l2);
+  detail::negate(l1, nl1);
+  Exp<double, 32> t0, t1, t2;
+  detail::multiply(m12, l0, t0);
+  detail::multiply(m02, nl1, t1);
+  detail::multiply(m01, l2, t2);
+  Exp<double, 64> s;
+  detail::sum(t0, t1, s);
+  Exp<double, 96> det;
+  detail::sum(s, t2, det);
+  return detail::sign_of(det);
+}
+
+// det rows (v_i, L_i), i = 0..3, along the lift column:
+//   - L_0 det3(1,2,3) + L_1 det3(0,2,3) - L_2 det3(0,1,3) + L_3 det3(0,1,2)
+// (each term at most 288 components, the sum at most 1152).
+inline int insphere_tr(const double (*v)[3]) {
+  Exp<double, 4> m[4][4];
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) minor2(v[i], v[j], m[i][j]);
+  Exp<double, 288> t[4];
+  for (int skip = 0; skip < 4; ++skip) {
+    int idx[3], n = 0;
+    for (int i = 0; i < 4; ++i)
+      if (i != skip) idx[n++] = i;
+    Exp<double, 24> d, nd;
+    det3_exp(m, v, idx[0], idx[1], idx[2], d);
+    Exp<double, 6> l;
+    lift_exp<3>(v[skip], l);
+    if (skip % 2 == 0) {  // sign (-1)^((skip+1)+4)
+      detail::negate(d, nd);
+      detail::multiply(nd, l, t[skip]);
+    } else {
+      detail::multiply(d, l, t[skip]);
+    }
+  }
+  Exp<double, 576> s01, s23;
+  detail::sum(t[0], t[1], s01);
+  detail::sum(t[2], t[3], s23);
+  Exp<double, 1152> det;
+  detail::sum(s01, s23, det);
+  return detail::sign_of(det);
+}
+
+// The translated stages: returns false (and leaves s alone) if some difference is
+// inexact or the differences' range admits no safe scaling.
+template <int P, int Dim, class Fp, class Tr>
+inline bool try_translated(const double* const* pts, DoubleRange ok, int exact_span, Fp&& fp,
+                           Tr&& tr, int& s) {
+  Differences<P, Dim> df(pts);
+  if (!df.exact) return false;
+  if (df.range.empty()) {
+    s = 0;
+    return true;
+  }
+  int k = 0;
+  if (!scaling_for(df.range, ok, k)) return false;
+  df.scale(k);
+  s = span(df.range) <= exact_span ? fp(df.v) : tr(df.v);
+  return true;
+}
+
 inline Sign to_sign(int s) { return s > 0 ? Sign::positive : s < 0 ? Sign::negative : Sign::zero; }
 
 // Evaluates raw<T>(points) exactly: in double after an exact power-of-two scaling when
@@ -274,12 +468,18 @@ inline bool lex_greater(const double* p, const double* q) {
   return false;
 }
 
-// Indices 0..P-1 sorted by decreasing lexicographic order (ties by index: stable).
+// Indices 0..P-1 sorted by decreasing lexicographic order, ties by index (a stable
+// insertion sort: no allocation, unlike std::stable_sort).
 template <int P, int Dim>
 inline void rank_order(const double* const* pts, int* order) {
-  for (int i = 0; i < P; ++i) order[i] = i;
-  std::stable_sort(order, order + P,
-                   [&](int x, int y) { return lex_greater<Dim>(pts[x], pts[y]); });
+  for (int i = 0; i < P; ++i) {
+    int j = i;
+    while (j > 0 && lex_greater<Dim>(pts[i], pts[order[j - 1]])) {
+      order[j] = order[j - 1];
+      --j;
+    }
+    order[j] = i;
+  }
 }
 
 }  // namespace
@@ -290,6 +490,11 @@ namespace detail {
 Sign orient2d_exact(const double* a, const double* b, const double* c) {
   g_orient2d_exact.bump();
   const double* pts[3] = {a, b, c};
+  int t = 0;
+  if (try_translated<3, 2>(
+          pts, kRange2, kExactSpan2, [](const double(*v)[3]) { return orient2d_fp(v); },
+          [](const double(*v)[3]) { return orient2d_tr(v); }, t))
+    return to_sign(t);
   return evaluate<3, 2>(
       pts, kRange2, [](auto& q) { return orient2d_raw<double>(q[0], q[1], q[2]); },
       [](auto& w) { return orient2d_raw<Wide>(w[0], w[1], w[2]); });
@@ -298,6 +503,11 @@ Sign orient2d_exact(const double* a, const double* b, const double* c) {
 Sign orient3d_exact(const double* a, const double* b, const double* c, const double* d) {
   g_orient3d_exact.bump();
   const double* pts[4] = {a, b, c, d};
+  int t = 0;
+  if (try_translated<4, 3>(
+          pts, kRange3, kExactSpan3, [](const double(*v)[3]) { return orient3d_fp(v); },
+          [](const double(*v)[3]) { return orient3d_tr(v); }, t))
+    return to_sign(t);
   return evaluate<4, 3>(
       pts, kRange3, [](auto& q) { return orient3d_raw<double>(q[0], q[1], q[2], q[3]); },
       [](auto& w) { return orient3d_raw<Wide>(w[0], w[1], w[2], w[3]); });
@@ -306,6 +516,11 @@ Sign orient3d_exact(const double* a, const double* b, const double* c, const dou
 Sign incircle_exact(const double* a, const double* b, const double* c, const double* d) {
   g_incircle_exact.bump();
   const double* pts[4] = {a, b, c, d};
+  int t = 0;
+  if (try_translated<4, 2>(
+          pts, kRange4, kExactSpan4, [](const double(*v)[3]) { return incircle_fp(v); },
+          [](const double(*v)[3]) { return incircle_tr(v); }, t))
+    return to_sign(t);
   return evaluate<4, 2>(
       pts, kRange4, [](auto& q) { return incircle_raw<double>(q[0], q[1], q[2], q[3]); },
       [](auto& w) { return incircle_raw<Wide>(w[0], w[1], w[2], w[3]); });
@@ -315,6 +530,11 @@ Sign insphere_exact(const double* a, const double* b, const double* c, const dou
                     const double* e) {
   g_insphere_exact.bump();
   const double* pts[5] = {a, b, c, d, e};
+  int t = 0;
+  if (try_translated<5, 3>(
+          pts, kRange5, kExactSpan5, [](const double(*v)[3]) { return insphere_fp(v); },
+          [](const double(*v)[3]) { return insphere_tr(v); }, t))
+    return to_sign(t);
   return evaluate<5, 3>(
       pts, kRange5,
       [](auto& q) { return insphere_raw<double>(q[0], q[1], q[2], q[3], q[4]); },
