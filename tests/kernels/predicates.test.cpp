@@ -520,3 +520,73 @@ TEST_CASE("predicate counters move on the exact paths only") {
   n = sharpmesh::predicate_counters();
   CHECK(n.orient3d_exact + n.insphere_exact + n.perturbed_ties == 0);
 }
+
+TEST_CASE("predicates: integer inputs with wide spans (exact translated expansions)") {
+  // Integer points have exact differences; with many bits the floating-point formula is
+  // no longer exact and the translated expansion stage decides. Rotating lattice points
+  // of a sphere by an integer quaternion matrix M (M M^T = |q|^4 I) keeps them exactly
+  // cospherical; rotating by a Gaussian integer keeps circle points cocircular.
+  Rng rng(8);
+  const std::vector<P3> sphere = lattice_sphere(125, false);
+  const std::vector<P3> circle = lattice_sphere(1105, true);
+  for (int it = 0; it < 400; ++it) {
+    const double w = rng.integer(-40, 40), x = rng.integer(-40, 40), y = rng.integer(-40, 40),
+                 z = rng.integer(1, 40);
+    const double M[3][3] = {{w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                            {2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)},
+                            {2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z}};
+    const P3 shift = {double(rng.integer(-1 << 20, 1 << 20)), double(rng.integer(-1 << 20, 1 << 20)),
+                      double(rng.integer(-1 << 20, 1 << 20))};
+    std::vector<P3> p(5);
+    for (P3& r : p) {
+      const P3& s = sphere[rng.integer(0, int(sphere.size()) - 1)];
+      for (int i = 0; i < 3; ++i) r[i] = shift[i] + M[i][0] * s[0] + M[i][1] * s[1] + M[i][2] * s[2];
+    }
+    const double *a = p[0].data(), *b = p[1].data(), *c = p[2].data(), *d = p[3].data(),
+                 *e = p[4].data();
+    REQUIRE(ref_insphere(a, b, c, d, e) == 0);
+    REQUIRE(sharpmesh::insphere(a, b, c, d, e) == Sign::zero);
+    REQUIRE(si(sharpmesh::orient3d(a, b, c, d)) == ref_orient3d(a, b, c, d));
+    // Move one point by one unit: no longer cospherical, and tiny relative to the data.
+    P3 f = p[4];
+    f[rng.integer(0, 2)] += rng.integer(0, 1) ? 1 : -1;
+    REQUIRE(si(sharpmesh::insphere(a, b, c, d, f.data())) == ref_insphere(a, b, c, d, f.data()));
+    // Coplanar: e' = a + (b - a) * i + (c - a) * j with integers i, j.
+    const double i = rng.integer(-5, 5), j = rng.integer(-5, 5);
+    const P3 g = {a[0] + (b[0] - a[0]) * i + (c[0] - a[0]) * j, a[1] + (b[1] - a[1]) * i + (c[1] - a[1]) * j,
+                  a[2] + (b[2] - a[2]) * i + (c[2] - a[2]) * j};
+    REQUIRE(sharpmesh::orient3d(a, b, c, g.data()) == Sign::zero);
+    P3 h = g;
+    h[2] += 1;
+    REQUIRE(si(sharpmesh::orient3d(a, b, c, h.data())) == ref_orient3d(a, b, c, h.data()));
+    // 2D: Gaussian-integer rotation (u + iv)^2 of circle lattice points.
+    const double u = rng.integer(-60, 60), v = rng.integer(1, 60);
+    const double re = u * u - v * v, im = 2 * u * v;
+    std::vector<P3> cp(4);
+    for (P3& r : cp) {
+      const P3& s = circle[rng.integer(0, int(circle.size()) - 1)];
+      r = {shift[0] + re * s[0] - im * s[1], shift[1] + im * s[0] + re * s[1], 0};
+    }
+    REQUIRE(sharpmesh::incircle(cp[0].data(), cp[1].data(), cp[2].data(), cp[3].data()) == Sign::zero);
+    cp[3][0] += 1;
+    REQUIRE(si(sharpmesh::incircle(cp[0].data(), cp[1].data(), cp[2].data(), cp[3].data())) ==
+            ref_incircle(cp[0].data(), cp[1].data(), cp[2].data(), cp[3].data()));
+    // orient2d needs more than 26 bits: collinear points far apart.
+    const double ox = rng.integer(-1 << 30, 1 << 30), oy = rng.integer(-1 << 30, 1 << 30);
+    const double dx = rng.integer(-1 << 28, 1 << 28), dy = rng.integer(-1 << 28, 1 << 28);
+    const double q0[2] = {ox, oy}, q1[2] = {ox + dx, oy + dy}, q2[2] = {ox - 3 * dx, oy - 3 * dy};
+    REQUIRE(sharpmesh::orient2d(q0, q1, q2) == Sign::zero);
+    const double q3[2] = {ox - 3 * dx, oy - 3 * dy + 1};
+    REQUIRE(si(sharpmesh::orient2d(q0, q1, q3)) == ref_orient2d(q0, q1, q3));
+    // Perturbed ties on these wide integers: antisymmetry under a transposition (for
+    // distinct points; the samples above may repeat a point).
+    bool distinct = true;
+    for (int k = 0; k < 4; ++k) distinct = distinct && p[k] != p[4];
+    if (distinct && sharpmesh::orient3d(a, b, c, d) != Sign::zero) {
+      const Sign s = sharpmesh::insphere_perturbed(a, b, c, d, e);
+      REQUIRE(s != Sign::zero);
+      REQUIRE(sharpmesh::insphere_perturbed(b, a, c, d, e) == -s);
+      REQUIRE(sharpmesh::insphere_perturbed(a, b, c, e, d) == -s);
+    }
+  }
+}
