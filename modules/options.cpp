@@ -1,0 +1,29 @@
+#include "modules/options.hpp"
+
+#include "modules/errors.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace sharpmesh {
+
+void validate(const PipelineOptions& options) {
+  if (options.threads < 0)
+    throw InputError("option threads must be 0 (all cores) or positive, got " +
+                     std::to_string(options.threads));
+  if (!std::isfinite(options.progress_interval) || options.progress_interval < 0)
+    throw InputError("option progress_interval must be a non-negative number of seconds, got " +
+                     std::to_string(options.progress_interval));
+}
+
+void validate(const MeshOptions& options) {
+  if (options.split_parts != 2 && options.split_parts != 4)
+    throw InputError("option split_parts must be 2 or 4, got " +
+                     std::to_string(options.split_parts));
+  if (!std::isfinite(options.box_margin) || !(options.box_margin > 0))
+    throw InputError("option box_margin must be a positive number, got " +
+                     std::to_string(options.box_margin));
+  validate(options.pipeline);
+}
+
+}  // namespace sharpmesh
