@@ -1,0 +1,256 @@
+// The mesh-hierarchy store (DESIGN.md, "The mesh-hierarchy store"; docs/pipeline.md):
+// the input Plc, the one 3D Delaunay tetrahedralization of all points, a record per
+// vertex (owner feature, kind, inserting stage), the segment chains, and per face the
+// vertices inside it (where issue 5's face meshes and issue 6's collar records live).
+//
+// Insertion goes through the store, never around it. Every insertion puts the point into
+// every mesh that contains it (3D mesh, its segment chain, and -- once face meshes exist --
+// every face mesh containing its segment) before it returns: the paper's partial order,
+// "forced insertions before simplex splits" (Rand & Walkington, Section 4). The owner of
+// a new vertex comes from the construction (the caller says which feature the point was
+// constructed on), never from a geometric test on the rounded coordinates.
+//
+// Vertex ids are the Delaunay3 vertex ids: 0..num_vertices()-1 in insertion order.
+#pragma once
+
+#include "kernels/delaunay3.hpp"
+#include "modules/errors.hpp"
+#include "modules/plc.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sharpmesh {
+
+// How a vertex came to be.
+enum class VertexKind : std::uint8_t {
+  input = 0,    // a vertex of the input PLC
+  box = 1,      // a point of the enclosing box (its 8 corners and the Step 0 points on it)
+  steiner = 2,  // inserted by refinement
+  collar = 3,   // a collar point (Step 2c, and collar splits in Step 3)
+};
+
+std::string_view to_string(VertexKind kind);
+
+struct VertexRecord {
+  // The lowest-dimensional input feature containing the vertex: a Plc vertex, segment,
+  // face, or the volume.
+  FeatureRef owner;
+  VertexKind kind = VertexKind::steiner;
+  std::uint8_t stage = 0;  // index into MeshStore::stage_names()
+  // Owner is a segment: the vertex is a + t (b - a), 0 < t < 1, with a, b the segment's
+  // endpoints (the chain is ordered by t). Otherwise 0.
+  double t = 0;
+};
+
+// A subsegment: two consecutive vertices of a segment chain, `a` before `b` (from the
+// segment's endpoint a towards its endpoint b).
+struct Subsegment {
+  Index segment = kNoIndex;
+  Index a = kNoIndex;
+  Index b = kNoIndex;
+  friend bool operator==(const Subsegment&, const Subsegment&) = default;
+};
+
+// A point to insert, with the feature it was constructed on.
+struct PointRequest {
+  // Where the point lies: {vertex, v} inserts Plc vertex v (Step 0 only); {segment, s}
+  // the point a + t (b - a) of segment s, computed by the store from `t`; {face, f} the
+  // point `point`, constructed inside face f; {volume} the point `point`.
+  FeatureRef owner;
+  double t = 0;             // segment owners: the parameter, strictly inside (0, 1)
+  Vec3 point = Vec3::Zero();  // face and volume owners
+  VertexKind kind = VertexKind::steiner;
+  // A vertex near the point, where the Delaunay walk starts (kNoIndex: the last inserted
+  // vertex). For segment owners: a chain vertex at or before t, where the search for the
+  // point's place in the chain starts (kNoIndex: the segment's endpoint a).
+  Index hint = kNoIndex;
+
+  static PointRequest plc_vertex(Index v);
+  static PointRequest on_segment(Index segment, double t, VertexKind kind = VertexKind::steiner,
+                                 Index hint = kNoIndex);
+  static PointRequest on_face(Index face, const Vec3& p, VertexKind kind = VertexKind::steiner,
+                              Index hint = kNoIndex);
+  static PointRequest in_volume(const Vec3& p, VertexKind kind = VertexKind::steiner,
+                                Index hint = kNoIndex);
+};
+
+// What one insertion did: the new vertex and the vertices that became its Delaunay
+// neighbours (sorted), so stages can requeue what may have changed.
+struct Insertion {
+  Index vertex = kNoIndex;
+  std::vector<Index> new_neighbors;
+};
+
+// The vertex limit was reached (PipelineOptions::max_vertices). Thrown before anything
+// is inserted, so the store holds a consistent partial mesh.
+class VertexLimitError : public MeshingError {
+ public:
+  VertexLimitError(std::string stage, std::size_t limit, std::size_t vertices,
+                   std::size_t requested);
+  const std::string& stage() const { return stage_; }
+  std::size_t limit() const { return limit_; }
+
+ private:
+  std::string stage_;
+  std::size_t limit_;
+};
+
+// Per input face: the vertices constructed inside it (owner == the face). Issue 5 adds
+// the face's own 2D Delaunay mesh here; issue 6 its collar records.
+struct FaceRecord {
+  std::vector<Index> vertices;         // owner == this face, in insertion order
+  std::vector<Index> collar_vertices;  // those of kind collar
+};
+
+class MeshStore {
+ public:
+  explicit MeshStore(Plc plc);
+  MeshStore(const MeshStore&) = delete;
+  MeshStore& operator=(const MeshStore&) = delete;
+  MeshStore(MeshStore&&) noexcept = default;
+  MeshStore& operator=(MeshStore&&) noexcept = default;
+
+  const Plc& plc() const { return plc_; }
+  // The 3D mesh, read-only (insertion only through the store).
+  const Delaunay3& delaunay() const { return delaunay_; }
+
+  // --- Stages (set by the runner) ------------------------------------------------------
+  // Starts recording insertions as done by stage `name` (max 255 stages per store).
+  void begin_stage(std::string_view name);
+  // Names of the stages begun so far; index 0 is "" (insertions before any stage).
+  std::span<const std::string> stage_names() const { return stage_names_; }
+  std::string_view current_stage() const { return stage_names_[current_stage_]; }
+  // 0: no limit. See PipelineOptions::max_vertices.
+  void set_vertex_limit(std::size_t max_vertices) { vertex_limit_ = max_vertices; }
+  std::size_t vertex_limit() const { return vertex_limit_; }
+
+  // --- Insertion -----------------------------------------------------------------------
+  // Inserts one point into the 3D mesh, its segment chain and its face's vertex list,
+  // and reports its new Delaunay neighbours. Throws VertexLimitError at the limit, and
+  // MeshingError (nothing modified) when a segment point does not fall strictly between
+  // its chain neighbours or rounds onto one of them ("cannot split further in double
+  // precision"), or when the point duplicates an existing vertex.
+  Insertion insert(const PointRequest& request);
+  Insertion insert_on_segment(Index segment, double t, VertexKind kind = VertexKind::steiner,
+                              Index hint = kNoIndex) {
+    return insert(PointRequest::on_segment(segment, t, kind, hint));
+  }
+  Insertion insert_on_face(Index face, const Vec3& p, VertexKind kind = VertexKind::steiner) {
+    return insert(PointRequest::on_face(face, p, kind));
+  }
+  Insertion insert_in_volume(const Vec3& p, VertexKind kind = VertexKind::steiner) {
+    return insert(PointRequest::in_volume(p, kind));
+  }
+  // Inserts many points at once in BRIO/Hilbert order (much faster than one by one) and
+  // returns their vertex ids in request order. The resulting mesh and records do not
+  // depend on the order of `requests` except through vertex numbering. All checks are
+  // made before anything is inserted (same errors as insert()), except that a point
+  // equal to an existing vertex is detected by the 3D mesh: the others are then
+  // inserted and recorded, and MeshingError names the duplicate.
+  std::vector<Index> insert_batch(std::span<const PointRequest> requests);
+
+  // --- Vertices ------------------------------------------------------------------------
+  std::size_t num_vertices() const { return records_.size(); }
+  const VertexRecord& vertex(Index v) const { return records_[v]; }
+  Vec3 point(Index v) const { return delaunay_.point(v); }
+  // The mesh vertex of Plc vertex pv, or kNoIndex while it is not inserted.
+  Index mesh_vertex(Index plc_vertex) const { return plc_to_mesh_[plc_vertex]; }
+  // True for vertices owned by a Plc vertex (input vertices and box corners): the
+  // paper's "input points", the endpoints that make a subsegment an end segment.
+  bool is_plc_vertex(Index v) const { return records_[v].owner.dim == FeatureDim::vertex; }
+
+  // Delaunay neighbours of v in the 3D mesh (finite, sorted).
+  void neighbors(Index v, std::vector<Index>& out) const { delaunay_.neighbors(v, out); }
+  // The vertices that would become Delaunay neighbours of p if it were inserted (the
+  // vertices of its conflict region; nothing is modified). Safe to call concurrently.
+  void prospective_neighbors(const Vec3& p, std::vector<Index>& out,
+                             Index hint = kNoIndex) const;
+  // Current feature size N(v): the distance from v to its nearest Delaunay neighbour,
+  // i.e. to the nearest other vertex (the paper's Definition 2: the distance to the
+  // second nearest point of P' counting v itself -- the same number for a vertex).
+  double current_feature_size(Index v) const;
+
+  // --- Segment chains ------------------------------------------------------------------
+  // Mesh vertices of segment s's endpoints a and b (kNoIndex before Step 0).
+  Index segment_start(Index s) const { return plc_to_mesh_[plc_.segment(s).a]; }
+  Index segment_end(Index s) const { return plc_to_mesh_[plc_.segment(s).b]; }
+  // The vertex after v along segment s (towards b), or kNoIndex when v is b. v must be
+  // a vertex of s's chain (its endpoints or a vertex owned by s). O(1).
+  Index next_on_segment(Index s, Index v) const;
+  // The vertex before v along s (towards a), or kNoIndex when v is a. O(1).
+  Index prev_on_segment(Index s, Index v) const;
+  // The parameter of chain vertex v along s (0 at a, 1 at b).
+  double parameter(Index s, Index v) const;
+  // Number of vertices strictly inside segment s.
+  std::size_t num_interior_vertices(Index s) const { return chains_[s].count; }
+  // True when s.a and s.b are consecutive on s.segment's chain (the subsegment still
+  // exists). O(1).
+  bool is_subsegment(const Subsegment& s) const {
+    return s.a != kNoIndex && next_on_segment(s.segment, s.a) == s.b;
+  }
+  // The subsegments of segment s, in chain order (cleared first).
+  void subsegments(Index s, std::vector<Subsegment>& out) const;
+  // The subsegments having v as an endpoint (appended): two for a vertex inside a
+  // segment, one per incident segment for a Plc vertex, none otherwise.
+  void subsegments_at(Index v, std::vector<Subsegment>& out) const;
+  // The subsegment of segment s that has Plc vertex endpoint `plc_vertex` (a or b of s).
+  Subsegment end_subsegment(Index s, Index plc_vertex) const;
+  // End segment (Definition 1): at least one endpoint is a Plc vertex.
+  bool is_end(const Subsegment& s) const { return is_plc_vertex(s.a) || is_plc_vertex(s.b); }
+  double length(const Subsegment& s) const { return (point(s.b) - point(s.a)).norm(); }
+
+  // --- Witnesses (Definition 3), O(1) from owners and Plc incidence --------------------
+  // p is a 1-feature-size witness for subsegment s: p lies on an input vertex or input
+  // segment that is disjoint from s (the subsegment, as the paper defines it: a point on
+  // a segment meeting s's segment at an input vertex witnesses the subsegments away from
+  // that vertex, and an input vertex witnesses every subsegment not ending at it).
+  bool is_fs1_witness(Index p, const Subsegment& s) const;
+  // p is a local-feature-size witness for s: p lies on an input feature disjoint from
+  // some input feature containing s (s's segment, or a face containing that segment).
+  bool is_lfs_witness(Index p, const Subsegment& s) const;
+
+  // --- Faces ---------------------------------------------------------------------------
+  const FaceRecord& face_record(Index f) const { return faces_[f]; }
+
+  // --- Checks --------------------------------------------------------------------------
+  // Throws std::logic_error saying what is wrong: the 3D mesh is not valid
+  // (Delaunay3::is_valid), a record or a chain is inconsistent (order by t, owners,
+  // counts, links), or a face list is.
+  void check_invariants() const;
+
+ private:
+  struct Chain {
+    Index first = kNoIndex;  // first vertex strictly inside (kNoIndex: none)
+    Index last = kNoIndex;
+    std::size_t count = 0;
+  };
+  struct SegmentSlot {  // where a new segment point goes: between `prev` and `next`
+    Index prev = kNoIndex, next = kNoIndex;
+  };
+
+  void check_limit(std::size_t adding) const;
+  Vec3 request_point(const PointRequest& r) const;
+  void check_request(const PointRequest& r) const;
+  SegmentSlot find_slot(Index s, double t, Index hint) const;
+  void check_slot(Index s, double t, const Vec3& p, const SegmentSlot& slot) const;
+  void record(Index v, const PointRequest& r);
+  void link(Index s, Index v, const SegmentSlot& slot);
+
+  Plc plc_;
+  Delaunay3 delaunay_;
+  std::vector<VertexRecord> records_;
+  std::vector<Index> plc_to_mesh_;
+  std::vector<Chain> chains_;
+  std::vector<Index> chain_prev_, chain_next_;  // per vertex, for segment-owned vertices
+  std::vector<FaceRecord> faces_;
+  std::vector<std::string> stage_names_{std::string()};
+  std::uint8_t current_stage_ = 0;
+  std::size_t vertex_limit_ = 0;
+};
+
+}  // namespace sharpmesh
