@@ -91,7 +91,7 @@ class Merger {
     std::vector<std::uint32_t> sorted = ids;
     std::sort(sorted.begin(), sorted.end());
     if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return false;
-    constexpr std::size_t kMaxChecked = 512;  // O(n^2); larger polygons are trusted
+    constexpr std::size_t kMaxChecked = 128;  // O(n^2); larger polygons are trusted
     if (n > kMaxChecked) return true;
     for (std::size_t i = 0; i < n; ++i) {
       const Vec2 &a = q[i], &b = q[(i + 1) % n], &c = q[(i + 2) % n];
