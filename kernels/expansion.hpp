@@ -160,6 +160,20 @@ inline int expansion_sum(const T* e, int en, const T* f, int fn, T* h) {
   return hn;
 }
 
+// h = e + b (Shewchuk's GROW-EXPANSION with zero elimination): nonoverlapping output for
+// nonoverlapping e, with any rounding to nearest. h must not alias e.
+template <class T, int N, int K>
+inline void grow(const Exp<T, N>& e, T b, Exp<T, K>& h) {
+  static_assert(K >= N + 1, "expansion buffer too small");
+  T q = b, hh;
+  h.n = 0;
+  for (int i = 0; i < e.n; ++i) {
+    two_sum(q, e.v[i], q, hh);
+    if (hh != 0) h.v[h.n++] = hh;
+  }
+  if (q != 0) h.v[h.n++] = q;
+}
+
 template <class T, int N, int M, int K>
 inline void sum(const Exp<T, N>& e, const Exp<T, M>& f, Exp<T, K>& h) {
   static_assert(K >= N + M, "expansion buffer too small");

@@ -44,6 +44,7 @@ Counter g_orient2d_exact, g_orient3d_exact, g_incircle_exact, g_insphere_exact,
 struct BitRange {
   int top = INT_MIN;
   int low = INT_MAX;
+  int min_top = INT_MAX;  // exponent of the highest set bit of the smallest one
   bool empty() const { return top == INT_MIN; }
 };
 
@@ -61,6 +62,7 @@ inline void include(BitRange& r, double x) {
   const int top = e0 + static_cast<int>(std::bit_width(mant)) - 1;
   r.top = std::max(r.top, top);
   r.low = std::min(r.low, low);
+  r.min_top = std::min(r.min_top, top);
 }
 
 // Safe ranges for evaluating a degree-d determinant in double (docs/predicates.md):
@@ -348,24 +350,28 @@ inline void lift_exp(const double* p, Exp<double, 2 * D>& out) {
   }
 }
 
+inline void orient2d_tr_exp(const double (*v)[3], Exp<double, 4>& m) { minor2(v[0], v[1], m); }
 inline int orient2d_tr(const double (*v)[3]) {
   Exp<double, 4> m;
-  minor2(v[0], v[1], m);
+  orient2d_tr_exp(v, m);
   return detail::sign_of(m);
 }
 
-inline int orient3d_tr(const double (*v)[3]) {
+inline void orient3d_tr_exp(const double (*v)[3], Exp<double, 24>& d) {
   Exp<double, 4> m[4][4];
   for (int i = 0; i < 3; ++i)
     for (int j = i + 1; j < 3; ++j) minor2(v[i], v[j], m[i][j]);
-  Exp<double, 24> d;
   det3_exp(m, v, 0, 1, 2, d);
+}
+inline int orient3d_tr(const double (*v)[3]) {
+  Exp<double, 24> d;
+  orient3d_tr_exp(v, d);
   return detail::sign_of(d);
 }
 
 // det rows (v_i.x, v_i.y, L_i), i = 0..2, along the lift column:
 //   + L_0 m(1,2) - L_1 m(0,2) + L_2 m(0,1)  (at most 96 components).
-inline int incircle_tr(const double (*v)[3]) {
+inline void incircle_tr_exp(const double (*v)[3], Exp<double, 96>& det) {
   Exp<double, 4> m01, m02, m12, l0, l1, l2, nl1;
   minor2(v[0], v[1], m01);
   minor2(v[0], v[2], m02);
@@ -380,15 +386,18 @@ inline int incircle_tr(const double (*v)[3]) {
   detail::multiply(m01, l2, t2);
   Exp<double, 64> s;
   detail::sum(t0, t1, s);
-  Exp<double, 96> det;
   detail::sum(s, t2, det);
+}
+inline int incircle_tr(const double (*v)[3]) {
+  Exp<double, 96> det;
+  incircle_tr_exp(v, det);
   return detail::sign_of(det);
 }
 
 // det rows (v_i, L_i), i = 0..3, along the lift column:
 //   - L_0 det3(1,2,3) + L_1 det3(0,2,3) - L_2 det3(0,1,3) + L_3 det3(0,1,2)
 // (each term at most 288 components, the sum at most 1152).
-inline int insphere_tr(const double (*v)[3]) {
+inline void insphere_tr_exp(const double (*v)[3], Exp<double, 1152>& det) {
   Exp<double, 4> m[4][4];
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) minor2(v[i], v[j], m[i][j]);
@@ -411,9 +420,181 @@ inline int insphere_tr(const double (*v)[3]) {
   Exp<double, 576> s01, s23;
   detail::sum(t[0], t[1], s01);
   detail::sum(t[2], t[3], s23);
-  Exp<double, 1152> det;
   detail::sum(s01, s23, det);
+}
+inline int insphere_tr(const double (*v)[3]) {
+  Exp<double, 1152> det;
+  insphere_tr_exp(v, det);
   return detail::sign_of(det);
+}
+
+
+// ----------------------------------------------------------------------- adaptive
+// Inexact differences (generic coordinates). With the rounded differences v = fl(p - q)
+// and their exact tails t = (p - q) - v, |t| <= u |v| entrywise (u = 2^-53), the
+// determinant F (homogeneous of degree d) splits as
+//   F(v + t) = B + C1 + R,  B = F(v) exactly (translated expansions), C1 = grad F(v) . t,
+// and |R| <= ((1 + u)^d - 1 - d u) P <= (d(d-1)/2 + O(u)) u^2 P with P the permanent
+// of F at v (the sum of the absolute values of its expanded monomials). C1 is evaluated
+// in floating point by a tree of rounding depth k (the leaves v, t are exact); its own
+// permanent is at most d u P, so its error is at most gamma_k d u P. Altogether
+//   |F - (B + fl(C1))| <= (d(d-1)/2 + d k + 1/2) u^2 P~,
+// P~ the computed permanent (which is within (1 - gamma_5..7) of P), and the stage
+// decides whenever B + fl(C1) (summed exactly) is farther than E = c P~ from zero,
+// c = (d(d-1)/2 + d k + 1) u^2. It runs only when every nonzero |v| and |t| lies in a
+// window [2^lo, 2^(hi+1)) that keeps the expansions of B exact (kRange*) and the
+// floating-point products of C1, P~ and E far from underflow and overflow. It fails
+// only when |F| is within ~100 u^2 P of zero: exact zeros, or worse than near-degenerate.
+struct Window {
+  int lo, hi;
+};
+constexpr Window kWindow2{-400, 400};
+constexpr Window kWindow3{-280, 300};
+constexpr Window kWindow4{-200, 220};
+constexpr Window kWindow5{-150, 180};
+constexpr double adaptive_coefficient(int d, int k) {
+  return (d * (d - 1) / 2 + d * k + 1) * 0x1p-106;
+}
+
+template <int P, int Dim>
+struct Split {
+  double v[P - 1][3] = {};
+  double t[P - 1][3] = {};
+  BitRange range;
+  explicit Split(const double (*q)[3]) {
+    for (int i = 0; i < P - 1; ++i)
+      for (int j = 0; j < Dim; ++j) {
+        two_diff(q[i][j], q[P - 1][j], v[i][j], t[i][j]);
+        include(range, v[i][j]);
+        include(range, t[i][j]);
+      }
+  }
+  // Scales v and t by a power of two (exactly: all stay normal) into the window, if the
+  // range allows; the determinant's sign is invariant under the scaling.
+  bool fit(Window w) {
+    if (range.empty()) return true;
+    int k = 0;
+    if (range.top > w.hi) k = w.hi - range.top;
+    else if (range.min_top < w.lo) k = w.lo - range.min_top;
+    if (range.top + k > w.hi || range.min_top + k < w.lo) return false;
+    if (k != 0)
+      for (int i = 0; i < P - 1; ++i)
+        for (int j = 0; j < Dim; ++j) {
+          v[i][j] = std::ldexp(v[i][j], k);
+          t[i][j] = std::ldexp(t[i][j], k);
+        }
+    return true;
+  }
+};
+
+// sign(B + c1 + err) for every |err| <= e, or 0 if that is not determined.
+template <int N>
+inline int decide(const Exp<double, N>& b, double c1, double e) {
+  Exp<double, N + 1> s;
+  detail::grow(b, c1, s);
+  Exp<double, N + 2> lo, hi;
+  detail::grow(s, -e, lo);
+  if (detail::sign_of(lo) > 0) return 1;
+  detail::grow(s, e, hi);
+  if (detail::sign_of(hi) < 0) return -1;
+  return 0;
+}
+
+// orient2d: F = ax by - ay bx (a = v0, b = v1). C1 depth 3, d = 2.
+inline int orient2d_adaptive(const double (*q)[3]) {
+  Split<3, 2> s(q);
+  if (!s.fit(kWindow2)) return 0;
+  const double *a = s.v[0], *b = s.v[1], *ta = s.t[0], *tb = s.t[1];
+  const double c1 = (ta[0] * b[1] + a[0] * tb[1]) - (ta[1] * b[0] + a[1] * tb[0]);
+  const double perm = std::fabs(a[0] * b[1]) + std::fabs(a[1] * b[0]);
+  Exp<double, 4> bexp;
+  orient2d_tr_exp(s.v, bexp);
+  return decide(bexp, c1, adaptive_coefficient(2, 3) * perm);
+}
+
+// orient3d: F = az Ma + bz Mb + cz Mc, Ma = bx cy - cx by, Mb = cx ay - ax cy,
+// Mc = ax by - bx ay. C1 = (taz Ma + tbz Mb + tcz Mc) + (az dMa + bz dMb + cz dMc), depth 7.
+inline int orient3d_adaptive(const double (*q)[3]) {
+  Split<4, 3> s(q);
+  if (!s.fit(kWindow3)) return 0;
+  const double *a = s.v[0], *b = s.v[1], *c = s.v[2];
+  const double *ta = s.t[0], *tb = s.t[1], *tc = s.t[2];
+  const double ma = b[0] * c[1] - c[0] * b[1];
+  const double mb = c[0] * a[1] - a[0] * c[1];
+  const double mc = a[0] * b[1] - b[0] * a[1];
+  const double dma = (tb[0] * c[1] + b[0] * tc[1]) - (tc[0] * b[1] + c[0] * tb[1]);
+  const double dmb = (tc[0] * a[1] + c[0] * ta[1]) - (ta[0] * c[1] + a[0] * tc[1]);
+  const double dmc = (ta[0] * b[1] + a[0] * tb[1]) - (tb[0] * a[1] + b[0] * ta[1]);
+  const double c1 = ((ta[2] * ma + tb[2] * mb) + tc[2] * mc) + ((a[2] * dma + b[2] * dmb) + c[2] * dmc);
+  const double perm = (std::fabs(b[0] * c[1]) + std::fabs(c[0] * b[1])) * std::fabs(a[2]) +
+                      (std::fabs(c[0] * a[1]) + std::fabs(a[0] * c[1])) * std::fabs(b[2]) +
+                      (std::fabs(a[0] * b[1]) + std::fabs(b[0] * a[1])) * std::fabs(c[2]);
+  Exp<double, 24> bexp;
+  orient3d_tr_exp(s.v, bexp);
+  return decide(bexp, c1, adaptive_coefficient(3, 7) * perm);
+}
+
+// incircle: F = La Ma + Lb Mb + Lc Mc (2D minors as in orient3d, L = x^2 + y^2).
+// C1 = sum (dL M + L dM), dL = 2 (x tx + y ty); depth 9.
+inline int incircle_adaptive(const double (*q)[3]) {
+  Split<4, 2> s(q);
+  if (!s.fit(kWindow4)) return 0;
+  const double *a = s.v[0], *b = s.v[1], *c = s.v[2];
+  const double *ta = s.t[0], *tb = s.t[1], *tc = s.t[2];
+  const double ma = b[0] * c[1] - c[0] * b[1];
+  const double mb = c[0] * a[1] - a[0] * c[1];
+  const double mc = a[0] * b[1] - b[0] * a[1];
+  const double dma = (tb[0] * c[1] + b[0] * tc[1]) - (tc[0] * b[1] + c[0] * tb[1]);
+  const double dmb = (tc[0] * a[1] + c[0] * ta[1]) - (ta[0] * c[1] + a[0] * tc[1]);
+  const double dmc = (ta[0] * b[1] + a[0] * tb[1]) - (tb[0] * a[1] + b[0] * ta[1]);
+  const double la = a[0] * a[0] + a[1] * a[1], lb = b[0] * b[0] + b[1] * b[1],
+               lc = c[0] * c[0] + c[1] * c[1];
+  const double dla = 2 * (a[0] * ta[0] + a[1] * ta[1]), dlb = 2 * (b[0] * tb[0] + b[1] * tb[1]),
+               dlc = 2 * (c[0] * tc[0] + c[1] * tc[1]);
+  const double c1 = ((dla * ma + la * dma) + (dlb * mb + lb * dmb)) + (dlc * mc + lc * dmc);
+  const double perm = (std::fabs(b[0] * c[1]) + std::fabs(c[0] * b[1])) * la +
+                      (std::fabs(c[0] * a[1]) + std::fabs(a[0] * c[1])) * lb +
+                      (std::fabs(a[0] * b[1]) + std::fabs(b[0] * a[1])) * lc;
+  Exp<double, 96> bexp;
+  incircle_tr_exp(s.v, bexp);
+  return decide(bexp, c1, adaptive_coefficient(4, 9) * perm);
+}
+
+// Permanent of det3 rows p, q, r (z expansion), matching det3_fp's monomials.
+inline double det3_perm(const double* p, const double* q, const double* r) {
+  return std::fabs(p[2]) * (std::fabs(q[0] * r[1]) + std::fabs(q[1] * r[0])) +
+         std::fabs(q[2]) * (std::fabs(p[0] * r[1]) + std::fabs(p[1] * r[0])) +
+         std::fabs(r[2]) * (std::fabs(p[0] * q[1]) + std::fabs(p[1] * q[0]));
+}
+
+// insphere: F = -L0 T(1,2,3) + L1 T(0,2,3) - L2 T(0,1,3) + L3 T(0,1,2), T = det3 (depth 5),
+// L = x^2 + y^2 + z^2 (depth 3). term_i = dL_i T_i + L_i dT_i with dT the sum of the three
+// one-row-of-tails determinants (depth 7) and dL = 2 ((x tx + y ty) + z tz) (depth 3), so
+// a term has depth 12 and C1 = (term1 - term0) + (term3 - term2) depth 14.
+inline int insphere_adaptive(const double (*q)[3]) {
+  Split<5, 3> s(q);
+  if (!s.fit(kWindow5)) return 0;
+  const auto& v = s.v;
+  const auto& t = s.t;
+  double term[4], perm = 0;
+  for (int i = 0; i < 4; ++i) {
+    int o[3], n = 0;
+    for (int j = 0; j < 4; ++j)
+      if (j != i) o[n++] = j;
+    const double* p0 = v[o[0]];
+    const double* p1 = v[o[1]];
+    const double* p2 = v[o[2]];
+    const double T = det3_fp(p0, p1, p2);
+    const double dT = (det3_fp(t[o[0]], p1, p2) + det3_fp(p0, t[o[1]], p2)) + det3_fp(p0, p1, t[o[2]]);
+    const double L = (v[i][0] * v[i][0] + v[i][1] * v[i][1]) + v[i][2] * v[i][2];
+    const double dL = 2 * ((v[i][0] * t[i][0] + v[i][1] * t[i][1]) + v[i][2] * t[i][2]);
+    term[i] = dL * T + L * dT;
+    perm += L * det3_perm(p0, p1, p2);
+  }
+  const double c1 = (term[1] - term[0]) + (term[3] - term[2]);
+  Exp<double, 1152> bexp;
+  insphere_tr_exp(s.v, bexp);
+  return decide(bexp, c1, adaptive_coefficient(5, 14) * perm);
 }
 
 // The translated stages: returns false (and leaves s alone) if some difference is
@@ -438,9 +619,9 @@ inline Sign to_sign(int s) { return s > 0 ? Sign::positive : s < 0 ? Sign::negat
 
 // Evaluates raw<T>(points) exactly: in double after an exact power-of-two scaling when
 // the coordinates' bit range allows it, otherwise in long double.
-template <int P, int Dim, class Double, class Wider>
-inline Sign evaluate(const double* const* pts, DoubleRange ok, Double&& in_double,
-                     Wider&& in_wide) {
+template <int P, int Dim, class Adaptive, class Double, class Wider>
+inline Sign evaluate(const double* const* pts, DoubleRange ok, Adaptive&& adaptive,
+                     Double&& in_double, Wider&& in_wide) {
   BitRange r;
   for (int i = 0; i < P; ++i)
     for (int j = 0; j < Dim; ++j) include(r, pts[i][j]);
@@ -450,6 +631,8 @@ inline Sign evaluate(const double* const* pts, DoubleRange ok, Double&& in_doubl
     double q[P][3] = {};
     for (int i = 0; i < P; ++i)
       for (int j = 0; j < Dim; ++j) q[i][j] = k == 0 ? pts[i][j] : std::ldexp(pts[i][j], k);
+    const int s = adaptive(q);
+    if (s != 0) return to_sign(s);
     return to_sign(in_double(q));
   }
   Wide w[P][3] = {};
@@ -496,7 +679,8 @@ Sign orient2d_exact(const double* a, const double* b, const double* c) {
           [](const double(*v)[3]) { return orient2d_tr(v); }, t))
     return to_sign(t);
   return evaluate<3, 2>(
-      pts, kRange2, [](auto& q) { return orient2d_raw<double>(q[0], q[1], q[2]); },
+      pts, kRange2, [](const double(*q)[3]) { return orient2d_adaptive(q); },
+      [](auto& q) { return orient2d_raw<double>(q[0], q[1], q[2]); },
       [](auto& w) { return orient2d_raw<Wide>(w[0], w[1], w[2]); });
 }
 
@@ -509,7 +693,8 @@ Sign orient3d_exact(const double* a, const double* b, const double* c, const dou
           [](const double(*v)[3]) { return orient3d_tr(v); }, t))
     return to_sign(t);
   return evaluate<4, 3>(
-      pts, kRange3, [](auto& q) { return orient3d_raw<double>(q[0], q[1], q[2], q[3]); },
+      pts, kRange3, [](const double(*q)[3]) { return orient3d_adaptive(q); },
+      [](auto& q) { return orient3d_raw<double>(q[0], q[1], q[2], q[3]); },
       [](auto& w) { return orient3d_raw<Wide>(w[0], w[1], w[2], w[3]); });
 }
 
@@ -522,7 +707,8 @@ Sign incircle_exact(const double* a, const double* b, const double* c, const dou
           [](const double(*v)[3]) { return incircle_tr(v); }, t))
     return to_sign(t);
   return evaluate<4, 2>(
-      pts, kRange4, [](auto& q) { return incircle_raw<double>(q[0], q[1], q[2], q[3]); },
+      pts, kRange4, [](const double(*q)[3]) { return incircle_adaptive(q); },
+      [](auto& q) { return incircle_raw<double>(q[0], q[1], q[2], q[3]); },
       [](auto& w) { return incircle_raw<Wide>(w[0], w[1], w[2], w[3]); });
 }
 
@@ -536,7 +722,7 @@ Sign insphere_exact(const double* a, const double* b, const double* c, const dou
           [](const double(*v)[3]) { return insphere_tr(v); }, t))
     return to_sign(t);
   return evaluate<5, 3>(
-      pts, kRange5,
+      pts, kRange5, [](const double(*q)[3]) { return insphere_adaptive(q); },
       [](auto& q) { return insphere_raw<double>(q[0], q[1], q[2], q[3], q[4]); },
       [](auto& w) { return insphere_raw<Wide>(w[0], w[1], w[2], w[3], w[4]); });
 }

@@ -267,6 +267,20 @@ TEST_CASE("predicates: exactly degenerate configurations at every magnitude give
     CHECK(sharpmesh::orient3d(a, b, c, p[4]) == Sign::zero);
     const double q[3] = {X, Y, s(0.5)};
     CHECK(si(sharpmesh::orient3d(a, b, p[0], q)) == ref_orient3d(a, b, p[0], q));
+    // Generic coordinates of mixed magnitudes (inexact differences) on the plane z = x
+    // and the line y = x: exactly degenerate, so every stage but the last is undecided.
+    double g[4][3];
+    for (auto& r : g) {
+      r[0] = s(rng.uniform(-1, 1) * std::pow(10.0, rng.integer(-8, 8)));
+      r[1] = s(rng.uniform(-1, 1) * std::pow(10.0, rng.integer(-8, 8)));
+      r[2] = r[0];
+    }
+    CHECK(sharpmesh::orient3d(g[0], g[1], g[2], g[3]) == Sign::zero);
+    const double l0[2] = {g[0][0], g[0][0]}, l1[2] = {g[1][0], g[1][0]}, l2[2] = {g[2][0], g[2][0]};
+    CHECK(sharpmesh::orient2d(l0, l1, l2) == Sign::zero);
+    g[3][2] = std::nextafter(g[3][2], INFINITY);
+    CHECK(si(sharpmesh::orient3d(g[0], g[1], g[2], g[3])) == ref_orient3d(g[0], g[1], g[2], g[3]));
+    CHECK(si(sharpmesh::insphere(g[0], g[1], g[2], g[3], a)) == ref_insphere(g[0], g[1], g[2], g[3], a));
   }
 }
 
