@@ -17,6 +17,7 @@
 #include "io/hole_point.hpp"
 #include "io/read_surface.hpp"
 #include "kernels/predicates.hpp"
+#include "modules/errors.hpp"
 #include "modules/log.hpp"
 
 #include <Eigen/Geometry>
@@ -278,7 +279,9 @@ class Merger {
         v = it->second;
       } while (v != start);
       if (loop.size() < 3) return std::nullopt;
-      const int o = detail::polygon_orientation(projected(loop, pf.axis));
+      const std::vector<Vec2> q = projected(loop, pf.axis);
+      if (!simple(q, loop)) return std::nullopt;  // e.g. a sliver sticking out of the region
+      const int o = detail::polygon_orientation(q);
       if (o > 0) {
         if (!out.loops.empty()) return std::nullopt;  // more than one outer loop
         out.loops.push_back(std::move(loop));
@@ -361,7 +364,12 @@ PlcInput surface_to_plc(const SurfaceMesh& mesh, const ReadOptions& options, Sur
     f.line = in.line;
     f.input = i;
     for (auto id : in.vertices) {
-      const std::uint32_t w = weld.at(id);
+      if (id >= weld.size()) {
+        throw InputError(mesh.source, in.line,
+                         "face " + std::to_string(i) + ": vertex id " + std::to_string(id) +
+                             " out of range (" + std::to_string(weld.size()) + " vertices)");
+      }
+      const std::uint32_t w = weld[id];
       if (f.v.empty() || f.v.back() != w) f.v.push_back(w);
     }
     while (f.v.size() > 1 && f.v.front() == f.v.back()) f.v.pop_back();
