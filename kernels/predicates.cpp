@@ -1,17 +1,24 @@
 // Exact fallbacks of the predicates, the symbolic perturbations and the counters.
 //
-// The exact fallbacks evaluate each determinant from the raw coordinates (no rounded
-// translation) with expansion arithmetic (kernels/expansion.hpp): all xy 2x2 minors
-// a_x b_y - a_y b_x, then orient2d of the xy projections as sums of minors, orient3d as
-// z-weighted sums of those, and incircle / insphere by expanding along the |p|^2 column.
-// Expansion arithmetic is exact only without overflow and without bits lost to
-// underflow in products, so each call first measures the bit range of its coordinates:
-// if a uniform scaling by a power of two (exact, and sign-preserving since the
-// determinants are homogeneous) brings every coordinate into the range where a
-// degree-d product can neither overflow nor underflow, the determinant is evaluated in
-// double; otherwise (coordinates spanning more than roughly 2^400..2^1000 binary orders,
-// depending on d) it is evaluated in long double, whose 15-bit exponent holds every
-// degree-5 product of doubles exactly. See docs/predicates.md.
+// An exact fallback runs when the inline filter (predicates.hpp) cannot decide. It tries,
+// in order (docs/predicates.md has the proofs):
+//  1. translated, when every difference p_i - p_last is exact in double (integer, grid,
+//     clustered points): the plain floating-point formula if the differences span so
+//     few bits that it is exact, else the translated determinant in expansions;
+//  2. adaptive, for inexact differences: the exact determinant of the rounded
+//     differences plus a floating-point first-order tail correction, with a proven
+//     O(u^2) error bound; decides everything but (near-)exact zeros;
+//  3. raw: the determinant of the raw coordinates with expansion arithmetic (all xy 2x2
+//     minors, orient2d of the projections as sums of minors, orient3d as z-weighted
+//     sums of those, incircle / insphere along the |p|^2 column). Always exact.
+// Expansion arithmetic (kernels/expansion.hpp) is exact only without overflow and
+// without bits lost to underflow in products, so each stage checks the bit range of its
+// leaves first: if a uniform scaling by a power of two (exact, and sign-preserving
+// since the determinants are homogeneous) brings them into the range where a degree-d
+// evaluation can neither overflow nor underflow, it works in double; otherwise
+// (coordinates spanning more than ~400..1000 binary orders, depending on d) the raw
+// determinant is evaluated in long double, whose 15-bit exponent holds every degree-5
+// product of doubles exactly.
 #include "kernels/predicates.hpp"
 
 #include <algorithm>
