@@ -44,3 +44,8 @@ add_test(NAME install/consumer
     -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
 set_tests_properties(install/consumer PROPERTIES TIMEOUT 900)
+
+# libFuzzer targets for every reader (clang only): cmake -DSHARPMESH_BUILD_FUZZERS=ON -DCMAKE_CXX_COMPILER=clang++
+if(SHARPMESH_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
