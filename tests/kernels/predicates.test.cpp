@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <numeric>
 #include <random>
+#include <thread>
 #include <vector>
 
 using sharpmesh::Sign;
@@ -603,4 +604,26 @@ TEST_CASE("predicates: integer inputs with wide spans (exact translated expansio
       REQUIRE(sharpmesh::insphere_perturbed(a, b, c, e, d) == -s);
     }
   }
+}
+
+TEST_CASE("predicate counters sum the exact calls of all threads") {
+  sharpmesh::reset_predicate_counters();
+  const int kThreads = 4, kCalls = 2000;
+  std::vector<std::thread> threads;
+  std::vector<int> wrong(kThreads, 0);
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([t, &wrong] {
+      Rng rng(100 + t);
+      for (int i = 0; i < kCalls; ++i) {
+        // Coplanar integer points: always the exact path, always zero.
+        const double a[3] = {double(rng.integer(0, 9)), double(rng.integer(0, 9)), 3};
+        const double b[3] = {double(rng.integer(0, 9)), double(rng.integer(0, 9)), 3};
+        const double c[3] = {double(rng.integer(0, 9)), double(rng.integer(0, 9)), 3};
+        const double d[3] = {double(rng.integer(0, 9)), double(rng.integer(0, 9)), 3};
+        if (sharpmesh::orient3d(a, b, c, d) != Sign::zero) ++wrong[t];
+      }
+    });
+  for (auto& th : threads) th.join();
+  for (int w : wrong) CHECK(w == 0);
+  CHECK(sharpmesh::predicate_counters().orient3d_exact == std::uint64_t(kThreads) * kCalls);
 }
