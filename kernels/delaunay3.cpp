@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <climits>
 #include <cstring>
 #include <new>
 #include <stdexcept>
@@ -33,19 +34,54 @@ constexpr std::uint32_t kMark = ~Delaunay3::kRefMask;  // top bit of a neighbour
 constexpr std::size_t kMaxTets = std::size_t{1} << 29;  // tet*4+face must fit in 31 bits
 
 // ---------------------------------------------------------------------------------------
-// Inline semi-static filters (docs/delaunay.md, "Filters", proves the constants).
-// They return +1 / -1 when the sign is certain and 0 when the exact predicate must decide.
+// Predicates, in three tiers (docs/delaunay.md, "Predicates", proves every constant):
+//  1. inline semi-static filters: the sign when the error bound certifies it;
+//  2. the dyadic-grid path: if every coordinate is an integer multiple of 2^q (q >= -127,
+//     the "grain", kept per vertex) and the differences are small in units of 2^q, every
+//     operation of the filter's evaluation has an exactly representable result, so the
+//     filter's value IS the determinant; exact zeros (cospherical grid points) are then
+//     resolved by the symbolic perturbation from a few exact orient3d's;
+//  3. otherwise the exact predicates of predicates.hpp (expansion arithmetic).
 
 constexpr double kO3Bound = 5.4e-15;  // > 48.001 u, u = 2^-53
-constexpr double kO3Lo = 1e-97;
+constexpr double kO3Lo = 1e-97;       // range of every per-axis maximum
 constexpr double kO3Hi = 1e100;
 constexpr double kISBound = 4.3e-14;  // > 384.01 u
-constexpr double kISLo = 1e-58;
-constexpr double kISHi = 1e60;
+constexpr double kISLo = 1e-116;      // range of the largest lift
+constexpr double kISHi = 1e120;
+constexpr double kO3Dyadic = 1e10;   // orient3d exact if sum of squared maxima < this 4^q
+constexpr double kISDyadic = 6.5e5;  // insphere exact if the largest lift < this 4^q
+constexpr int kNoGrain = -128;       // "not on a usable dyadic grid"
 
 inline double max3(double a, double b, double c) { return std::max(a, std::max(b, c)); }
 inline double max4(double a, double b, double c, double d) {
   return std::max(std::max(a, b), std::max(c, d));
+}
+inline int sign_of(double x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
+
+// 4^q as a double, q in [-127, 127].
+inline double pow4(int q) {
+  const std::uint64_t bits = static_cast<std::uint64_t>(2 * q + 1023) << 52;
+  double x;
+  std::memcpy(&x, &bits, sizeof x);
+  return x;
+}
+
+// The grain of a point: the largest q <= 127 such that its coordinates are multiples of
+// 2^q, or kNoGrain if that is below -127.
+std::int8_t point_grain(const double* p) {
+  int q = 127;
+  for (int k = 0; k < 3; ++k) {
+    if (p[k] == 0) continue;
+    std::uint64_t bits;
+    std::memcpy(&bits, p + k, sizeof bits);
+    const int e = static_cast<int>((bits >> 52) & 0x7FF);
+    const std::uint64_t m = bits & ((std::uint64_t{1} << 52) - 1);
+    const int lsb = e == 0 ? -1074 + __builtin_ctzll(m)
+                           : e - 1075 + __builtin_ctzll(m | (std::uint64_t{1} << 52));
+    q = std::min(q, lsb);
+  }
+  return static_cast<std::int8_t>(std::max(q, kNoGrain));
 }
 
 // det[r0; r1; r2] with Shewchuk's orient3d evaluation order.
@@ -54,42 +90,78 @@ inline double det3(const double* r0, const double* r1, const double* r2) {
          r2[0] * (r0[1] * r1[2] - r0[2] * r1[1]);
 }
 
-// Sign of orient3d(a,b,c,d) = sign det[a-d; b-d; c-d].
-inline int orient3d_filter(const double* a, const double* b, const double* c, const double* d) {
+[[gnu::noinline]] int orient3d_library(const double* a, const double* b, const double* c,
+                                       const double* d) {
+  return to_int(orient3d(a, b, c, d));
+}
+
+// Sign of orient3d(a,b,c,d) = sign det[a-d; b-d; c-d], exact; q = the points' least grain.
+inline int orient3d_sign(const double* a, const double* b, const double* c, const double* d,
+                         int q) {
   const double ad[3] = {a[0] - d[0], a[1] - d[1], a[2] - d[2]};
   const double bd[3] = {b[0] - d[0], b[1] - d[1], b[2] - d[2]};
   const double cd[3] = {c[0] - d[0], c[1] - d[1], c[2] - d[2]};
   const double mx = max3(std::fabs(ad[0]), std::fabs(bd[0]), std::fabs(cd[0]));
   const double my = max3(std::fabs(ad[1]), std::fabs(bd[1]), std::fabs(cd[1]));
   const double mz = max3(std::fabs(ad[2]), std::fabs(bd[2]), std::fabs(cd[2]));
+  const double det = det3(ad, bd, cd);
   const double lo = std::min(mx, std::min(my, mz));
   const double hi = std::max(mx, std::max(my, mz));
-  if (!(lo >= kO3Lo && hi <= kO3Hi)) return 0;
-  const double det = det3(ad, bd, cd);
-  const double bound = kO3Bound * (mx * my * mz);
-  if (det > bound) return 1;
-  if (det < -bound) return -1;
-  return 0;
+  if (lo >= kO3Lo && hi <= kO3Hi) [[likely]] {
+    const double bound = kO3Bound * (mx * my * mz);
+    if (det > bound) return 1;
+    if (det < -bound) return -1;
+  }
+  if (q != kNoGrain && mx * mx + my * my + mz * mz < kO3Dyadic * pow4(q)) return sign_of(det);
+  return orient3d_library(a, b, c, d);
 }
 
-inline int orient3d_sign(const double* a, const double* b, const double* c, const double* d) {
-  const int s = orient3d_filter(a, b, c, d);
-  return s != 0 ? s : to_int(orient3d(a, b, c, d));
+// Lexicographic order of points (x, then y, then z).
+inline bool lex_less(const double* p, const double* q) {
+  if (p[0] != q[0]) return p[0] < q[0];
+  if (p[1] != q[1]) return p[1] < q[1];
+  return p[2] < q[2];
 }
 
-// Sign of insphere(a,b,c,d,e), Shewchuk's evaluation order (translation to e).
-inline int insphere_filter(const double* a, const double* b, const double* c, const double* d,
-                           const double* e) {
+// The symbolic perturbation of insphere for five points on a dyadic grid with an exactly
+// zero determinant (lifts |p|^2 + eps^rank(p), the lexicographically largest point
+// perturbed most, as insphere_perturbed in predicates.hpp): D_eps = sum_r eps^rank(r)
+// Cof(r), Cof(r) = (-1)^(r+1) orient3d(the rows other than r) of det[(p, |p|^2, 1)], so
+// the largest point with a nonzero cofactor decides. The cofactors' differences have
+// squared lengths below 4 kISDyadic 4^q, so det3 in double is exact.
+[[gnu::noinline]] int insphere_tie(const double* const* P) {
+  unsigned used = 0;
+  for (int k = 0; k < 5; ++k) {
+    int r = -1;
+    for (int i = 0; i < 5; ++i)
+      if (!(used & (1u << i)) && (r < 0 || lex_less(P[r], P[i]))) r = i;
+    used |= 1u << r;
+    const double* w[4];
+    for (int i = 0, m = 0; i < 5; ++i)
+      if (i != r) w[m++] = P[i];
+    const double w0[3] = {w[0][0] - w[3][0], w[0][1] - w[3][1], w[0][2] - w[3][2]};
+    const double w1[3] = {w[1][0] - w[3][0], w[1][1] - w[3][1], w[1][2] - w[3][2]};
+    const double w2[3] = {w[2][0] - w[3][0], w[2][1] - w[3][1], w[2][2] - w[3][2]};
+    const double o = det3(w0, w1, w2);
+    if (o != 0) return ((o > 0) == (r % 2 == 1)) ? 1 : -1;
+  }
+  return 0;  // five coplanar points
+}
+
+[[gnu::noinline]] bool insphere_library(const double* a, const double* b, const double* c,
+                                        const double* d, const double* e) {
+  return insphere_perturbed(a, b, c, d, e) == Sign::positive;
+}
+
+// e strictly inside the perturbed circumsphere of the positively oriented (a,b,c,d)?
+// grain() = the five points' least grain (evaluated only when the filter fails).
+template <class GrainFn>
+[[gnu::always_inline]] inline bool in_sphere(const double* a, const double* b, const double* c,
+                                             const double* d, const double* e, GrainFn grain) {
   const double aex = a[0] - e[0], aey = a[1] - e[1], aez = a[2] - e[2];
   const double bex = b[0] - e[0], bey = b[1] - e[1], bez = b[2] - e[2];
   const double cex = c[0] - e[0], cey = c[1] - e[1], cez = c[2] - e[2];
   const double dex = d[0] - e[0], dey = d[1] - e[1], dez = d[2] - e[2];
-  const double mx = max4(std::fabs(aex), std::fabs(bex), std::fabs(cex), std::fabs(dex));
-  const double my = max4(std::fabs(aey), std::fabs(bey), std::fabs(cey), std::fabs(dey));
-  const double mz = max4(std::fabs(aez), std::fabs(bez), std::fabs(cez), std::fabs(dez));
-  const double lo = std::min(mx, std::min(my, mz));
-  const double hi = std::max(mx, std::max(my, mz));
-  if (!(lo >= kISLo && hi <= kISHi)) return 0;
   const double ab = aex * bey - bex * aey;
   const double bc = bex * cey - cex * bey;
   const double cd = cex * dey - dex * cey;
@@ -105,18 +177,20 @@ inline int insphere_filter(const double* a, const double* b, const double* c, co
   const double clift = cex * cex + cey * cey + cez * cez;
   const double dlift = dex * dex + dey * dey + dez * dez;
   const double det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-  const double bound = kISBound * (mx * my * mz * (mx * mx + my * my + mz * mz));
-  if (det > bound) return 1;
-  if (det < -bound) return -1;
-  return 0;
-}
-
-// p strictly inside the perturbed circumsphere of the positively oriented (a,b,c,d)?
-inline bool in_sphere(const double* a, const double* b, const double* c, const double* d,
-                      const double* p) {
-  const int s = insphere_filter(a, b, c, d, p);
-  if (s != 0) return s > 0;
-  return insphere_perturbed(a, b, c, d, p) == Sign::positive;
+  // Every monomial of det is at most L^(5/2), L the largest lift.
+  const double lmax = max4(alift, blift, clift, dlift);
+  if (lmax >= kISLo && lmax <= kISHi) [[likely]] {
+    const double bound = kISBound * (lmax * lmax) * std::sqrt(lmax);
+    if (det > bound) return true;
+    if (det < -bound) return false;
+  }
+  const int q = grain();
+  if (q != kNoGrain && lmax < kISDyadic * pow4(q)) {
+    if (det != 0) return det > 0;
+    const double* P[5] = {a, b, c, d, e};
+    return insphere_tie(P) > 0;
+  }
+  return insphere_library(a, b, c, d, e);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -248,7 +322,10 @@ struct Delaunay3::Scratch {
   };
   std::vector<EdgeSlot> edges;
   std::uint32_t edge_stamp = 0;
-  std::vector<VertexId> nbr;
+  std::vector<VertexId> nbr;              // the cavity's boundary vertices
+  std::vector<std::uint32_t> edge_matrix;  // 64 x 64: oriented edge -> face ref
+  std::vector<std::uint32_t> pairs;        // per new face: its reversed edge's cell
+  std::vector<TetId> owner;                // per local id: a new tet containing it
   // Raw blocks behind the aligned arrays (see grow_aligned).
   void* tet_block = nullptr;
   std::size_t tet_offset = 0;
@@ -256,6 +333,8 @@ struct Delaunay3::Scratch {
   std::size_t point_offset = 0;
   void* vtet_block = nullptr;
   std::size_t vtet_offset = 0;
+  void* grain_block = nullptr;
+  std::size_t grain_offset = 0;
   // While the vertices span less than 3 dimensions: exact-coordinate index for
   // duplicates, and the affinely independent vertices found so far.
   struct KeyHash {
@@ -271,6 +350,7 @@ struct Delaunay3::Scratch {
   std::size_t bytes() const {
     return cavity.capacity() * 4 + rejected.capacity() * 4 + boundary.capacity() * 4 +
            created.capacity() * 4 + edges.capacity() * sizeof(EdgeSlot) + nbr.capacity() * 4 +
+           edge_matrix.capacity() * 4 + pairs.capacity() * 4 + owner.capacity() * 4 +
            pending_index.size() * 48;
   }
 };
@@ -307,12 +387,16 @@ void Delaunay3::clear_storage() {
     std::free(scratch_->tet_block);
     std::free(scratch_->point_block);
     std::free(scratch_->vtet_block);
+    std::free(scratch_->grain_block);
     scratch_->tet_block = scratch_->point_block = scratch_->vtet_block = nullptr;
+    scratch_->grain_block = nullptr;
     scratch_->tet_offset = scratch_->point_offset = scratch_->vtet_offset = 0;
+    scratch_->grain_offset = 0;
   }
   tets_ = nullptr;
   points_ = nullptr;
   vertex_tet_ = nullptr;
+  grain_ = nullptr;
   num_tet_slots_ = tet_capacity_ = 0;
   num_vertices_ = vertex_capacity_ = 0;
   free_head_ = kNoTet;
@@ -329,6 +413,7 @@ void Delaunay3::copy_from(const Delaunay3& o) {
   if (o.num_vertices_ > 0) {
     std::memcpy(points_, o.points_, o.num_vertices_ * 3 * sizeof(double));
     std::memcpy(vertex_tet_, o.vertex_tet_, o.num_vertices_ * sizeof(TetId));
+    std::memcpy(grain_, o.grain_, o.num_vertices_);
   }
   num_tet_slots_ = o.num_tet_slots_;
   free_head_ = o.free_head_;
@@ -372,6 +457,7 @@ Delaunay3& Delaunay3::operator=(Delaunay3&& o) noexcept {
     num_finite_tets_ = o.num_finite_tets_;
     points_ = o.points_;
     vertex_tet_ = o.vertex_tet_;
+    grain_ = o.grain_;
     num_vertices_ = o.num_vertices_;
     vertex_capacity_ = o.vertex_capacity_;
     infinite_tet_ = o.infinite_tet_;
@@ -384,6 +470,7 @@ Delaunay3& Delaunay3::operator=(Delaunay3&& o) noexcept {
     o.tets_ = nullptr;
     o.points_ = nullptr;
     o.vertex_tet_ = nullptr;
+    o.grain_ = nullptr;
     o.num_tet_slots_ = o.tet_capacity_ = o.num_vertices_ = o.vertex_capacity_ = 0;
     o.free_head_ = o.infinite_tet_ = kNoTet;
     o.num_free_ = o.num_alive_tets_ = o.num_finite_tets_ = o.num_duplicates_ = 0;
@@ -420,6 +507,10 @@ void Delaunay3::grow_vertices(std::size_t min_capacity) {
                                       num_vertices_ * sizeof(TetId), cap * sizeof(TetId));
   vertex_tet_ = reinterpret_cast<TetId*>(static_cast<char*>(scratch_->vtet_block) +
                                          scratch_->vtet_offset);
+  scratch_->grain_block =
+      grow_aligned(scratch_->grain_block, scratch_->grain_offset, num_vertices_, cap);
+  grain_ = reinterpret_cast<std::int8_t*>(static_cast<char*>(scratch_->grain_block) +
+                                          scratch_->grain_offset);
   vertex_capacity_ = cap;
 }
 
@@ -432,7 +523,7 @@ void Delaunay3::reserve(std::size_t num_points) {
 
 void Delaunay3::note_peak() {
   const std::size_t used = num_tet_slots_ * sizeof(Tet) +
-                           num_vertices_ * (3 * sizeof(double) + sizeof(TetId)) +
+                           num_vertices_ * (3 * sizeof(double) + sizeof(TetId) + 1) +
                            scratch_->bytes();
   peak_used_bytes_ = std::max(peak_used_bytes_, used);
 }
@@ -440,11 +531,11 @@ void Delaunay3::note_peak() {
 Delaunay3::MemoryStats Delaunay3::memory_stats() const {
   MemoryStats s;
   s.tet_bytes = num_tet_slots_ * sizeof(Tet);
-  s.vertex_bytes = num_vertices_ * (3 * sizeof(double) + sizeof(TetId));
+  s.vertex_bytes = num_vertices_ * (3 * sizeof(double) + sizeof(TetId) + 1);
   s.scratch_bytes = scratch_->bytes();
   s.used_bytes = s.tet_bytes + s.vertex_bytes + s.scratch_bytes;
   s.capacity_bytes = tet_capacity_ * sizeof(Tet) +
-                     vertex_capacity_ * (3 * sizeof(double) + sizeof(TetId)) + s.scratch_bytes;
+                     vertex_capacity_ * (3 * sizeof(double) + sizeof(TetId) + 1) + s.scratch_bytes;
   s.peak_used_bytes = std::max(peak_used_bytes_, s.used_bytes);
   s.tet_slots = num_tet_slots_;
   s.free_tets = num_free_;
@@ -482,6 +573,7 @@ VertexId Delaunay3::add_vertex(const double* p) {
   q[1] = p[1];
   q[2] = p[2];
   vertex_tet_[v] = kNoTet;
+  grain_[v] = point_grain(p);
   return v;
 }
 
@@ -504,7 +596,7 @@ bool Delaunay3::build_initial(VertexId a, VertexId b, VertexId c, VertexId d) {
     VertexId w[3] = {tets_[t0].v[kFaceIdx[j][0]], tets_[t0].v[kFaceIdx[j][1]],
                      tets_[t0].v[kFaceIdx[j][2]]};
     if (orient3d_sign(point_data(w[0]), point_data(w[1]), point_data(w[2]),
-                      point_data(tets_[t0].v[j])) > 0)
+                      point_data(tets_[t0].v[j]), kNoGrain) > 0)
       std::swap(w[0], w[1]);
     inf[j] = new_tet();
     Tet& g = tets_[inf[j]];
@@ -552,7 +644,8 @@ TetId Delaunay3::start_tet(VertexId hint) const {
   return infinite_tet_;
 }
 
-Delaunay3::Location Delaunay3::locate_from(const double* p, TetId t, std::uint64_t seed) const {
+Delaunay3::Location Delaunay3::locate_from(const double* p, int pgrain, TetId t,
+                                           std::uint64_t seed) const {
   Location loc;
   if (t == kNoTet) return loc;
   std::uint64_t rnd = seed | 1;
@@ -563,7 +656,9 @@ Delaunay3::Location Delaunay3::locate_from(const double* p, TetId t, std::uint64
   for (std::size_t step = 0; step < max_steps; ++step) {
     const Tet& T = tets_[t];
     if (T.v[3] == kInf) {
-      const int o = orient3d_sign(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]), p);
+      const int q = std::min(std::min<int>(grain_[T.v[0]], grain_[T.v[1]]),
+                             std::min<int>(grain_[T.v[2]], pgrain));
+      const int o = orient3d_sign(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]), p, q);
       if (o > 0) {
         loc.tet = t;
         loc.type = LocateType::outside_hull;
@@ -573,11 +668,11 @@ Delaunay3::Location Delaunay3::locate_from(const double* p, TetId t, std::uint64
       came = -1;  // p may lie on the hull face's plane: test every face
       continue;
     }
-    const double* q[4] = {point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]),
-                          point_data(T.v[3])};
+    const double* vp[4] = {point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]),
+                           point_data(T.v[3])};
     double D[4][3];
     for (int i = 0; i < 4; ++i)
-      for (int k = 0; k < 3; ++k) D[i][k] = q[i][k] - p[k];
+      for (int k = 0; k < 3; ++k) D[i][k] = vp[i][k] - p[k];
     const double mx = max4(std::fabs(D[0][0]), std::fabs(D[1][0]), std::fabs(D[2][0]),
                            std::fabs(D[3][0]));
     const double my = max4(std::fabs(D[0][1]), std::fabs(D[1][1]), std::fabs(D[2][1]),
@@ -588,6 +683,7 @@ Delaunay3::Location Delaunay3::locate_from(const double* p, TetId t, std::uint64
     const double hi = std::max(mx, std::max(my, mz));
     const bool filter_ok = lo >= kO3Lo && hi <= kO3Hi;
     const double bound = kO3Bound * (mx * my * mz);
+    int dyadic = -1;  // exact on a dyadic grid? (computed when first needed)
     if (bits_left == 0) {
       rnd ^= rnd << 13;
       rnd ^= rnd >> 7;
@@ -604,17 +700,26 @@ Delaunay3::Location Delaunay3::locate_from(const double* p, TetId t, std::uint64
       const int j = (first + kk) & 3;
       if (j == came) continue;
       // orient3d(T with v_j := p) = (-1)^(j+1) det3 of the other rows of D.
+      const int* f = kFaceIdx[j];
+      double det = det3(D[f[0]], D[f[1]], D[f[2]]);
+      if (j == 0 || j == 2) det = -det;
       int s = 0;
-      if (filter_ok) {
-        const int* f = kFaceIdx[j];
-        double det = det3(D[f[0]], D[f[1]], D[f[2]]);
-        if (j == 0 || j == 2) det = -det;
-        s = det > bound ? 1 : (det < -bound ? -1 : 0);
-      }
+      if (filter_ok) s = det > bound ? 1 : (det < -bound ? -1 : 0);
       if (s == 0) {
-        const double* w[4] = {q[0], q[1], q[2], q[3]};
-        w[j] = p;
-        s = to_int(orient3d(w[0], w[1], w[2], w[3]));
+        if (dyadic < 0) {
+          // On a dyadic grid the filter's det3 is the determinant itself.
+          const int q = std::min(std::min<int>(grain_[T.v[0]], grain_[T.v[1]]),
+                                 std::min<int>(std::min<int>(grain_[T.v[2]], grain_[T.v[3]]),
+                                               pgrain));
+          dyadic = q != kNoGrain && mx * mx + my * my + mz * mz < kO3Dyadic * pow4(q) ? 1 : 0;
+        }
+        if (dyadic == 1) {
+          s = sign_of(det);
+        } else {
+          const double* w[4] = {vp[0], vp[1], vp[2], vp[3]};
+          w[j] = p;
+          s = orient3d_library(w[0], w[1], w[2], w[3]);
+        }
       }
       if (s < 0) {
         next = j;
@@ -663,13 +768,13 @@ Delaunay3::Location Delaunay3::locate_from(const double* p, TetId t, std::uint64
     }
     if (!inside) continue;
     // Re-run the classification from this tet (no steps needed).
-    Location l2 = locate_from(p, u, seed);
-    return l2;
+    return locate_from(p, pgrain, u, seed);
   }
   for (TetId u = 0; u < num_tet_slots_; ++u) {
     if (!is_alive(u) || !is_infinite(u)) continue;
     const Tet& T = tets_[u];
-    if (orient3d_sign(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]), p) > 0) {
+    if (orient3d(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]), p) ==
+        Sign::positive) {
       loc.tet = u;
       loc.type = LocateType::outside_hull;
       return loc;
@@ -680,7 +785,7 @@ Delaunay3::Location Delaunay3::locate_from(const double* p, TetId t, std::uint64
 
 Delaunay3::Location Delaunay3::locate(const Vec3& p, VertexId hint) const {
   const double q[3] = {p[0], p[1], p[2]};
-  return locate_from(q, start_tet(hint), seed_of(q));
+  return locate_from(q, point_grain(q), start_tet(hint), seed_of(q));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -691,93 +796,135 @@ Delaunay3::Location Delaunay3::locate(const Vec3& p, VertexId hint) const {
 // perturbation of p's coplanar configuration does not depend on that tet's 4th vertex).
 
 namespace {
-inline bool tet_conflict(const Tet* tets, const double* pts, TetId t, const double* p) {
-  const Tet& T = tets[t];
-  const double* a = pts + 3 * static_cast<std::size_t>(T.v[0]);
-  const double* b = pts + 3 * static_cast<std::size_t>(T.v[1]);
-  const double* c = pts + 3 * static_cast<std::size_t>(T.v[2]);
-  if (T.v[3] != kInf) return in_sphere(a, b, c, pts + 3 * static_cast<std::size_t>(T.v[3]), p);
-  const int o = orient3d_sign(a, b, c, p);
+inline const double* pt(const double* pts, VertexId v) {
+  return pts + 3 * static_cast<std::size_t>(v);
+}
+
+// Least grain of a finite tet's vertices and a point.
+inline int tet_grain(const std::int8_t* grains, const Tet& T, int pgrain) {
+  return std::min(std::min<int>(grains[T.v[0]], grains[T.v[1]]),
+                  std::min<int>(std::min<int>(grains[T.v[2]], grains[T.v[3]]), pgrain));
+}
+
+[[gnu::noinline]] bool infinite_conflict(const Tet* tets, const double* pts,
+                                         const std::int8_t* grains, const Tet& T,
+                                         const double* p, int pgrain) {
+  const int q = std::min(std::min<int>(grains[T.v[0]], grains[T.v[1]]),
+                         std::min<int>(grains[T.v[2]], pgrain));
+  const int o = orient3d_sign(pt(pts, T.v[0]), pt(pts, T.v[1]), pt(pts, T.v[2]), p, q);
   if (o != 0) return o > 0;
   const Tet& U = tets[(T.n[3] & kMask) >> 2];
-  return in_sphere(pts + 3 * static_cast<std::size_t>(U.v[0]),
-                   pts + 3 * static_cast<std::size_t>(U.v[1]),
-                   pts + 3 * static_cast<std::size_t>(U.v[2]),
-                   pts + 3 * static_cast<std::size_t>(U.v[3]), p);
+  return in_sphere(pt(pts, U.v[0]), pt(pts, U.v[1]), pt(pts, U.v[2]), pt(pts, U.v[3]), p,
+                   [&] { return tet_grain(grains, U, pgrain); });
+}
+
+[[gnu::always_inline]] inline bool tet_conflict(const Tet* tets, const double* pts,
+                                                const std::int8_t* grains, TetId t,
+                                                const double* p, int pgrain) {
+  const Tet& T = tets[t];
+  if (T.v[3] == kInf) [[unlikely]]
+    return infinite_conflict(tets, pts, grains, T, p, pgrain);
+  return in_sphere(pt(pts, T.v[0]), pt(pts, T.v[1]), pt(pts, T.v[2]), pt(pts, T.v[3]), p,
+                   [&] { return tet_grain(grains, T, pgrain); });
 }
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
 // Insertion.
 
+namespace {
+// Faces through the new vertex. In a tet with the new vertex at index j, kThrough[j] are
+// the three faces containing it, and kEdge[j][i] = {x, y} says that face i is the
+// triangle (new vertex, v_x, v_y) in the tet's outward cyclic order (the cyclic orders of
+// the faces of a positive tet are f0 = 132, f1 = 023, f2 = 031, f3 = 012). A neighbouring
+// tet sees the same triangle in the opposite order: its oriented edge is y -> x.
+constexpr std::uint8_t kThrough[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+constexpr std::uint8_t kEdge[4][4][2] = {
+    {{0, 0}, {2, 3}, {3, 1}, {1, 2}},
+    {{3, 2}, {0, 0}, {0, 3}, {2, 0}},
+    {{1, 3}, {3, 0}, {0, 0}, {0, 1}},
+    {{2, 1}, {0, 2}, {1, 0}, {0, 0}},
+};
+constexpr std::uint32_t kLocalBit = 0x80000000u;  // vertex_tet_ holds a local id
+constexpr std::uint32_t kLocalStride = 64;        // local ids 0..63; 0 = infinite vertex
+}  // namespace
+
 // Bowyer-Watson step: p = point of vertex v, t0 a tet in conflict with p.
 void Delaunay3::insert_existing_vertex(VertexId v, TetId t0, std::vector<VertexId>* neighbors) {
   Scratch& s = *scratch_;
   const double* p = point_data(v);
-  Tet* const tets = tets_;
-  std::vector<TetId>& cavity = s.cavity;
-  std::vector<TetId>& rejected = s.rejected;
-  std::vector<std::uint32_t>& boundary = s.boundary;
-  cavity.clear();
-  rejected.clear();
-  boundary.clear();
+  Tet* tets = tets_;
+  const double* const pts = points_;
+  const std::int8_t* const grains = grain_;
+  const int pgrain = grain_[v];
 
-  // 1. The cavity: breadth-first over tets in conflict, marked in the top bit of n[0].
+  // 1. The cavity: breadth-first over tets in conflict (marked in the top bit of n[0]);
+  //    tested tets not in conflict are marked in the top bit of n[1]. The buffers grow
+  //    on demand (by whole multiples, rarely: cavities have about 20 tets).
+  if (s.cavity.size() < 256) s.cavity.resize(256);
+  if (s.rejected.size() < 256) s.rejected.resize(256);
+  if (s.boundary.size() < 256) s.boundary.resize(256);
+  TetId* cav = s.cavity.data();
+  TetId* rej = s.rejected.data();
+  std::uint32_t* bnd = s.boundary.data();
+  std::size_t cap_cav = s.cavity.size(), cap_rej = s.rejected.size(), cap_bnd = s.boundary.size();
+  std::size_t ncav = 1, nrej = 0, nb = 0;
+  std::size_t finite_old = tets[t0].v[3] != kInf ? 1 : 0;
   tets[t0].n[0] |= kMark;
-  cavity.push_back(t0);
-  for (std::size_t i = 0; i < cavity.size(); ++i) {
-    const TetId c = cavity[i];
+  cav[0] = t0;
+  for (std::size_t i = 0; i < ncav; ++i) {
+    const TetId c = cav[i];
+    // Room for this tet's 4 neighbours in every buffer.
+    if (ncav + 4 > cap_cav) [[unlikely]] {
+      s.cavity.resize(cap_cav *= 2);
+      cav = s.cavity.data();
+    }
+    if (nrej + 4 > cap_rej) [[unlikely]] {
+      s.rejected.resize(cap_rej *= 2);
+      rej = s.rejected.data();
+    }
+    if (nb + 4 > cap_bnd) [[unlikely]] {
+      s.boundary.resize(cap_bnd *= 2);
+      bnd = s.boundary.data();
+    }
     for (std::uint32_t j = 0; j < 4; ++j) {
       const TetId u = (tets[c].n[j] & kMask) >> 2;
-      if (tets[u].n[0] & kMark) continue;
-      if (tets[u].n[1] & kMark) {
-        boundary.push_back(c * 4 + j);
+      Tet& U = tets[u];
+      if (U.n[0] & kMark) continue;
+      if (U.n[1] & kMark) {
+        bnd[nb++] = c * 4 + j;
         continue;
       }
-      if (tet_conflict(tets, points_, u, p)) {
-        tets[u].n[0] |= kMark;
-        cavity.push_back(u);
+      if (tet_conflict(tets, pts, grains, u, p, pgrain)) {
+        U.n[0] |= kMark;
+        cav[ncav++] = u;
+        finite_old += U.v[3] != kInf ? 1 : 0;
       } else {
-        tets[u].n[1] |= kMark;
-        rejected.push_back(u);
-        boundary.push_back(c * 4 + j);
+        U.n[1] |= kMark;
+        rej[nrej++] = u;
+        bnd[nb++] = c * 4 + j;
       }
     }
   }
-  for (TetId u : rejected) tets_[u].n[1] &= kMask;
+  for (std::size_t i = 0; i < nrej; ++i) tets[rej[i]].n[1] &= kMask;
+  const std::uint32_t* const boundary = bnd;
+  const TetId* const cavity = cav;
 
-  // 2. One new tet per boundary face (c, j): c's vertices with v_j := v.
-  const std::size_t nb = boundary.size();
+  // 2. One new tet per boundary face (c, j): c's vertices with v_j := v, glued to the
+  //    outer tet across that face. (New tets never reuse the cavity's slots, which are
+  //    freed at the end, so the cavity stays readable.)
   if (nb > num_free_ && num_tet_slots_ + (nb - num_free_) > tet_capacity_)
     grow_tets(num_tet_slots_ + (nb - num_free_));
-  Tet* const T = tets_;  // (grow_tets may have moved the array)
-  // Edge table: the faces of new tets through v are matched by their edge on the cavity
-  // boundary; each such edge is shared by exactly two boundary faces.
-  std::size_t tsize = 64;
-  while (tsize < 3 * nb) tsize *= 2;
-  if (s.edges.size() < tsize) {
-    s.edges.assign(tsize, Scratch::EdgeSlot{0, 0, 0});
-    s.edge_stamp = 0;
-  }
-  if (++s.edge_stamp == 0) {
-    for (auto& e : s.edges) e.stamp = 0;
-    s.edge_stamp = 1;
-  }
-  const std::uint32_t stamp = s.edge_stamp;
-  const std::size_t hmask = tsize - 1;
-  Scratch::EdgeSlot* const edges = s.edges.data();
+  tets = tets_;  // grow_tets may have moved the array
+  if (s.created.size() < nb) s.created.resize(std::max<std::size_t>(nb, 256));
+  TetId* const created = s.created.data();
   std::size_t finite_new = 0;
-  std::size_t finite_old = 0;
-  for (TetId c : cavity)
-    if (T[c].v[3] != kInf) ++finite_old;
-  std::vector<TetId>& created = s.created;
-  created.clear();
   for (std::size_t b = 0; b < nb; ++b) {
     const TetId c = boundary[b] >> 2;
     const std::uint32_t j = boundary[b] & 3;
     const TetId nt = new_tet();
-    Tet& N = T[nt];
-    const Tet& C = T[c];
+    Tet& N = tets[nt];
+    const Tet& C = tets[c];
     N.v[0] = C.v[0];
     N.v[1] = C.v[1];
     N.v[2] = C.v[2];
@@ -785,61 +932,132 @@ void Delaunay3::insert_existing_vertex(VertexId v, TetId t0, std::vector<VertexI
     N.v[j] = v;
     const std::uint32_t outer = C.n[j] & kMask;
     N.n[j] = outer;
-    T[outer >> 2].n[outer & 3] = nt * 4 + j;
-    created.push_back(nt);
-    if (N.v[3] != kInf) ++finite_new;
-    for (std::uint32_t i = 0; i < 4; ++i) {
-      if (i == j) continue;
-      // Face i of N contains v and the edge {N.v[k] : k != i, j}.
-      VertexId e0 = kNoVertex, e1 = kNoVertex;
-      for (std::uint32_t k = 0; k < 4; ++k) {
-        if (k == i || k == j) continue;
-        if (e0 == kNoVertex)
-          e0 = N.v[k];
-        else
-          e1 = N.v[k];
-      }
-      if (e0 > e1) std::swap(e0, e1);
-      const std::uint64_t key = (static_cast<std::uint64_t>(e0) << 32) | e1;
-      std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 40) & hmask;
-      for (;;) {
-        Scratch::EdgeSlot& e = edges[h];
-        if (e.stamp != stamp) {
-          e.key = key;
-          e.ref = nt * 4 + i;
-          e.stamp = stamp;
-          break;
-        }
-        if (e.key == key) {
-          N.n[i] = e.ref;
-          T[e.ref >> 2].n[e.ref & 3] = nt * 4 + i;
-          break;
-        }
-        h = (h + 1) & hmask;
-      }
-    }
+    tets[outer >> 2].n[outer & 3] = nt * 4 + j;
+    created[b] = nt;
+    finite_new += N.v[3] != kInf ? 1 : 0;
   }
 
-  // 3. Incident tets, neighbours, counts; the cavity's tets go to the free list.
-  for (TetId nt : created) {
-    const Tet& N = T[nt];
-    for (int k = 0; k < 4; ++k) {
-      if (N.v[k] != kInf)
-        vertex_tet_[N.v[k]] = nt;
-      else
-        infinite_tet_ = nt;
+  // 3. Glue the new tets to each other along the faces through v. The boundary of the
+  //    cavity is a triangulated sphere with nb = 2 V - 4 triangles; each of its edges x -> y
+  //    is seen by two new tets in opposite orders.
+  std::vector<VertexId>& locals = s.nbr;
+  locals.clear();
+  const std::size_t num_boundary_vertices = nb / 2 + 2;
+  if (num_boundary_vertices < kLocalStride) {
+    // Small cavity (always, but for heavy degeneracy): local ids of the boundary vertices
+    // live in vertex_tet_ (overwritten in step 4 anyway), edges in a 64 x 64 table.
+    if (s.edge_matrix.size() < kLocalStride * kLocalStride)
+      s.edge_matrix.assign(kLocalStride * kLocalStride, 0);
+    std::uint32_t* const table = s.edge_matrix.data();
+    std::uint32_t* const vt = vertex_tet_;
+    s.pairs.resize(3 * nb);
+    std::uint32_t* const pairs = s.pairs.data();
+    s.owner.resize(kLocalStride);
+    TetId* const owner = s.owner.data();
+    auto local = [&](VertexId w, TetId nt) -> std::uint32_t {
+      if (w == kInf) return 0;
+      const std::uint32_t x = vt[w];
+      if (x & kLocalBit) return x & ~kLocalBit;
+      const auto id = static_cast<std::uint32_t>(locals.size() + 1);
+      locals.push_back(w);
+      owner[id] = nt;
+      vt[w] = kLocalBit | id;
+      return id;
+    };
+    for (std::size_t b = 0; b < nb; ++b) {
+      const TetId nt = created[b];
+      const std::uint32_t j = boundary[b] & 3;
+      const Tet& N = tets[nt];
+      std::uint32_t l[4];
+      l[j] = 0;
+      for (std::uint32_t k = 0; k < 4; ++k)
+        if (k != j) l[k] = local(N.v[k], nt);
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t i = kThrough[j][k];
+        const std::uint32_t lx = l[kEdge[j][i][0]];
+        const std::uint32_t ly = l[kEdge[j][i][1]];
+        table[lx * kLocalStride + ly] = nt * 4 + i;
+        pairs[3 * b + k] = ly * kLocalStride + lx;
+      }
+    }
+    for (std::size_t b = 0; b < nb; ++b) {
+      Tet& N = tets[created[b]];
+      const std::uint32_t j = boundary[b] & 3;
+      for (int k = 0; k < 3; ++k) N.n[kThrough[j][k]] = table[pairs[3 * b + k]];
+    }
+    // 4. Incident tets of the boundary vertices.
+    for (std::size_t l = 0; l < locals.size(); ++l) vt[locals[l]] = owner[l + 1];
+  } else {
+    // Large cavity: match the edges in an open-addressing hash table.
+    std::size_t tsize = 64;
+    while (tsize < 3 * nb) tsize *= 2;
+    if (s.edges.size() < tsize) {
+      s.edges.assign(tsize, Scratch::EdgeSlot{0, 0, 0});
+      s.edge_stamp = 0;
+    }
+    if (++s.edge_stamp == 0) {
+      for (auto& e : s.edges) e.stamp = 0;
+      s.edge_stamp = 1;
+    }
+    const std::uint32_t stamp = s.edge_stamp;
+    const std::size_t hmask = tsize - 1;
+    Scratch::EdgeSlot* const edges = s.edges.data();
+    for (std::size_t b = 0; b < nb; ++b) {
+      const TetId nt = created[b];
+      const std::uint32_t j = boundary[b] & 3;
+      Tet& N = tets[nt];
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t i = kThrough[j][k];
+        VertexId e0 = N.v[kEdge[j][i][0]], e1 = N.v[kEdge[j][i][1]];
+        if (e0 > e1) std::swap(e0, e1);
+        const std::uint64_t key = (static_cast<std::uint64_t>(e0) << 32) | e1;
+        std::size_t h = static_cast<std::size_t>(mix64(key)) & hmask;
+        for (;;) {
+          Scratch::EdgeSlot& e = edges[h];
+          if (e.stamp != stamp) {
+            e.key = key;
+            e.ref = nt * 4 + i;
+            e.stamp = stamp;
+            break;
+          }
+          if (e.key == key) {
+            N.n[i] = e.ref;
+            tets[e.ref >> 2].n[e.ref & 3] = nt * 4 + i;
+            break;
+          }
+          h = (h + 1) & hmask;
+        }
+      }
+    }
+    // 4. Incident tets of the boundary vertices.
+    for (std::size_t b = 0; b < nb; ++b) {
+      const TetId nt = created[b];
+      const Tet& N = tets[nt];
+      for (int k = 0; k < 4; ++k)
+        if (N.v[k] != kInf && N.v[k] != v) {
+          if (neighbors != nullptr && vertex_tet_[N.v[k]] != nt) locals.push_back(N.v[k]);
+          vertex_tet_[N.v[k]] = nt;
+        }
+    }
+    if (neighbors != nullptr) {
+      std::sort(locals.begin(), locals.end());
+      locals.erase(std::unique(locals.begin(), locals.end()), locals.end());
     }
   }
-  if (neighbors != nullptr) {
-    neighbors->clear();
-    for (TetId nt : created)
-      for (int k = 0; k < 4; ++k)
-        if (T[nt].v[k] != kInf && T[nt].v[k] != v) neighbors->push_back(T[nt].v[k]);
-    std::sort(neighbors->begin(), neighbors->end());
-    neighbors->erase(std::unique(neighbors->begin(), neighbors->end()), neighbors->end());
+  vertex_tet_[v] = created[0];
+  if (tets[infinite_tet_].n[0] & kMark) {  // infinite_tet_ is in the cavity
+    for (std::size_t b = 0; b < nb; ++b)
+      if (tets[created[b]].v[3] == kInf) {
+        infinite_tet_ = created[b];
+        break;
+      }
   }
-  for (TetId c : cavity) free_tet(c);
-  num_alive_tets_ += nb - cavity.size();
+  if (neighbors != nullptr) {
+    neighbors->assign(locals.begin(), locals.end());
+    std::sort(neighbors->begin(), neighbors->end());
+  }
+  for (std::size_t i = 0; i < ncav; ++i) free_tet(cavity[i]);
+  num_alive_tets_ += nb - ncav;
   num_finite_tets_ += finite_new - finite_old;
 }
 
@@ -851,7 +1069,7 @@ Delaunay3::InsertResult Delaunay3::insert_point(const double* p, TetId start,
                                 std::to_string(p[2]) + ")");
   if (neighbors != nullptr) neighbors->clear();
   if (num_alive_tets_ == 0) return insert_pending(p, neighbors);
-  const Location loc = locate_from(p, start, scratch_->walk_state);
+  const Location loc = locate_from(p, point_grain(p), start, scratch_->walk_state);
   scratch_->walk_state = mix64(scratch_->walk_state);
   if (loc.type == LocateType::on_vertex) {
     ++num_duplicates_;
@@ -907,7 +1125,7 @@ Delaunay3::InsertResult Delaunay3::insert_pending(const double* p,
   s.basis_size = 4;
   for (VertexId w = 0; w < num_vertices_; ++w) {
     if (vertex_tet_[w] != kNoTet) continue;
-    const Location loc = locate_from(point_data(w), infinite_tet_, s.walk_state);
+    const Location loc = locate_from(point_data(w), grain_[w], infinite_tet_, s.walk_state);
     insert_existing_vertex(w, loc.tet, nullptr);
   }
   s.pending_index.clear();
@@ -969,7 +1187,8 @@ void Delaunay3::conflict_region(const Vec3& p, VertexId hint, ConflictRegion& ou
     }
     return;
   }
-  const Location loc = locate_from(q, start_tet(hint), seed_of(q));
+  const int qgrain = point_grain(q);
+  const Location loc = locate_from(q, qgrain, start_tet(hint), seed_of(q));
   if (loc.type == LocateType::on_vertex) {
     out.duplicate_of = tets_[loc.tet].v[loc.i];
     return;
@@ -983,7 +1202,7 @@ void Delaunay3::conflict_region(const Vec3& p, VertexId hint, ConflictRegion& ou
     for (int j = 0; j < 4; ++j) {
       const TetId u = tet_neighbor(c, j);
       if (s.marks.get(u) != 0) continue;
-      if (tet_conflict(tets_, points_, u, q)) {
+      if (tet_conflict(tets_, points_, grain_, u, q, qgrain)) {
         s.marks.set(u, 1);
         out.tets.push_back(u);
       } else {

@@ -225,6 +225,7 @@ class Delaunay3 {
 
   double* points_ = nullptr;
   TetId* vertex_tet_ = nullptr;
+  std::int8_t* grain_ = nullptr;  // per vertex: coordinates are multiples of 2^grain
   std::size_t num_vertices_ = 0;
   std::size_t vertex_capacity_ = 0;
   TetId infinite_tet_ = kNoTet;
@@ -246,7 +247,7 @@ class Delaunay3 {
   void free_tet(TetId t);
   VertexId add_vertex(const double* p);
   bool build_initial(VertexId a, VertexId b, VertexId c, VertexId d);
-  Location locate_from(const double* p, TetId start, std::uint64_t seed) const;
+  Location locate_from(const double* p, int grain, TetId start, std::uint64_t seed) const;
   TetId start_tet(VertexId hint) const;
   InsertResult insert_point(const double* p, TetId start, std::vector<VertexId>* neighbors);
   InsertResult insert_pending(const double* p, std::vector<VertexId>* neighbors);

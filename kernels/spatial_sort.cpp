@@ -7,7 +7,7 @@
 namespace sharpmesh {
 namespace {
 
-constexpr int kBits = 21;  // 3 * 21 = 63 bits of Hilbert index
+constexpr int kBits = 21;  // at most 3 * 21 = 63 bits of Hilbert index
 
 // Spreads the low 21 bits of x so that bit i moves to bit 3i.
 std::uint64_t spread3(std::uint64_t x) {
@@ -20,11 +20,12 @@ std::uint64_t spread3(std::uint64_t x) {
   return x;
 }
 
-// Skilling's "AxesToTranspose" for 3 axes of kBits bits, then the transposed index bits
+// Skilling's "AxesToTranspose" for 3 axes of `bits` bits, then the transposed index bits
 // interleaved (axis 0 most significant at every level).
-std::uint64_t hilbert_from_cells(std::uint32_t cx, std::uint32_t cy, std::uint32_t cz) {
+std::uint64_t hilbert_from_cells(std::uint32_t cx, std::uint32_t cy, std::uint32_t cz,
+                                 int bits) {
   std::uint32_t x[3] = {cx, cy, cz};
-  const std::uint32_t m = 1u << (kBits - 1);
+  const std::uint32_t m = 1u << (bits - 1);
   for (std::uint32_t q = m; q > 1; q >>= 1) {  // inverse undo
     const std::uint32_t p = q - 1;
     for (int i = 0; i < 3; ++i) {
@@ -51,29 +52,41 @@ std::uint64_t hilbert_from_cells(std::uint32_t cx, std::uint32_t cy, std::uint32
 struct Grid {
   double lo[3];
   double scale[3];
+  int bits;
 };
 
-Grid make_grid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+// A 2^bits grid per axis over [lo, hi].
+Grid make_grid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int bits = kBits) {
   Grid g{};
+  g.bits = bits;
   for (int k = 0; k < 3; ++k) {
     g.lo[k] = lo[k];
     const double ext = hi[k] - lo[k];
-    g.scale[k] = ext > 0 && std::isfinite(ext) ? static_cast<double>(1u << kBits) / ext : 0.0;
+    g.scale[k] = ext > 0 && std::isfinite(ext) ? static_cast<double>(1u << bits) / ext : 0.0;
   }
   return g;
 }
 
-std::uint32_t cell(double x, double lo, double scale) {
+// Enough resolution to separate n points (a few hundred cells per point), no more: the
+// key's cost is linear in the bits.
+int bits_for(std::size_t n) {
+  int log2n = 0;
+  while ((std::size_t{1} << log2n) < n && log2n < 62) ++log2n;
+  return std::clamp((log2n + 2) / 3 + 3, 4, kBits);
+}
+
+std::uint32_t cell(double x, double lo, double scale, int bits) {
   const double s = (x - lo) * scale;
-  constexpr double kMax = static_cast<double>((1u << kBits) - 1);
+  const std::uint32_t top = (1u << bits) - 1;
   if (!(s > 0)) return 0;  // also NaN
-  if (s >= kMax) return (1u << kBits) - 1;
+  if (s >= static_cast<double>(top)) return top;
   return static_cast<std::uint32_t>(s);
 }
 
 std::uint64_t key_of(const Grid& g, const Eigen::Vector3d& p) {
-  return hilbert_from_cells(cell(p[0], g.lo[0], g.scale[0]), cell(p[1], g.lo[1], g.scale[1]),
-                            cell(p[2], g.lo[2], g.scale[2]));
+  return hilbert_from_cells(cell(p[0], g.lo[0], g.scale[0], g.bits),
+                            cell(p[1], g.lo[1], g.scale[1], g.bits),
+                            cell(p[2], g.lo[2], g.scale[2], g.bits), g.bits);
 }
 
 void bounding_box(std::span<const Eigen::Vector3d> points, Eigen::Vector3d& lo,
@@ -133,7 +146,7 @@ void hilbert_sort(std::span<const Eigen::Vector3d> points, std::span<std::uint32
   Eigen::Vector3d lo, hi;
   bounding_box(points, lo, hi);
   std::vector<Keyed> buf;
-  sort_by_key(points, make_grid(lo, hi), indices, buf);
+  sort_by_key(points, make_grid(lo, hi, bits_for(points.size())), indices, buf);
 }
 
 std::vector<std::uint32_t> brio_order(std::span<const Eigen::Vector3d> points,
@@ -148,7 +161,7 @@ std::vector<std::uint32_t> brio_order(std::span<const Eigen::Vector3d> points,
   }
   Eigen::Vector3d lo, hi;
   bounding_box(points, lo, hi);
-  const Grid g = make_grid(lo, hi);
+  const Grid g = make_grid(lo, hi, bits_for(n));
   const double ratio = std::clamp(options.ratio, 0.0, 0.95);
   const std::size_t min_round = std::max<std::size_t>(options.min_round, 1);
   std::vector<Keyed> buf;

@@ -26,12 +26,14 @@ struct BrioOptions {
 std::uint64_t hilbert_index(const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
                             const Eigen::Vector3d& hi);
 
-// Sorts `indices` (into `points`) by the Hilbert index over the bounding box of all of
-// `points`; ties keep a deterministic order (by coordinates, then by index).
+// Sorts `indices` (into `points`) along the Hilbert curve over the bounding box of all of
+// `points`, on a grid of 2^b cells per axis with b adapted to points.size() (a few
+// hundred cells per point, b <= 21); ties (points in one cell) are ordered by coordinates,
+// then by index, so the order is deterministic and equal points are consecutive.
 void hilbert_sort(std::span<const Eigen::Vector3d> points, std::span<std::uint32_t> indices);
 
-// A permutation of 0..points.size()-1 in BRIO order, each round Hilbert-sorted (over the
-// bounding box of all points, so the rounds follow the same curve). Equal points end up
+// A permutation of 0..points.size()-1 in BRIO order, each round Hilbert-sorted as by
+// hilbert_sort (same box and grid for every round, so the rounds follow the same curve). Equal points end up
 // consecutive within a round. Temporary memory: about 16 bytes per point, freed on return.
 std::vector<std::uint32_t> brio_order(std::span<const Eigen::Vector3d> points,
                                       const BrioOptions& options = BrioOptions());

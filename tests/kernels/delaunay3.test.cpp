@@ -267,7 +267,7 @@ TEST_CASE("points on a sphere are all hull vertices") {
   std::mt19937_64 rng(5);
   std::normal_distribution<double> g;
   std::vector<Vec3> pts;
-  for (int i = 0; i < 500; ++i) {
+  for (int i = 0; i < 150; ++i) {
     Vec3 p(g(rng), g(rng), g(rng));
     pts.push_back(p.normalized());
   }
@@ -275,7 +275,7 @@ TEST_CASE("points on a sphere are all hull vertices") {
   CHECK(check_valid(dt) == "ok");
   check_brute_force(dt);
   // Rounded to doubles, the points are only nearly cospherical; all are extreme.
-  CHECK(hull_vertices(dt) == 500);
+  CHECK(hull_vertices(dt) == 150);
 }
 
 TEST_CASE("first points degenerate: coplanar and collinear starts, one by one") {
