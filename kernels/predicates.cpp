@@ -26,7 +26,6 @@
 #include <bit>
 #include <climits>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 
 #include "kernels/expansion.hpp"
