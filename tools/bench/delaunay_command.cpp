@@ -56,6 +56,7 @@ JsonObject exact_counts(const PredicateCounters& c) {
 struct SharpmeshSummary {
   std::uint64_t tets = 0;
   double seconds = 0;
+  double cpu_seconds = 0;
   double bytes_per_tet = 0;
   double peak_bytes_per_tet = 0;
   JsonObject json;
@@ -63,7 +64,7 @@ struct SharpmeshSummary {
 
 SharpmeshSummary run_sharpmesh(const PointSet& points, const DelaunayBenchOptions& o, bool& all_valid) {
   SharpmeshSummary s;
-  std::vector<double> seconds;
+  std::vector<double> seconds, cpu_seconds;
   std::uint64_t max_delta = 0, max_hwm = 0, rss_before = 0;
   bool peak_reset = true;
   PredicateCounters first_exact;
@@ -73,6 +74,7 @@ SharpmeshSummary run_sharpmesh(const PointSet& points, const DelaunayBenchOption
   for (int rep = 0; rep < o.repeat; ++rep) {
     const SharpmeshBuild b = build_sharpmesh_delaunay(points.points, o.threads, o.validate && rep == 0, o.callgrind);
     seconds.push_back(b.seconds);
+    cpu_seconds.push_back(b.cpu_seconds);
     s.tets = b.tets;
     if (b.memory.delta() >= max_delta) rss_before = b.memory.rss_before;
     max_delta = std::max(max_delta, b.memory.delta());
@@ -87,6 +89,7 @@ SharpmeshSummary run_sharpmesh(const PointSet& points, const DelaunayBenchOption
   }
   const double ntets = static_cast<double>(s.tets);
   s.seconds = median(seconds);
+  s.cpu_seconds = median(cpu_seconds);
   s.bytes_per_tet = ratio(static_cast<double>(max_delta), ntets);
   s.peak_bytes_per_tet = ratio(static_cast<double>(max_hwm), ntets);
   s.json.add("threads", o.threads)
@@ -94,6 +97,8 @@ SharpmeshSummary run_sharpmesh(const PointSet& points, const DelaunayBenchOption
       .add("seconds", s.seconds)
       .add("seconds_all", seconds)
       .add("tets_per_s", ratio(ntets, s.seconds))
+      .add("cpu_seconds", s.cpu_seconds)
+      .add("cpu_seconds_all", cpu_seconds)
       .add("bytes_per_tet", s.bytes_per_tet)
       .add("peak_bytes_per_tet", s.peak_bytes_per_tet)
       .add("rss_before_bytes", rss_before)
@@ -155,11 +160,13 @@ int run_delaunay_bench(const DelaunayBenchOptions& o, const char* argv0) {
   JsonObject ratios;
   const bool have_tetgen = tetgen && tetgen->available;
   const bool have_cgal = cgal && cgal->available;
-  ratios.add("seconds_vs_tetgen", have_tetgen ? ratio(sm.seconds, median(tetgen->seconds)) : ratio(0, 0))
-      .add("seconds_vs_cgal", have_cgal ? ratio(sm.seconds, median(cgal->seconds)) : ratio(0, 0))
-      .add("bytes_per_tet_vs_cgal", have_cgal ? ratio(sm.bytes_per_tet, cgal->bytes_per_tet) : ratio(0, 0))
+  // TetGen reports CPU time only: compare CPU with CPU. CGAL: wall and CPU.
+  ratios.add("cpu_seconds_vs_tetgen", have_tetgen ? ratio(sm.cpu_seconds, tetgen->cpu_seconds) : kUnknown)
+      .add("seconds_vs_cgal", have_cgal ? ratio(sm.seconds, cgal->seconds) : kUnknown)
+      .add("cpu_seconds_vs_cgal", have_cgal ? ratio(sm.cpu_seconds, cgal->cpu_seconds) : kUnknown)
+      .add("bytes_per_tet_vs_cgal", have_cgal ? ratio(sm.bytes_per_tet, cgal->bytes_per_tet) : kUnknown)
       .add("peak_bytes_per_tet_vs_cgal",
-           have_cgal ? ratio(sm.peak_bytes_per_tet, cgal->peak_bytes_per_tet) : ratio(0, 0));
+           have_cgal ? ratio(sm.peak_bytes_per_tet, cgal->peak_bytes_per_tet) : kUnknown);
   if (have_tetgen) ratios.add("same_tets_as_tetgen", sm.tets == tetgen->tets);
   if (have_cgal) ratios.add("same_tets_as_cgal", sm.tets == cgal->tets);
   report.add("ratios", ratios);

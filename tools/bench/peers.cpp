@@ -1,5 +1,6 @@
 #include "tools/bench/peers.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <sstream>
 
@@ -35,9 +36,12 @@ PeerResult run_tetgen(std::span<const Vec3> points, const std::string& work_dir,
   write_node_file(node, points);
   PeerResult r;
   std::uint64_t max_rss = 0;
+  std::vector<double> cpu, wall;
   for (int i = 0; i < repeat; ++i) {
     // -N -E -F: write no .node/.ele/.face (no -p: Delaunay of the points only).
+    const auto t0 = std::chrono::steady_clock::now();
     const auto child = run_child({"tetgen", "-NEF", node}, /*quiet_stderr=*/true, /*measure_peak=*/true);
+    const auto t1 = std::chrono::steady_clock::now();
     if (!child) return unavailable("tetgen could not be started");
     double seconds = 0, tets = 0;
     if (child->exit_code != 0)
@@ -45,20 +49,24 @@ PeerResult run_tetgen(std::span<const Vec3> points, const std::string& work_dir,
     if (!find_number_after(child->out, "Delaunay seconds:", seconds) ||
         !find_number_after(child->out, "Mesh tetrahedra:", tets))
       return unavailable("tetgen's output has no 'Delaunay seconds:' / 'Mesh tetrahedra:' line");
-    r.seconds.push_back(seconds);
+    cpu.push_back(seconds);
+    wall.push_back(std::chrono::duration<double>(t1 - t0).count());
     r.tets = static_cast<std::uint64_t>(tets);
     max_rss = std::max(max_rss, child->peak_rss_bytes);
   }
   r.available = true;
-  const double sec = median(r.seconds);
-  r.peak_bytes_per_tet = max_rss ? ratio(static_cast<double>(max_rss), static_cast<double>(r.tets)) : ratio(0, 0);
+  r.cpu_seconds = median(cpu);
+  r.seconds = kUnknown;
+  r.peak_bytes_per_tet = max_rss ? ratio(static_cast<double>(max_rss), static_cast<double>(r.tets)) : kUnknown;
   r.json.add("available", true)
       .add("command", "tetgen -NEF points.node")
       .add("tets", r.tets)
-      .add("seconds", sec)
-      .add("seconds_all", r.seconds)
-      .add("seconds_source", "tetgen's own 'Delaunay seconds' (clock(), CPU time)")
-      .add("tets_per_s", ratio(static_cast<double>(r.tets), sec))
+      .add("seconds", r.seconds)
+      .add("cpu_seconds", r.cpu_seconds)
+      .add("cpu_seconds_all", cpu)
+      .add("cpu_seconds_source", "tetgen's own 'Delaunay seconds' (clock(): process CPU time)")
+      .add("cpu_tets_per_s", ratio(static_cast<double>(r.tets), r.cpu_seconds))
+      .add("process_wall_seconds", median(wall))
       .add("peak_bytes", max_rss)
       .add("peak_bytes_per_tet", r.peak_bytes_per_tet);
   return r;
@@ -87,7 +95,8 @@ PeerResult run_cgal(std::span<const Vec3> points, const std::string& work_dir,
   r.available = true;
   r.valid = !invalid;
   r.tets = static_cast<std::uint64_t>(*tets);
-  r.seconds.push_back(*sec);
+  r.seconds = *sec;
+  r.cpu_seconds = json_number(line, "cpu_seconds").value_or(kUnknown);
   r.bytes_per_tet = json_number(line, "bytes_per_tet").value_or(-1);
   r.peak_bytes_per_tet = json_number(line, "peak_bytes_per_tet").value_or(-1);
   // The child's own object, with "available" in front.

@@ -18,18 +18,20 @@ struct PeerResult {
   bool available = false;
   std::string reason;            // why not available / what failed
   std::uint64_t tets = 0;        // finite tetrahedra
-  std::vector<double> seconds;   // one per repetition (construction only)
+  double seconds = 0;            // median wall seconds of construction (NaN if unknown)
+  double cpu_seconds = 0;        // median CPU seconds of construction (NaN if unknown)
   double bytes_per_tet = -1;       // construction peak delta / tets (cgal only); NaN if unknown
   double peak_bytes_per_tet = -1;  // the process' absolute peak / tets; NaN if unknown
   bool valid = true;             // false if the peer's own validity check failed
   JsonObject json;               // the peer's report object
 };
 
-// Runs `tetgen -NEF <points>.node` `repeat` times (each a fresh process). Its time is
-// the "Delaunay seconds" it prints itself (CPU time by clock(), construction including
-// its spatial sort, without reading the file); peak_bytes_per_tet is the whole
-// process' peak RSS (its VmHWM as it exits) over tets, which includes its copy of the
-// input read from the .node file.
+// Runs `tetgen -NEF <points>.node` `repeat` times (each a fresh process). TetGen reports
+// CPU time only: cpu_seconds is the median of the "Delaunay seconds" it prints (clock(),
+// its sorting and insertion, not the file reading); seconds (construction wall time) is
+// unknown (NaN), the JSON's process_wall_seconds is the whole run. peak_bytes_per_tet is
+// the process' peak RSS (its VmHWM as it exits) over tets, which includes its copy of
+// the input read from the .node file.
 PeerResult run_tetgen(std::span<const Vec3> points, const std::string& work_dir, int repeat);
 
 // Runs `<exe_dir>/sharpmesh-bench-cgal --input <points>.bin --repeat R [--callgrind]

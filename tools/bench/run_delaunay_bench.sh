@@ -5,7 +5,8 @@
 #       RUNS times (default 5) `sharpmesh-bench delaunay DELAUNAY_OPTIONS --repeat 1`, each
 #       of which builds with sharpmesh, then TetGen, then CGAL: the three alternate, so a
 #       slow spell of the (shared, noisy) machine hits all of them. Prints each run's
-#       seconds and the medians of seconds and bytes/tet per engine; the JSON lines are
+#       wall and CPU seconds (TetGen: CPU only, it reports nothing else), then the
+#       medians of seconds and bytes/tet per engine and the ratios; the JSON lines are
 #       kept in FILE.jsonl if -o is given.
 #   tools/bench/run_delaunay_bench.sh -c [-b BUILD_DIR] [-- DELAUNAY_OPTIONS]
 #       Callgrind instruction counts over construction only, per finite tet, for
@@ -26,8 +27,8 @@ while getopts "b:n:o:ch" opt; do
     n) runs=$OPTARG ;;
     o) out=$OPTARG ;;
     c) callgrind=1 ;;
-    h) sed -n '2,16p' "$0"; exit 0 ;;
-    *) sed -n '2,16p' "$0" >&2; exit 2 ;;
+    h) sed -n '2,17p' "$0"; exit 0 ;;
+    *) sed -n '2,17p' "$0" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -88,22 +89,25 @@ if (( callgrind )); then
 fi
 
 lines=()
-printf '%-4s %12s %12s %12s\n' run sharpmesh_s tetgen_s cgal_s
+printf '%-4s %11s %11s %11s %11s %11s\n' run sm_wall sm_cpu tetgen_cpu cgal_wall cgal_cpu
 for ((r = 1; r <= runs; ++r)); do
   line=$("$bench" delaunay "$@" --repeat 1)
   lines+=("$line")
-  printf '%-4s %12s %12s %12s\n' "$r" "$(field sharpmesh seconds <<<"$line")" \
-    "$(field tetgen seconds <<<"$line")" "$(field cgal seconds <<<"$line")"
+  printf '%-4s %11.4f %11.4f %11.4f %11.4f %11.4f\n' "$r" "$(field sharpmesh seconds <<<"$line")" \
+    "$(field sharpmesh cpu_seconds <<<"$line")" "$(field tetgen cpu_seconds <<<"$line")" \
+    "$(field cgal seconds <<<"$line")" "$(field cgal cpu_seconds <<<"$line")"
 done
 [[ -n "$out" ]] && printf '%s\n' "${lines[@]}" >"$out"
 
 med() { for l in "${lines[@]}"; do field "$1" "$2" <<<"$l"; done | grep -v nan | median; }
-echo "medians over $runs interleaved runs:"
-printf '  %-10s %12s %10s %10s %15s\n' engine seconds tets bytes/tet peak_bytes/tet
+echo "medians over $runs interleaved runs (TetGen reports CPU time only):"
+printf '  %-10s %9s %9s %10s %10s %15s\n' engine wall_s cpu_s tets bytes/tet peak_bytes/tet
 for e in sharpmesh tetgen cgal; do
-  printf '  %-10s %12s %10s %10.1f %15.1f\n' "$e" "$(med $e seconds)" "$(field $e tets <<<"${lines[0]}")" \
-    "$(med $e bytes_per_tet)" "$(med $e peak_bytes_per_tet)"
+  printf '  %-10s %9.4f %9.4f %10s %10.1f %15.1f\n' "$e" "$(med $e seconds)" "$(med $e cpu_seconds)" \
+    "$(field $e tets <<<"${lines[0]}")" "$(med $e bytes_per_tet)" "$(med $e peak_bytes_per_tet)"
 done
-awk -v s="$(med sharpmesh seconds)" -v t="$(med tetgen seconds)" -v c="$(med cgal seconds)" 'BEGIN {
-  if (t + 0 > 0) printf "  sharpmesh/tetgen time %.3f\n", s / t
-  if (c + 0 > 0) printf "  sharpmesh/cgal time   %.3f\n", s / c }'
+awk -v s="$(med sharpmesh seconds)" -v sc="$(med sharpmesh cpu_seconds)" -v tc="$(med tetgen cpu_seconds)" \
+    -v c="$(med cgal seconds)" -v cc="$(med cgal cpu_seconds)" 'BEGIN {
+  if (tc + 0 > 0) printf "  sharpmesh/tetgen cpu  %.3f\n", sc / tc
+  if (c + 0 > 0)  printf "  sharpmesh/cgal wall   %.3f\n", s / c
+  if (cc + 0 > 0) printf "  sharpmesh/cgal cpu    %.3f\n", sc / cc }'

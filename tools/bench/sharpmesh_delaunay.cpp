@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "tools/bench/callgrind_toggle.hpp"
+#include "tools/bench/cpu_clock.hpp"
 
 namespace sharpmesh::bench {
 
@@ -19,13 +20,16 @@ SharpmeshBuild build_sharpmesh_delaunay(std::span<const Vec3> points, int thread
   reset_predicate_counters();
   b.memory = MemoryProbe::start();
   if (callgrind) callgrind_toggle_collect();
+  const double c0 = process_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   const Delaunay3 dt(points, nullptr, options);
   const auto t1 = std::chrono::steady_clock::now();
+  const double c1 = process_cpu_seconds();
   if (callgrind) callgrind_toggle_collect();
   b.memory.stop();
   b.exact = predicate_counters();
   b.seconds = std::chrono::duration<double>(t1 - t0).count();
+  b.cpu_seconds = c1 - c0;
   b.tets = dt.num_finite_tets();
   b.duplicates = dt.num_duplicates();
   if (validate) b.valid = dt.is_valid(&b.why_invalid);

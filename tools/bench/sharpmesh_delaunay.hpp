@@ -16,6 +16,7 @@ namespace sharpmesh::bench {
 struct SharpmeshBuild {
   std::uint64_t tets = 0;      // finite tetrahedra
   double seconds = 0;          // steady_clock around the build call
+  double cpu_seconds = 0;      // process CPU time (all threads) around the build call
   MemoryProbe memory;          // VmRSS before / VmHWM after the build
   PredicateCounters exact;     // exact-fallback counts during the build
   std::uint64_t duplicates = 0;  // input points equal to an earlier one

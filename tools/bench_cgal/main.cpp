@@ -4,7 +4,8 @@
 // builds CGAL::Delaunay_triangulation_3 with the Exact_predicates_inexact_constructions
 // kernel by range insertion (T.insert(begin, end), which spatially sorts the points),
 // `--repeat` times, each a fresh triangulation, and prints one JSON line: the median
-// construction seconds (steady_clock around the insert call), the finite cell count and
+// construction seconds (steady_clock around the insert call; and the process CPU time),
+// the finite cell count and
 // the construction's peak resident memory, measured exactly as sharpmesh-bench measures
 // its own (tools/bench/process_memory.hpp).
 //
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "../bench/callgrind_toggle.hpp"
+#include "../bench/cpu_clock.hpp"
 #include "../bench/json.hpp"
 #include "../bench/points_file.hpp"
 #include "../bench/process_memory.hpp"
@@ -91,19 +93,22 @@ int main(int argc, char** argv) {
         points.emplace_back(coords[i], coords[i + 1], coords[i + 2]);
     }
 
-    std::vector<double> seconds;
+    std::vector<double> seconds, cpu_seconds;
     std::uint64_t tets = 0, max_delta = 0, max_hwm = 0, rss_before = 0;
     bool peak_reset = true, valid = true;
     for (int rep = 0; rep < args.repeat; ++rep) {
       auto probe = MemoryProbe::start();
       Triangulation t;
       if (args.callgrind) callgrind_toggle_collect();
+      const double c0 = process_cpu_seconds();
       const auto t0 = std::chrono::steady_clock::now();
       t.insert(points.begin(), points.end());
       const auto t1 = std::chrono::steady_clock::now();
+      const double c1 = process_cpu_seconds();
       if (args.callgrind) callgrind_toggle_collect();
       probe.stop();
       seconds.push_back(std::chrono::duration<double>(t1 - t0).count());
+      cpu_seconds.push_back(c1 - c0);
       tets = t.number_of_finite_cells();
       if (probe.delta() >= max_delta) rss_before = probe.rss_before;
       max_delta = std::max(max_delta, probe.delta());
@@ -122,6 +127,8 @@ int main(int argc, char** argv) {
         .add("tets", tets)
         .add("seconds", sec)
         .add("seconds_all", seconds)
+        .add("cpu_seconds", median(cpu_seconds))
+        .add("cpu_seconds_all", cpu_seconds)
         .add("tets_per_s", ratio(ntets, sec))
         .add("bytes_per_tet", ratio(static_cast<double>(max_delta), ntets))
         .add("peak_bytes_per_tet", ratio(static_cast<double>(max_hwm), ntets))
