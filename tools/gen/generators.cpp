@@ -57,8 +57,8 @@ struct WheelShape {
   double height = 1;
   double angle0 = 0;
   bool base = true;
-  double base_gap = 0.01;   // distance of the base plane below the hub start
-  double base_side = 2.5;   // side of the square base, centred on the axis
+  double base_gap = 0.01;  // distance of the base plane below the hub start
+  double base_side = 2.5;  // side of the square base, centred on the axis
 };
 
 std::uint32_t as_id(std::size_t i) { return static_cast<std::uint32_t>(i); }
@@ -223,10 +223,9 @@ PlcInput multiwheel(const MultiwheelOptions& options) {
     bool placed = false;
     for (int attempt = 0; attempt < kMaxAttempts && !placed; ++attempt) {
       const Point c(rng.uniform(r, cube - r), rng.uniform(r, cube - r), rng.uniform(r, cube - r));
-      placed = std::all_of(wheels.begin(), wheels.begin() + static_cast<std::ptrdiff_t>(i),
-                           [&](const Placed& o) {
-                             return (c - o.centre).norm() >= r + o.sphere + kClearance;
-                           });
+      placed = std::all_of(
+          wheels.begin(), wheels.begin() + static_cast<std::ptrdiff_t>(i),
+          [&](const Placed& o) { return (c - o.centre).norm() >= r + o.sphere + kClearance; });
       if (placed) wheels[i].centre = c;
     }
     if (!placed) {

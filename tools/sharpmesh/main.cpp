@@ -1,0 +1,99 @@
+// sharpmesh: the command line tool (docs/tool.md is its reference).
+#include "modules/errors.hpp"
+#include "modules/log.hpp"
+#include "tools/sharpmesh/commands.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#ifndef SHARPMESH_VERSION
+#define SHARPMESH_VERSION "0.1.0"  // the project version; CMake may pass the real one
+#endif
+
+namespace {
+
+void print_error(const std::string& message) {
+  std::cerr << "sharpmesh: error: " << message << '\n';
+}
+
+// Log level for the library's logger: -q shows errors only, default info, -v debug,
+// -vv (and more) trace.
+spdlog::level::level_enum log_level(bool quiet, int verbose) {
+  if (quiet) return spdlog::level::err;
+  if (verbose >= 2) return spdlog::level::trace;
+  if (verbose == 1) return spdlog::level::debug;
+  return spdlog::level::info;
+}
+
+int run(int argc, char** argv) {
+  using namespace sharpmesh;
+  using namespace sharpmesh::cli;
+
+  CLI::App app{"sharpmesh " SHARPMESH_VERSION
+               " - quality conforming Delaunay tetrahedralization of PLCs with small angles "
+               "(Rand & Walkington, IMR 2008)",
+               "sharpmesh"};
+  app.set_version_flag("--version", "sharpmesh " SHARPMESH_VERSION);
+  app.require_subcommand(1);
+  app.fallthrough();  // global options may also follow the subcommand
+
+  Context context;
+  int verbose = 0;
+  auto* quiet =
+      app.add_flag("-q,--quiet", context.quiet, "Print no results to stdout and log errors only");
+  app.add_flag("-v,--verbose", verbose, "Log more details (repeat for more: -vv)")->excludes(quiet);
+
+  add_gen_command(app, context);
+  add_convert_command(app, context);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {
+      return app.exit(e);  // --help, --version: printed to stdout, exit 0
+    }
+    print_error(std::string(e.what()) + "\nRun 'sharpmesh --help' for usage.");
+    return kExitBadInput;
+  }
+
+  logger()->set_level(log_level(context.quiet, verbose));
+  if (!context.run) {
+    print_error("no command given; run 'sharpmesh --help' for usage");
+    return kExitBadInput;
+  }
+  try {
+    return context.run();
+  } catch (const InputError& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  } catch (const OutputError& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  } catch (const CLI::ParseError& e) {  // a usage error found while running
+    print_error(e.what());
+    return kExitBadInput;
+  } catch (const MeshingError& e) {
+    print_error(e.what());
+    return kExitFailure;
+  } catch (const std::exception& e) {
+    print_error(std::string("internal error: ") + e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // e.g. allocation failure while setting up
+    print_error(std::string("internal error: ") + e.what());
+  } catch (...) {
+    print_error("internal error: unknown exception");
+  }
+  return sharpmesh::cli::kExitFailure;
+}
