@@ -420,7 +420,7 @@ FacetFace build_facet(const PlcInput& in, std::size_t index, double planarity_to
     }
   }
   const Vec3 nhat = n0.normalized();
-  {
+  if (verts.size() > 3) {  // three points are always coplanar
     double worst = -1;
     Index worst_v = 0;
     for (Index g : verts) {

@@ -148,8 +148,9 @@ class Checker {
   }
 
   std::optional<Violation> point_triangle(Index v, const Prim& t) const {
-    if (plc_.face_has_vertex(t.face, v)) return std::nullopt;
     const auto& tri = tris_[t.id];
+    if (tri[0] == v || tri[1] == v || tri[2] == v || plc_.face_has_vertex(t.face, v))
+      return std::nullopt;
     if (!detail::point_in_triangle(pt(v), pt(tri[0]), pt(tri[1]), pt(tri[2]))) return std::nullopt;
     return make(0, v, 2, t.face, vertex_line(v),
                 detail::vertex_name(in_, v) + " " + detail::fmt_point(pt(v)) + " lies in " +
@@ -213,9 +214,9 @@ class Checker {
         ++common;
       }
     }
-    const std::string both = face_name(a.face) + " and " + face_name(b.face);
     const auto bad = [&](const std::string& how) {
-      return make(2, a.face, 2, b.face, plc_.face(a.face).line, both + " " + how);
+      return make(2, a.face, 2, b.face, plc_.face(a.face).line,
+                  face_name(a.face) + " and " + face_name(b.face) + " " + how);
     };
     const P3 &a0 = pt(ta[0]), &a1 = pt(ta[1]), &a2 = pt(ta[2]);
     const P3 &b0 = pt(tb[0]), &b1 = pt(tb[1]), &b2 = pt(tb[2]);

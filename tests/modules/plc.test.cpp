@@ -9,6 +9,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <random>
 #include <set>
 
 using namespace sharpmesh;
@@ -456,5 +457,88 @@ TEST_CASE("corpus: TetGen's example.poly and pittest1.poly (facet holes, nested 
     for (Index f = 0; f < plc.num_faces(); ++f)
       for (const auto& l : plc.face(f).loops) holes += test::loop_area(plc, f, l) < 0;
     CHECK(holes >= 1);
+  }
+}
+
+TEST_CASE("random star-shaped polygons with star-shaped holes, in tilted planes") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u01(0, 1);
+  for (int it = 0; it < 60; ++it) {
+    CAPTURE(it);
+    const int n = 3 + it * 3;
+    // Plane frame: tilted, so coordinates are rounded off the exact plane.
+    const Vec3 nrm = Vec3(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) + 0.1).normalized();
+    const Vec3 e1 = nrm.unitOrthogonal(), e2 = nrm.cross(e1);
+    const Vec3 origin(u01(rng), u01(rng), u01(rng));
+    InputBuilder b;
+    const auto star = [&](double r0, double r1, int m, bool reverse) {
+      // Stratified angles: consecutive gaps below 1.4 * 2 pi / m < pi, so the polygon is
+      // simple and contains the origin at distance >= r0 cos(1.4 pi / m) from its edges.
+      std::vector<double> ang(m);
+      for (int i = 0; i < m; ++i) ang[i] = 2 * std::numbers::pi * (i + 0.3 + 0.4 * u01(rng)) / m;
+      std::vector<std::uint32_t> poly;
+      double area = 0;
+      std::vector<std::array<double, 2>> uv;
+      for (int i = 0; i < m; ++i) {
+        const double r = r0 + (r1 - r0) * u01(rng);
+        uv.push_back({r * std::cos(ang[i]), r * std::sin(ang[i])});
+      }
+      for (int i = 0; i < m; ++i) {
+        const auto& p = uv[i];
+        const auto& q = uv[(i + 1) % m];
+        area += 0.5 * (p[0] * q[1] - p[1] * q[0]);
+        const Vec3 x = origin + p[0] * e1 + p[1] * e2;
+        poly.push_back(b.point(x.x(), x.y(), x.z()));
+      }
+      if (reverse) std::reverse(poly.begin(), poly.end());
+      return std::pair{poly, area};
+    };
+    auto [outer, area] = star(0.5, 1.0, n, it % 2 == 1);
+    const double inscribed = 0.5 * std::cos(1.4 * std::numbers::pi / n);
+    std::vector<std::vector<std::uint32_t>> polys{outer};
+    std::vector<Vec3> holes;
+    if (it % 3 != 0) {
+      auto [inner, hole_area] = star(0.3 * inscribed, 0.9 * inscribed, 3 + it, it % 4 == 0);
+      polys.push_back(inner);
+      if (it % 3 == 1) {
+        holes.push_back(origin);
+        area -= hole_area;
+      }
+    }
+    b.facet(polys, holes);
+    const Plc plc = Plc::build(b.in, test::no_box());
+    REQUIRE(plc.num_faces() == 1);
+    CHECK(test::face_area(plc, 0) == doctest::Approx(area).epsilon(1e-9));
+    CHECK(plc.face(0).loops.size() == (it % 3 == 1 ? 2u : 1u));
+    CHECK(plc.face(0).interior_segments.size() == (it % 3 == 2 ? std::size_t(3 + it) : 0u));
+    CHECK(plc.face_triangles(0).size() ==
+          (it % 3 == 1 ? std::size_t(n + 3 + it) : it % 3 == 2 ? std::size_t(n + 2 * (3 + it) - 2)
+                                                              : std::size_t(n - 2)));
+    check_faces(plc);
+  }
+}
+
+TEST_CASE("a grid facet: many collinear boundary vertices and isolated points") {
+  for (int k : {2, 3, 7, 20}) {
+    CAPTURE(k);
+    InputBuilder b;
+    std::vector<std::vector<std::uint32_t>> id(k + 1, std::vector<std::uint32_t>(k + 1));
+    for (int i = 0; i <= k; ++i)
+      for (int j = 0; j <= k; ++j) id[i][j] = b.point(i, j, 0.5 * i);  // in a tilted plane
+    std::vector<std::uint32_t> boundary;
+    for (int i = 0; i < k; ++i) boundary.push_back(id[i][0]);
+    for (int j = 0; j < k; ++j) boundary.push_back(id[k][j]);
+    for (int i = k; i > 0; --i) boundary.push_back(id[i][k]);
+    for (int j = k; j > 0; --j) boundary.push_back(id[0][j]);
+    std::vector<std::vector<std::uint32_t>> polys{boundary};
+    for (int i = 1; i < k; ++i)
+      for (int j = 1; j < k; ++j) polys.push_back({id[i][j]});
+    b.facet(polys);
+    const Plc plc = Plc::build(b.in, test::no_box());
+    CHECK(test::face_area(plc, 0) == doctest::Approx(k * k * std::sqrt(1.25)));
+    CHECK(plc.face(0).isolated_points.size() == std::size_t((k - 1) * (k - 1)));
+    CHECK(plc.face(0).boundary_segments.size() == std::size_t(4 * k));
+    CHECK(plc.face_triangles(0).size() == std::size_t(2 * k * k));
+    check_faces(plc);
   }
 }

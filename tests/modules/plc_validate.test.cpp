@@ -4,12 +4,15 @@
 
 #include "io/read_tetgen.hpp"
 #include "modules/errors.hpp"
+#include "modules/plc_exact.hpp"
 #include "tests/modules/plc_fixture.hpp"
 
 #include <doctest/doctest.h>
 
 #include <chrono>
 #include <filesystem>
+#include <random>
+#include <set>
 
 using namespace sharpmesh;
 using sharpmesh::test::InputBuilder;
@@ -414,4 +417,125 @@ TEST_CASE("validation of a 40000-triangle sphere plus a crossing segment (speed 
   const Index inside = b.point(0.1, 0.2, 0.3), outside = b.point(2, 0.1, 0.1);
   b.segment(inside, outside, 0, 99);
   CHECK_REFUSED(build(b.in), ":99:", "intersect");
+}
+
+TEST_CASE("random small inputs: accepted or refused with an InputError, never anything else") {
+  // Points on a 3x3x3 grid, random facets, segments and hole points: most inputs are bad
+  // in some way. Accepted ones are re-checked by brute force over all pairs.
+  std::mt19937 rng(2024);
+  const auto pick = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  int accepted = 0, refused = 0;
+  for (int it = 0; it < 3000; ++it) {
+    CAPTURE(it);
+    InputBuilder b;
+    std::set<std::array<int, 3>> used;
+    const int np = pick(4, 10);
+    while (int(b.in.points.size()) < np) {
+      const std::array<int, 3> c{pick(0, 2), pick(0, 2), pick(0, 2)};
+      if (used.insert(c).second) b.point(c[0], c[1], it % 3 == 0 ? c[2] : 0.5 * c[2] * c[0]);
+    }
+    const int nfac = pick(0, 3);
+    for (int f = 0; f < nfac; ++f) {
+      std::vector<std::vector<std::uint32_t>> polys(pick(1, 2));
+      for (auto& poly : polys) {
+        const int m = pick(1, 5);
+        for (int k = 0; k < m; ++k) poly.push_back(std::uint32_t(pick(0, np - 1)));
+      }
+      std::vector<Vec3> holes;
+      if (pick(0, 3) == 0) holes.push_back(b.in.points[pick(0, np - 1)] * 0.5 + Vec3(0.25, 0.25, 0));
+      b.facet(polys, holes);
+    }
+    for (int s = pick(0, 2); s > 0; --s) b.segment(pick(0, np - 1), pick(0, np - 1));
+    try {
+      const Plc plc = Plc::build(b.in);
+      ++accepted;
+      for (Index s = 0; s < plc.num_segments(); ++s) {
+        const PlcSegment& p = plc.segment(s);
+        if (p.box) continue;
+        for (Index v = 0; v < plc.num_input_points(); ++v)
+          if (v != p.a && v != p.b) CHECK(!detail::point_on_segment(plc.point(v), plc.point(p.a), plc.point(p.b)));
+        for (Index t = s + 1; t < plc.num_segments(); ++t) {
+          const PlcSegment& q = plc.segment(t);
+          if (q.box || q.a == p.a || q.a == p.b || q.b == p.a || q.b == p.b) continue;
+          CHECK(!detail::segments_intersect(plc.point(p.a), plc.point(p.b), plc.point(q.a), plc.point(q.b)));
+        }
+      }
+      for (Index f = 0; f < plc.num_faces(); ++f) {
+        if (plc.face(f).box) continue;
+        for (const auto& t : plc.face_triangles(f))
+          for (Index v = 0; v < plc.num_input_points(); ++v)
+            if (!plc.face_has_vertex(f, v))
+              CHECK(!detail::point_in_triangle(plc.point(v), plc.point(t[0]), plc.point(t[1]), plc.point(t[2])));
+      }
+    } catch (const InputError&) {
+      ++refused;
+    }
+  }
+  MESSAGE(accepted << " accepted, " << refused << " refused");
+  CHECK(accepted > 100);
+  CHECK(refused > 100);
+}
+
+// Benchmarks (skipped by default; run with
+//   test_modules_plc_validate --no-skip -tc='benchmark*'
+// in a Release build). docs/plc.md quotes the figures.
+namespace {
+
+double seconds_to_build(const PlcInput& in) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Plc plc = Plc::build(in);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CHECK(plc.num_faces() == in.facets.size() + 6);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("benchmark: 10^5-face soups" * doctest::skip()) {
+  {  // UV sphere, 250 x 200 quads split into 100000 triangles
+    InputBuilder b;
+    const int nu = 250, nv = 201;
+    const Index north = b.point(0, 0, 1), south = b.point(0, 0, -1);
+    std::vector<Index> grid;
+    for (int j = 1; j < nv; ++j)
+      for (int i = 0; i < nu; ++i) {
+        const double th = std::numbers::pi * j / nv, ph = 2 * std::numbers::pi * i / nu;
+        grid.push_back(b.point(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
+      }
+    const auto g = [&](int i, int j) { return grid[std::size_t(j - 1) * nu + (i % nu)]; };
+    for (int i = 0; i < nu; ++i) {
+      b.facet({{north, g(i, 1), g(i + 1, 1)}});
+      b.facet({{south, g(i + 1, nv - 1), g(i, nv - 1)}});
+      for (int j = 1; j + 1 < nv; ++j) {
+        b.facet({{g(i, j), g(i, j + 1), g(i + 1, j + 1)}});
+        b.facet({{g(i, j), g(i + 1, j + 1), g(i + 1, j)}});
+      }
+    }
+    MESSAGE("sphere, " << b.in.facets.size() << " triangles: " << seconds_to_build(b.in) << " s");
+  }
+  {  // 316 x 316 quads sharing edges, in a tilted plane (off-plane by rounding)
+    InputBuilder b;
+    const int k = 316;
+    for (int i = 0; i <= k; ++i)
+      for (int j = 0; j <= k; ++j) b.point(i * 0.1, j * 0.1, 0.03 * i + 0.07 * j);
+    const auto id = [&](int i, int j) { return std::uint32_t(i * (k + 1) + j); };
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j < k; ++j) b.facet({{id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)}});
+    MESSAGE("tilted grid, " << b.in.facets.size() << " quads: " << seconds_to_build(b.in) << " s");
+  }
+  {  // 100000 disjoint random triangles, one per cell of a 47^3 lattice
+    InputBuilder b;
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> u(0.05, 0.95);
+    const int k = 47;
+    int count = 0;
+    for (int i = 0; i < k && count < 100000; ++i)
+      for (int j = 0; j < k && count < 100000; ++j)
+        for (int l = 0; l < k && count < 100000; ++l, ++count) {
+          std::vector<std::uint32_t> t;
+          for (int c = 0; c < 3; ++c) t.push_back(b.point(i + u(rng), j + u(rng), l + u(rng)));
+          b.facet({t});
+        }
+    MESSAGE("soup, " << b.in.facets.size() << " triangles: " << seconds_to_build(b.in) << " s");
+  }
 }
