@@ -61,7 +61,10 @@ void PlcBuilder::compute_angles(Plc& plc) {
   }
 
   // Segment-face: the angle between segment s at v and face f's plane, where the
-  // projection of s onto the plane lies in the corner at v of one of f's triangles.
+  // projection of s onto the plane lies in the corner at v of one of f's triangles. The
+  // plane is the face's (its normal), not the triangle's: a sliver triangle has no
+  // reliable floating-point normal, and for a face off planar within the tolerance the
+  // two differ by a negligible angle.
   constexpr double kWedgeSlack = 1e-9;  // relative; boundary directions count as inside
   for (Index v = 0; v < nv; ++v) {
     const Vec3& pv = plc.points_[v];
@@ -73,7 +76,7 @@ void PlcBuilder::compute_angles(Plc& plc) {
         const auto& tri = plc.face_tris_[t];
         const int i = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
         const Vec3 eb = plc.points_[tri[(i + 1) % 3]] - pv, ec = plc.points_[tri[(i + 2) % 3]] - pv;
-        const Vec3 n = eb.cross(ec).normalized();
+        const Vec3& n = plc.faces_[f].normal;
         const double h = d.dot(n);
         const Vec3 p = d - h * n;
         const double pn = p.norm();
@@ -81,10 +84,19 @@ void PlcBuilder::compute_angles(Plc& plc) {
         if (pn <= 1e-12) {
           a = 90.0;
         } else {
-          if (eb.cross(p).dot(n) < -kWedgeSlack * eb.norm() * pn ||
-              p.cross(ec).dot(n) < -kWedgeSlack * ec.norm() * pn)
-            continue;  // points outside the face: a segment-segment angle measures it
-          a = std::atan2(std::abs(h), pn) * (180.0 / std::numbers::pi);
+          // Outside the corner (beyond rounding): the nearest direction of the face runs
+          // along a segment of it at v, a segment-segment angle. Within rounding of an
+          // edge of the corner: the angle to that edge (equal to the plane angle when the
+          // projection is exactly on it, and never smaller than the true angle).
+          const double c1 = eb.cross(p).dot(n), c2 = p.cross(ec).dot(n);
+          const double s1 = kWedgeSlack * eb.norm() * pn, s2 = kWedgeSlack * ec.norm() * pn;
+          if (c1 < -s1 || c2 < -s2) continue;
+          if (c1 < 0)
+            a = angle_deg(d, eb);
+          else if (c2 < 0)
+            a = angle_deg(d, ec);
+          else
+            a = std::atan2(std::abs(h), pn) * (180.0 / std::numbers::pi);
         }
         lower(ang.per_vertex[v], a);
         lower(ang.per_segment[s], a);
@@ -94,7 +106,9 @@ void PlcBuilder::compute_angles(Plc& plc) {
     }
   }
 
-  // Face-face: half-planes of the faces at each segment, from the triangles on it.
+  // Face-face: half-planes of the faces at each segment, one per triangle of the face on
+  // it: the direction normal x (b - a) for the triangle's edge a -> b in its
+  // counterclockwise order (the triangle lies on its left).
   struct HalfPlane {
     Index face;
     Vec3 dir;
@@ -107,9 +121,7 @@ void PlcBuilder::compute_angles(Plc& plc) {
         const Index a = tri[(i + 1) % 3], b = tri[(i + 2) % 3];
         const Index s = plc.find_segment(a, b);
         if (s == kNoIndex) continue;
-        const Vec3 e = (plc.points_[b] - plc.points_[a]).normalized();
-        Vec3 w = plc.points_[tri[i]] - plc.points_[a];
-        w -= w.dot(e) * e;
+        const Vec3 w = plc.faces_[f].normal.cross(plc.points_[b] - plc.points_[a]);
         at_segment[s].push_back({f, w.normalized()});
       }
     }

@@ -201,3 +201,18 @@ TEST_CASE("the per-face minimum of a wheel's spokes is the spoke spacing") {
     if (spoke) CHECK(plc.angles().per_face[f] == doctest::Approx(18));
   }
 }
+
+TEST_CASE("a sliver face whose floating-point normal vanishes still measures angles") {
+  // Exactly non-degenerate (orientation -eps^2), but (b - v) x (c - v) rounds to zero.
+  const double eps = std::ldexp(1.0, -52);
+  InputBuilder b;
+  const Index v = b.point(0, 0, 0);
+  b.facet({{v, b.point(1, 1 + eps, 0), b.point(1 + eps, 1 + 2 * eps, 0)}});
+  const double c = std::cos(std::numbers::pi / 6) / std::sqrt(2.0), s = 0.5;
+  b.segment(v, b.point(c, c, s));
+  const Plc plc = Plc::build(b.in);
+  CHECK(plc.face(0).normal.norm() == doctest::Approx(1));
+  CHECK(std::abs(plc.face(0).normal.z()) == doctest::Approx(1));
+  CHECK(plc.angles().min_segment_face == doctest::Approx(30).epsilon(1e-6));
+  CHECK(plc.angles().min_segment_segment < 1e-10);  // the sliver's own corner, ~eps^2 rad
+}
