@@ -28,7 +28,9 @@ foreach(_t ${_tests})
     SHARPMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHARPMESH_BINARY_DIR="${PROJECT_BINARY_DIR}")
   sharpmesh_warnings(${_exe})
-  if(TARGET sharpmesh_tool)
+  # Only the tool's own tests run the built executable (so a broken tool never blocks
+  # building the unit tests of the libraries).
+  if(TARGET sharpmesh_tool AND _name MATCHES "^tools/")
     add_dependencies(${_exe} sharpmesh_tool)
     target_compile_definitions(${_exe} PRIVATE SHARPMESH_TOOL="$<TARGET_FILE:sharpmesh_tool>")
   endif()
