@@ -898,6 +898,7 @@ void Delaunay3::insert_existing_vertex(VertexId v, TetId t0, std::vector<VertexI
       if (tet_conflict(tets, pts, grains, u, p, pgrain)) {
         U.n[0] |= kMark;
         cav[ncav++] = u;
+        for (int k = 0; k < 4; ++k) __builtin_prefetch(tets + ((U.n[k] & kMask) >> 2));
         finite_old += U.v[3] != kInf ? 1 : 0;
       } else {
         U.n[1] |= kMark;
@@ -1154,7 +1155,10 @@ void Delaunay3::insert(std::span<const Vec3> points, std::vector<VertexId>* vert
   bo.seed = options_.seed;
   std::vector<std::uint32_t> order = brio_order(points, bo);
   peak_used_bytes_ = std::max(peak_used_bytes_, order.capacity() * sizeof(std::uint32_t));
-  for (std::uint32_t idx : order) {
+  constexpr std::size_t kAhead = 16;  // the input is read in BRIO order: prefetch it
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (k + kAhead < order.size()) __builtin_prefetch(points[order[k + kAhead]].data());
+    const std::uint32_t idx = order[k];
     const double q[3] = {points[idx][0], points[idx][1], points[idx][2]};
     const TetId start =
         last_vertex_ < num_vertices_ ? vertex_tet_[last_vertex_] : start_tet(kNoVertex);

@@ -72,7 +72,7 @@ Grid make_grid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int bits = 
 int bits_for(std::size_t n) {
   int log2n = 0;
   while ((std::size_t{1} << log2n) < n && log2n < 62) ++log2n;
-  return std::clamp((log2n + 2) / 3 + 3, 4, kBits);
+  return std::clamp((log2n + 2) / 3 + 3, 4, 19);
 }
 
 std::uint32_t cell(double x, double lo, double scale, int bits) {
@@ -111,11 +111,7 @@ struct Keyed {
   std::uint32_t index;
 };
 
-void sort_by_key(std::span<const Eigen::Vector3d> points, const Grid& g,
-                 std::span<std::uint32_t> indices, std::vector<Keyed>& buf) {
-  buf.resize(indices.size());
-  for (std::size_t i = 0; i < indices.size(); ++i)
-    buf[i] = Keyed{key_of(g, points[indices[i]]), indices[i]};
+void sort_keyed(std::span<const Eigen::Vector3d> points, std::vector<Keyed>& buf) {
   std::sort(buf.begin(), buf.end(), [&](const Keyed& a, const Keyed& b) {
     if (a.key != b.key) return a.key < b.key;
     const auto& p = points[a.index];
@@ -124,6 +120,14 @@ void sort_by_key(std::span<const Eigen::Vector3d> points, const Grid& g,
       if (p[k] != q[k]) return p[k] < q[k];
     return a.index < b.index;
   });
+}
+
+void sort_by_key(std::span<const Eigen::Vector3d> points, const Grid& g,
+                 std::span<std::uint32_t> indices, std::vector<Keyed>& buf) {
+  buf.resize(indices.size());
+  for (std::size_t i = 0; i < indices.size(); ++i)
+    buf[i] = Keyed{key_of(g, points[indices[i]]), indices[i]};
+  sort_keyed(points, buf);
   for (std::size_t i = 0; i < indices.size(); ++i) indices[i] = buf[i].index;
 }
 
@@ -153,25 +157,34 @@ std::vector<std::uint32_t> brio_order(std::span<const Eigen::Vector3d> points,
                                       const BrioOptions& options) {
   const std::size_t n = points.size();
   std::vector<std::uint32_t> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
-  std::uint64_t state = options.seed;
-  for (std::size_t i = n; i > 1; --i) {  // Fisher-Yates
-    const std::size_t j = static_cast<std::size_t>(next_random(state) % i);
-    std::swap(order[i - 1], order[j]);
-  }
+  if (n == 0) return order;
   Eigen::Vector3d lo, hi;
   bounding_box(points, lo, hi);
-  const Grid g = make_grid(lo, hi, bits_for(n));
+  const Grid g = make_grid(lo, hi, bits_for(n));  // 3 * bits <= 57: 6 bits left for the round
+  // Rounds: a point is in round K - k with probability ratio^k (1 - ratio) (k < K), the
+  // first round taking the rest, K the least count with n ratio^K <= min_round. The draw
+  // is a hash of (seed, index), so each point's round does not depend on the others.
   const double ratio = std::clamp(options.ratio, 0.0, 0.95);
   const std::size_t min_round = std::max<std::size_t>(options.min_round, 1);
-  std::vector<Keyed> buf;
-  std::size_t end = n;
-  while (end > 0) {
-    std::size_t begin = 0;
-    if (end > min_round) begin = static_cast<std::size_t>(static_cast<double>(end) * ratio);
-    sort_by_key(points, g, std::span<std::uint32_t>(order).subspan(begin, end - begin), buf);
-    end = begin;
+  int rounds = 0;
+  std::uint64_t threshold[64];  // threshold[k] = ratio^(k+1) in 0.64 fixed point
+  double expect = static_cast<double>(n), power = 1.0;
+  while (expect > static_cast<double>(min_round) && rounds < 63 && ratio > 0) {
+    expect *= ratio;
+    power *= ratio;
+    threshold[rounds++] = static_cast<std::uint64_t>(std::ldexp(power, 64) * (1 - 1e-12));
   }
+  std::vector<Keyed> buf(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t state = options.seed ^ (0xD1B54A32D192ED03ULL * (i + 1));
+    const std::uint64_t u = next_random(state);
+    int k = 0;
+    while (k < rounds && u < threshold[k]) ++k;
+    const auto round = static_cast<std::uint64_t>(rounds - k);
+    buf[i] = Keyed{(round << 57) | key_of(g, points[i]), static_cast<std::uint32_t>(i)};
+  }
+  sort_keyed(points, buf);
+  for (std::size_t i = 0; i < n; ++i) order[i] = buf[i].index;
   return order;
 }
 

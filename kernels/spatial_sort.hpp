@@ -14,8 +14,9 @@
 namespace sharpmesh {
 
 struct BrioOptions {
-  // Rounds: the last round holds the fraction (1 - ratio) of the points, the round before
-  // it (1 - ratio) of the rest, and so on; a set of at most `min_round` points is one round.
+  // Rounds: each point lands in the last round with probability 1 - ratio, in the one
+  // before it with probability ratio (1 - ratio), and so on; the first round (expected
+  // size at most `min_round`) takes the rest.
   double ratio = 0.125;
   std::size_t min_round = 64;
   std::uint64_t seed = 0x5eed5eedULL;  // deterministic pseudo-random round assignment
@@ -28,13 +29,14 @@ std::uint64_t hilbert_index(const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
 
 // Sorts `indices` (into `points`) along the Hilbert curve over the bounding box of all of
 // `points`, on a grid of 2^b cells per axis with b adapted to points.size() (a few
-// hundred cells per point, b <= 21); ties (points in one cell) are ordered by coordinates,
+// hundred cells per point, b <= 19); ties (points in one cell) are ordered by coordinates,
 // then by index, so the order is deterministic and equal points are consecutive.
 void hilbert_sort(std::span<const Eigen::Vector3d> points, std::span<std::uint32_t> indices);
 
 // A permutation of 0..points.size()-1 in BRIO order, each round Hilbert-sorted as by
 // hilbert_sort (same box and grid for every round, so the rounds follow the same curve). Equal points end up
-// consecutive within a round. Temporary memory: about 16 bytes per point, freed on return.
+// consecutive within a round. Temporary memory: 16 bytes per point, freed on return; the
+// points are read sequentially.
 std::vector<std::uint32_t> brio_order(std::span<const Eigen::Vector3d> points,
                                       const BrioOptions& options = BrioOptions());
 

@@ -58,11 +58,16 @@ TEST_CASE("hilbert_sort and brio_order are deterministic permutations") {
   CHECK(s1 == sorted);
   opt.seed = 99;
   CHECK(sharpmesh::brio_order(pts, opt) != o1);
-  // The last round (the final 1 - ratio of the order) is Hilbert-sorted.
-  const std::size_t begin = static_cast<std::size_t>(pts.size() * opt.ratio);
-  std::vector<std::uint32_t> last(o1.begin() + begin, o1.end());
+  // The last round holds about 1 - ratio of the points (binomial: 4462 +- 24 of 5100) and
+  // is Hilbert-sorted.
+  const std::size_t tail = 4200;
+  std::vector<std::uint32_t> last(o1.end() - tail, o1.end());
   auto resorted = last;
   sharpmesh::hilbert_sort(pts, resorted);
   CHECK(resorted == last);
+  std::vector<std::uint32_t> longer(o1.end() - 4800, o1.end());
+  auto resorted2 = longer;
+  sharpmesh::hilbert_sort(pts, resorted2);
+  CHECK(resorted2 != longer);  // reaches into an earlier round
   CHECK(sharpmesh::brio_order(std::vector<Vector3d>{}).empty());
 }
