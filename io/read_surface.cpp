@@ -147,7 +147,10 @@ bool contains_text(std::string_view data, std::string_view word) {
 }
 
 void expect_keyword(TextScanner& in, std::string_view word) {
-  const std::string_view t = in.token_continued("'" + std::string(word) + "'");
+  std::string quoted = "'";  // (not "'" + std::string: GCC 12 -Wrestrict false positive)
+  quoted += word;
+  quoted += '\'';
+  const std::string_view t = in.token_continued(quoted);
   if (!iequals(t, word)) {
     in.fail("expected '" + std::string(word) + "', found " + quote_token(t));
   }
