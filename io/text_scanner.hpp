@@ -21,7 +21,8 @@ std::size_t capped_reserve(std::uint64_t count, std::size_t file_size,
                            std::size_t min_bytes_per_item);
 
 // Splits text into lines and whitespace-separated tokens. A `comment` character starts a
-// comment running to the end of its line; '\r' counts as white space (CRLF files).
+// comment running to the end of its line ('\n': no comments); '\r' counts as white space
+// (CRLF files).
 // The scanner works record by record: next_record() moves to the next line that holds a
 // token; token()/real()/integer() take tokens from the current line only, and the
 // *_continued forms move on to following lines when the current one is used up (for
