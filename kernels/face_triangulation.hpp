@@ -45,6 +45,7 @@
 #include <span>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "kernels/constructions.hpp"
@@ -263,7 +264,8 @@ class FaceTriangulation {
   // Requires is_classified(). Ghosts are outside.
   bool is_inside(TriangleId t) const { return (tris_[t].flags & kInsideFlag) != 0; }
   // Exact (orient2d on the frame coordinates; the 3D overload projects p first): inside,
-  // on a boundary constraint (or a vertex of one) or outside. Requires is_classified().
+  // on a boundary constraint (or a vertex of one) or outside. Throws std::logic_error
+  // unless is_classified().
   FacePosition face_position(const Vec2& q, VertexId hint = kNoVertex) const;
   FacePosition face_position(const Vec3& p, VertexId hint = kNoVertex) const {
     return face_position(to_local(p), hint);
@@ -414,8 +416,16 @@ class FaceTriangulation {
   bool classification_consistent_ = true;
 
   // Scratch of the mutating operations.
+  struct BoundaryEdge {
+    VertexId x, y;         // counterclockwise as seen from the region being replaced
+    std::uint32_t outer;   // reference of the half-edge outside the region
+    std::uint8_t bits;     // constraint (bit 0) and boundary (bit 1) bits of the edge
+  };
   std::vector<TriangleHandle> raw_created_, raw_removed_;
   bool recording_ = false;
+  std::vector<TriangleId> cavity_, created_;
+  std::vector<BoundaryEdge> boundary_;
+  std::vector<std::uint32_t> vmap_;  // per vertex (+1 slot for the infinite vertex)
 
   static std::uint64_t key(VertexId a, VertexId b) {
     return a < b ? (std::uint64_t(a) << 32) | b : (std::uint64_t(b) << 32) | a;
@@ -434,14 +444,15 @@ class FaceTriangulation {
   bool conflict(TriangleId t, const double* q) const;
   Location walk(const double* q, TriangleId start) const;
   TriangleId start_triangle(VertexId hint) const;
-  void collect_cavity(const double* q, const Location& loc, std::vector<TriangleId>& cavity) const;
+  std::uint32_t collect_cavity(const double* q, const Location& loc,
+                               std::vector<TriangleId>& cavity) const;
   void reclassify_created();
 
   // Constraints (face_triangulation_constraints.cpp).
-  void trace(VertexId s, const double* q, VertexId target, Trace& out) const;
+  void trace(VertexId s, const double* q, Trace& out) const;
   void set_edge_bits(TriangleId t, int i, std::uint8_t bits);
   void insert_piece(VertexId a, VertexId b, std::uint8_t bits);
-  void restore_delaunay(VertexId a, VertexId b);
+  void restore_delaunay(std::vector<std::pair<VertexId, VertexId>>& stack);
   void flip(TriangleId t, int i);
 };
 
