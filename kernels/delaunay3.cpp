@@ -374,7 +374,13 @@ Delaunay3::Delaunay3() : scratch_(new Scratch) {}
 Delaunay3::Delaunay3(std::span<const Vec3> points, std::vector<VertexId>* vertex_of,
                      const Options& options)
     : options_(options), scratch_(new Scratch) {
-  insert(points, vertex_of);
+  try {
+    insert(points, vertex_of);
+  } catch (...) {  // no destructor runs for a constructor that throws
+    clear_storage();
+    delete scratch_;
+    throw;
+  }
 }
 
 Delaunay3::~Delaunay3() {
