@@ -28,6 +28,9 @@ foreach(_t ${_tests})
     SHARPMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHARPMESH_BINARY_DIR="${PROJECT_BINARY_DIR}")
   sharpmesh_warnings(${_exe})
+  if(TARGET sharpmesh_gen AND _name MATCHES "^tools/")
+    target_link_libraries(${_exe} PRIVATE sharpmesh_gen)
+  endif()
   # Only the tool's own tests run the built executable (so a broken tool never blocks
   # building the unit tests of the libraries).
   if(TARGET sharpmesh_tool AND _name MATCHES "^tools/")

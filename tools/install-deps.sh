@@ -9,6 +9,7 @@ packages=(
   libgmp-dev            # tests only: exact rational reference arithmetic
   tetgen                # benchmarks: the peer we compare against
   libcgal-dev           # benchmarks: optional CGAL Delaunay_triangulation_3 comparison
+  valgrind              # benchmarks: callgrind instruction counts (valgrind/callgrind.h)
   gmsh python3-meshio   # tests: the written .msh/.mesh/.vtu files load in gmsh and meshio
   python3-vtk9          # tests: the .vtu loads in VTK's XML reader (the one ParaView uses)
 )
