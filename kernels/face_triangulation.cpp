@@ -366,13 +366,13 @@ std::uint32_t FaceTriangulation::collect_cavity(const double* q, const Location&
   return e;
 }
 
-void FaceTriangulation::insert_vertex(VertexId v, const Location& loc) {
-  const double* q = pt(v);
-  std::vector<TriangleId>& cavity = cavity_;
-  const std::uint32_t e = collect_cavity(q, loc, cavity);
+// The boundary of a cavity (marked with stamp e), counterclockwise as seen from inside,
+// into boundary_. False unless the cavity is a disk with every vertex on its boundary,
+// star-shaped from q (every finite boundary edge strictly visible), and bounded by no
+// constraint it also lies beyond.
+bool FaceTriangulation::cavity_boundary(const double* q, std::uint32_t e,
+                                        const std::vector<TriangleId>& cavity) {
   const auto& stamp = scratch().stamp;
-
-  // Boundary edges of the cavity, counterclockwise as seen from inside.
   std::vector<BoundaryEdge>& boundary = boundary_;
   boundary.clear();
   for (const TriangleId t : cavity) {
@@ -380,18 +380,47 @@ void FaceTriangulation::insert_vertex(VertexId v, const Location& loc) {
     for (int i = 0; i < 3; ++i) {
       const TriangleId u = T.n[i] >> 2;
       const bool is_cons = (T.cons >> i) & 1u;
-      if (!is_cons && stamp[u] == e) continue;
-      if (is_cons && stamp[u] == e)
-        throw std::logic_error("FaceTriangulation: cavity on both sides of a constraint");
+      if (stamp[u] == e) {
+        if (is_cons) return false;  // the cavity on both sides of a constraint
+        continue;
+      }
       const VertexId x = T.v[(i + 1) % 3], y = T.v[(i + 2) % 3];
-      if (x != kInf && y != kInf && orient(pt(x), pt(y), q) <= 0)
-        throw std::logic_error("FaceTriangulation: cavity not star-shaped");
+      if (x != kInf && y != kInf && orient(pt(x), pt(y), q) <= 0) return false;
       boundary.push_back({x, y, T.n[i], detail::ft::edge_bits(T.cons, i)});
     }
   }
-  if (boundary.size() != cavity.size() + 2)
-    throw std::logic_error("FaceTriangulation: cavity is not a disk");
+  if (boundary.size() != cavity.size() + 2) return false;  // an interior vertex or a hole
+  // One boundary edge starts at each boundary vertex (a simple cycle).
+  if (vmap_.size() < gid_.size() + 1) vmap_.resize(gid_.size() + 1, kNone);
+  const std::size_t inf_slot = gid_.size();
+  bool simple = true;
+  std::size_t k = 0;
+  for (; k < boundary.size(); ++k) {
+    const std::size_t sx = boundary[k].x == kInf ? inf_slot : boundary[k].x;
+    if (vmap_[sx] != kNone) {
+      simple = false;
+      break;
+    }
+    vmap_[sx] = static_cast<std::uint32_t>(k);
+  }
+  for (std::size_t j = 0; j < k; ++j) vmap_[boundary[j].x == kInf ? inf_slot : boundary[j].x] = kNone;
+  return simple;
+}
 
+void FaceTriangulation::insert_vertex(VertexId v, const Location& loc) {
+  const double* q = pt(v);
+  std::vector<TriangleId>& cavity = cavity_;
+  const std::uint32_t e = collect_cavity(q, loc, cavity);
+  if (!cavity_boundary(q, e, cavity))
+    throw std::logic_error("FaceTriangulation: cavity not a star-shaped disk (broken invariant)");
+  fill_cavity(v, cavity);
+  last_vertex_ = v;
+}
+
+// Replaces the cavity (its boundary in boundary_) by the triangles joining v to the
+// boundary edges; created_ receives them.
+void FaceTriangulation::fill_cavity(VertexId v, const std::vector<TriangleId>& cavity) {
+  const std::vector<BoundaryEdge>& boundary = boundary_;
   const std::uint8_t flag = tris_[cavity[0]].flags & kInsideFlag;
   for (const TriangleId t : cavity) free_tri(t);
 
@@ -437,7 +466,6 @@ void FaceTriangulation::insert_vertex(VertexId v, const Location& loc) {
     for (int i = 0; i < 3; ++i)
       if (T.v[i] != kInf) vtri_[T.v[i]] = t;
   }
-  last_vertex_ = v;
 }
 
 }  // namespace sharpmesh

@@ -221,8 +221,8 @@ class FaceTriangulation {
                             std::vector<VertexId>* vertex_of = nullptr);
 
   // Inserts the constraint segment between two vertices (needs dimension() == 2): the
-  // crossed edges are removed and the two pseudo-polygons on either side retriangulated
-  // (constrained Delaunay), so (a, b) becomes an edge. A vertex exactly on the open
+  // edges it crosses are flipped away (Sloan 1993) and Lawson flips restore the
+  // constrained Delaunay property, so (a, b) becomes an edge. A vertex exactly on the open
   // segment splits the constraint there (result.chain lists the pieces' vertices). An
   // existing constraint keeps its tag (unless it had none); a boundary kind toggles the
   // boundary count. Fails with `crossing` (nothing modified) if the segment crosses an
@@ -441,6 +441,8 @@ class FaceTriangulation {
   void end_changes(Changes* changes);
   void build_from_pending(VertexId apex);
   void insert_vertex(VertexId v, const Location& loc);
+  bool cavity_boundary(const double* q, std::uint32_t e, const std::vector<TriangleId>& cavity);
+  void fill_cavity(VertexId v, const std::vector<TriangleId>& cavity);
   bool conflict(TriangleId t, const double* q) const;
   Location walk(const double* q, TriangleId start) const;
   TriangleId start_triangle(VertexId hint) const;

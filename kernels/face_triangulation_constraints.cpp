@@ -380,7 +380,63 @@ FaceTriangulation::SplitResult FaceTriangulation::split_constraint_2d(VertexId a
     return res;
   }
   const double q[2] = {q0[0] + 0.0, q0[1] + 0.0};
-  // Read-only checks: walking from a and from b to q, nothing but (a, b) may be in the way.
+  const ConstraintInfo info = it->second;
+  const std::uint8_t bits = info.kind == ConstraintKind::boundary ? 3 : 1;
+
+  // Fast path (the usual case: q close to the segment). With (a, b) unmarked, grow the
+  // cavity of q from the finite triangles beside (a, b) (and the ghost beside it if q
+  // conflicts with it). If that cavity is a disk star-shaped from q, joining q to its
+  // boundary makes a valid triangulation with edges (a, q) and (q, b) (a and b are on the
+  // boundary); Lawson flips on the new triangles' edges then give the constrained
+  // Delaunay triangulation, which is unique, so the result is the same as the general
+  // path's. Otherwise restore the mark and take the general path.
+  {
+    TriangleId t;
+    int i;
+    if (!find_edge(a, b, t, i)) throw std::logic_error("FaceTriangulation: constraint not an edge");
+    if (tris_[t].v[2] == kInf) {
+      const TriangleId u = neighbor(t, i);
+      i = neighbor_edge(t, i);
+      t = u;
+    }
+    const TriangleId other = neighbor(t, i);
+    set_edge_bits(t, i, 0);
+    Location seed{t, LocateType::on_edge, static_cast<std::uint8_t>(i)};
+    if (tris_[other].v[2] == kInf && !conflict(other, q)) seed.type = LocateType::in_triangle;
+    std::vector<TriangleId>& cavity = cavity_;
+    const std::uint32_t e = collect_cavity(q, seed, cavity);
+    if (cavity_boundary(q, e, cavity)) {
+      begin_changes();
+      constraints_.erase(it);
+      res.vertex = add_vertex(Vec2(q[0], q[1]), id);
+      fill_cavity(res.vertex, cavity);
+      last_vertex_ = res.vertex;
+      std::vector<std::pair<VertexId, VertexId>> stack;
+      for (const TriangleId c : created_) {
+        const Tri& C = tris_[c];
+        for (int j = 0; j < 3; ++j)
+          if (C.v[(j + 1) % 3] != kInf && C.v[(j + 2) % 3] != kInf)
+            stack.emplace_back(C.v[(j + 1) % 3], C.v[(j + 2) % 3]);
+      }
+      constraints_[key(a, res.vertex)] = info;
+      constraints_[key(res.vertex, b)] = info;
+      for (const VertexId w : {a, b}) {
+        TriangleId te;
+        int ie;
+        if (!find_edge(w, res.vertex, te, ie))
+          throw std::logic_error("FaceTriangulation: split halves are not edges");
+        set_edge_bits(te, ie, bits);
+      }
+      restore_delaunay(stack);
+      if (!classification_stale_) reclassify_created();
+      end_changes(changes);
+      return res;
+    }
+    set_edge_bits(t, i, bits);
+  }
+
+  // General path. Read-only checks: walking from a and from b to q, nothing but (a, b)
+  // may be in the way.
   Trace tr;
   for (const VertexId s : {a, b}) {
     trace(s, q, tr);
@@ -421,8 +477,6 @@ FaceTriangulation::SplitResult FaceTriangulation::split_constraint_2d(VertexId a
   // Modify: drop the constraint, restore the Delaunay property around it, insert q, and
   // insert the two halves (which by the checks above pass through no vertex and cross no
   // constraint).
-  const ConstraintInfo info = it->second;
-  const std::uint8_t bits = info.kind == ConstraintKind::boundary ? 3 : 1;
   begin_changes();
   constraints_.erase(it);
   TriangleId t;

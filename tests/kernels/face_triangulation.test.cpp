@@ -155,6 +155,25 @@ void check_cdt_brute_force(const FT& ft) {
   REQUIRE(bad.empty());
 }
 
+// The same vertices (shuffled) and constraints inserted into a fresh triangulation: the
+// constrained Delaunay triangulation is unique, so it must equal ft whatever the history.
+FT rebuild(const FT& ft, std::uint64_t seed) {
+  FT out(ft.origin(), ft.u(), ft.v());
+  std::vector<VertexId> order(ft.num_vertices());
+  for (VertexId v = 0; v < order.size(); ++v) order[v] = v;
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
+  for (const VertexId v : order) REQUIRE(out.insert_2d(ft.point(v), ft.global_id(v)).inserted());
+  ft.for_each_constraint([&](VertexId a, VertexId b, const FT::ConstraintInfo& info) {
+    const auto r = out.insert_constraint(out.find_vertex(ft.global_id(a)),
+                                         out.find_vertex(ft.global_id(b)), info.kind, info.tag);
+    REQUIRE(r.status == Status::ok);
+    REQUIRE(r.chain.size() == 2);
+  });
+  out.classify();
+  return out;
+}
+
 std::vector<Vec2> random_points(std::size_t n, std::uint64_t seed, double scale = 1.0) {
   std::mt19937_64 rng(seed);
   std::vector<Vec2> p(n);
@@ -662,6 +681,7 @@ TEST_CASE("splitting a constraint many times") {
   CHECK(inside_area2(ft) == shoelace2(corners));  // about 18 (corners rounded by the frame)
   CHECK(ft.is_classified());
   check_cdt_brute_force(ft);
+  CHECK(triangle_set(rebuild(ft, 3)) == triangle_set(ft));
   // Split the hull (boundary) constraints too: the face grows or shrinks by slivers of
   // rounding width, the classification follows.
   for (int k = 0; k < 200; ++k) {
@@ -689,6 +709,41 @@ TEST_CASE("splitting a constraint many times") {
   std::vector<TriangleId> after;
   ft.for_each_inside_triangle([&](TriangleId t) { after.push_back(t); });
   CHECK(before == after);
+  const FT fresh = rebuild(ft, 4);
+  CHECK(triangle_set(fresh) == triangle_set(ft));
+  CHECK(inside_area2(fresh) == inside_area2(ft));
+}
+
+TEST_CASE("splits at points well off the segment") {
+  // The split point far from the segment (the caller's business): the fast path's cavity
+  // is not star-shaped, the general path (unmark, Lawson, insert, re-insert halves) runs.
+  FT ft = make_xy();
+  const auto pts = random_points(300, 97, 10.0);
+  for (std::size_t k = 0; k < pts.size(); ++k) ft.insert_2d(pts[k], k);
+  const VertexId a = ft.insert_2d(Vec2(1, 5), 1000).vertex, b = ft.insert_2d(Vec2(9, 5), 1001).vertex;
+  REQUIRE(ft.insert_constraint(a, b, Kind::interior, 5).status == Status::ok);
+  std::uint32_t id = 2000;
+  std::vector<VertexId> chain{a, b};
+  std::mt19937_64 rng(98);
+  int done = 0;
+  for (int it = 0; it < 60; ++it) {
+    const std::size_t i = rng() % (chain.size() - 1);
+    const Vec2 m = 0.5 * (ft.point(chain[i]) + ft.point(chain[i + 1])) +
+                   Vec2(0, (static_cast<double>(rng() % 1000) - 500) * 6e-4 * (ft.point(chain[i]) - ft.point(chain[i + 1])).norm());
+    const auto before = triangle_set(ft);
+    const auto r = ft.split_constraint_2d(chain[i], chain[i + 1], m, id++);
+    if (r.status == Status::ok) {
+      chain.insert(chain.begin() + static_cast<std::ptrdiff_t>(i) + 1, r.vertex);
+      ++done;
+    } else {
+      CHECK((r.status == Status::crossing || r.status == Status::vertex_on_segment));
+      CHECK(triangle_set(ft) == before);
+    }
+    require_valid(ft);
+  }
+  CHECK(done > 30);
+  check_cdt_brute_force(ft);
+  CHECK(triangle_set(rebuild(ft, 5)) == triangle_set(ft));
 }
 
 TEST_CASE("split_constraint refuses what it cannot do, modifying nothing") {
@@ -990,4 +1045,86 @@ TEST_CASE("conflict regions from several threads agree with the serial ones") {
   CHECK(vertex_of[0] == ft.find_vertex(0));
   CHECK(vertex_of[1] == vertex_of[2]);
   require_valid(ft);
+}
+
+#ifndef FT_STRESS_ROUNDS
+#define FT_STRESS_ROUNDS 6
+#endif
+
+TEST_CASE("random operation sequences keep the triangulation valid") {
+  // Interleaved point insertions (random, on a coarse grid, or within rounding of a
+  // constraint), constraint insertions (some crossing and refused), splits at perturbed
+  // midpoints and removals, on random and grid data; validity after every few operations,
+  // conflict regions against cavities, and the brute-force CDT check at the end.
+  for (std::uint64_t round = 0; round < FT_STRESS_ROUNDS; ++round) {
+    std::mt19937_64 rng(1000 + round);
+    auto uni = [&]() { return static_cast<double>(rng() >> 11) * 0x1p-53; };
+    const bool grid = round % 2 == 1;
+    FT ft = make_xy();
+    std::uint32_t id = 0;
+    std::vector<std::array<VertexId, 2>> cons;
+    auto random_point = [&]() {
+      if (grid) return Vec2(static_cast<double>(rng() % 12), static_cast<double>(rng() % 12));
+      return Vec2(12 * uni(), 12 * uni());
+    };
+    for (int k = 0; k < 30; ++k) ft.insert_2d(random_point(), id++);
+    for (int op = 0; op < 600; ++op) {
+      const int kind = static_cast<int>(rng() % 10);
+      if (kind < 4) {
+        Vec2 q = random_point();
+        if (kind == 3 && !cons.empty()) {  // near (or exactly on) a constraint
+          const auto& c = cons[rng() % cons.size()];
+          const double t = uni();
+          q = (1 - t) * ft.point(c[0]) + t * ft.point(c[1]);
+          if (rng() % 2) q[rng() % 2] = std::nextafter(q[rng() % 2], rng() % 2 ? 1e9 : -1e9);
+        }
+        FT::ConflictRegion region;
+        ft.conflict_region(q, FT::kNoVertex, region);
+        FT::Changes ch;
+        const auto r = ft.insert_2d(q, id++, FT::kNoVertex, &ch);
+        REQUIRE(r.status == region.status);
+        if (r.status == Status::ok) {
+          auto removed = ch.removed;
+          auto expect = region.triangles;
+          std::sort(removed.begin(), removed.end());
+          std::sort(expect.begin(), expect.end());
+          REQUIRE(removed == expect);
+        }
+      } else if (kind < 7) {
+        if (ft.num_vertices() < 2) continue;
+        const auto a = static_cast<VertexId>(rng() % ft.num_vertices());
+        const auto b = static_cast<VertexId>(rng() % ft.num_vertices());
+        if (a == b) continue;
+        const auto r = ft.insert_constraint(a, b, rng() % 3 ? Kind::interior : Kind::boundary);
+        if (r.status == Status::ok)
+          for (std::size_t j = 0; j + 1 < r.chain.size(); ++j) cons.push_back({r.chain[j], r.chain[j + 1]});
+        else
+          REQUIRE(r.status == Status::crossing);
+      } else if (kind < 9) {
+        if (cons.empty()) continue;
+        const std::size_t ci = rng() % cons.size();
+        const auto c = cons[ci];
+        if (!ft.is_constraint(c[0], c[1])) continue;
+        Vec2 m = 0.5 * (ft.point(c[0]) + ft.point(c[1]));
+        if (rng() % 2) m[rng() % 2] += (uni() - 0.5) * 1e-9;
+        const auto r = ft.split_constraint_2d(c[0], c[1], m, id++);
+        if (r.status == Status::ok) {
+          cons[ci] = {c[0], r.vertex};
+          cons.push_back({r.vertex, c[1]});
+        }
+      } else {
+        if (cons.empty()) continue;
+        const std::size_t ci = rng() % cons.size();
+        ft.remove_constraint(cons[ci][0], cons[ci][1]);
+        cons.erase(cons.begin() + static_cast<std::ptrdiff_t>(ci));
+      }
+      if (op % 50 == 0) require_valid(ft);
+    }
+    require_valid(ft);
+    for (const auto& c : cons)
+      if (ft.is_constraint(c[0], c[1])) REQUIRE(ft.is_edge(c[0], c[1]));
+    check_cdt_brute_force(ft);
+    ft.classify();
+    require_valid(ft);
+  }
 }
