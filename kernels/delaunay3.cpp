@@ -14,6 +14,13 @@
 #include <unordered_map>
 #include <utility>
 
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <memory>
+
 #include "kernels/predicates.hpp"
 #include "kernels/spatial_sort.hpp"
 
@@ -1149,6 +1156,417 @@ Delaunay3::InsertResult Delaunay3::insert(const Vec3& p, VertexId hint,
   return r;
 }
 
+// ---------------------------------------------------------------------------------------
+// Parallel insertion of one BRIO round.
+//
+// The round's points, already deduplicated and given their vertex ids in BRIO order (so
+// ids do not depend on the thread count), are split into `threads` contiguous pieces of
+// the Hilbert order; each thread inserts its piece. A thread locks every tet it reads (a
+// byte per tet slot, compare-and-swap from 0 to its id), along its walk and its cavity
+// search and the outer tets it will glue to; if a lock is held by another thread it
+// undoes its marks, releases its locks and defers the point, which is inserted
+// sequentially after the round. No tet is modified before all of an insertion's locks
+// are held, and a tet is only reachable through its neighbours, which are locked too, so
+// every insertion sees and leaves a consistent tetrahedralization. New tets come from a
+// private free list or from chunks of slots reserved with one atomic counter. Every
+// insertion is exact, so the result is the unique perturbed Delaunay tetrahedralization.
+
+struct Delaunay3Access {
+  using Location = Delaunay3::Location;
+  using LocateType = Delaunay3::LocateType;
+  static constexpr std::size_t kChunk = 4096;
+
+  struct Shared {
+    Delaunay3& d;
+    std::atomic<std::uint8_t>* locks;
+    std::atomic<std::size_t> next_slot;
+    std::size_t capacity;
+  };
+
+  struct Worker {
+    Shared* sh;
+    std::uint8_t id;
+    std::vector<TetId> locked, cav, rej, created;
+    std::vector<std::uint32_t> bnd;
+    std::vector<Delaunay3::Scratch::EdgeSlot> edges;
+    std::uint32_t stamp = 0;
+    TetId free_head = Delaunay3::kNoTet;
+    std::size_t nfree = 0;
+    std::size_t chunk_next = 0, chunk_end = 0;
+    std::vector<std::pair<std::size_t, std::size_t>> unused;  // failed chunk grabs
+    std::ptrdiff_t alive_delta = 0, finite_delta = 0;
+    TetId last_tet = Delaunay3::kNoTet;
+    TetId some_infinite = Delaunay3::kNoTet;
+    std::vector<VertexId> deferred;
+
+    bool lock(TetId t) {
+      std::atomic<std::uint8_t>& l = sh->locks[t];
+      if (l.load(std::memory_order_relaxed) == id) return true;
+      std::uint8_t expected = 0;
+      if (!l.compare_exchange_strong(expected, id, std::memory_order_acquire,
+                                     std::memory_order_relaxed))
+        return false;
+      locked.push_back(t);
+      return true;
+    }
+    void release() {
+      for (TetId t : locked) sh->locks[t].store(0, std::memory_order_release);
+      locked.clear();
+    }
+    bool fail(Tet* tets, std::size_t ncav, std::size_t nrej) {
+      for (std::size_t i = 0; i < ncav; ++i) tets[cav[i]].n[0] &= kMask;
+      for (std::size_t i = 0; i < nrej; ++i) tets[rej[i]].n[1] &= kMask;
+      release();
+      return false;
+    }
+    // Slots for n new tets, so that no insertion runs out of them half-way.
+    bool reserve_slots(std::size_t n) {
+      if (nfree + (chunk_end - chunk_next) >= n) return true;
+      const std::size_t want = std::max(kChunk, n);
+      const std::size_t s = sh->next_slot.fetch_add(want, std::memory_order_relaxed);
+      if (s + want > sh->capacity) {
+        unused.emplace_back(s, want);
+        return false;
+      }
+      if (chunk_next < chunk_end) unused.emplace_back(chunk_next, chunk_end - chunk_next);
+      chunk_next = s;
+      chunk_end = s + want;
+      return true;
+    }
+  };
+
+  // Inserts vertex v (already stored) or returns false having changed nothing.
+  static bool insert_locked(Worker& w, VertexId v) {
+    Delaunay3& d = w.sh->d;
+    Tet* const tets = d.tets_;
+    const double* const pts = d.points_;
+    const std::int8_t* const grains = d.grain_;
+    const double* p = pt(pts, v);
+    const int pgrain = grains[v];
+    TetId t = w.last_tet;
+    if (t == Delaunay3::kNoTet || !w.lock(t) || tets[t].v[0] == Delaunay3::kDeadMark) {
+      // The last tet was destroyed by another thread: start from the incident tet of the
+      // piece's previous vertex instead (any live tet will do).
+      w.release();
+      t = v > 0 ? std::atomic_ref<TetId>(d.vertex_tet_[v - 1]).load(std::memory_order_relaxed)
+                : Delaunay3::kNoTet;
+      if (t == Delaunay3::kNoTet || t >= w.sh->capacity || !w.lock(t) ||
+          tets[t].v[0] == Delaunay3::kDeadMark)
+        return w.fail(tets, 0, 0);
+    }
+    // Walk (as locate_from, locking each tet before reading it).
+    int came = -1;
+    std::uint64_t rnd = 0x9E3779B97F4A7C15ULL ^ (static_cast<std::uint64_t>(v) << 20);
+    for (int step = 0;; ++step) {
+      if (step > 4096) return w.fail(tets, 0, 0);
+      const Tet& T = tets[t];
+      int next = -1;
+      if (T.v[3] == kInf) {
+        const int q = std::min(std::min<int>(grains[T.v[0]], grains[T.v[1]]),
+                               std::min<int>(grains[T.v[2]], pgrain));
+        if (orient3d_sign(pt(pts, T.v[0]), pt(pts, T.v[1]), pt(pts, T.v[2]), p, q) > 0) break;
+        next = 3;
+      } else {
+        const double* vp[4] = {pt(pts, T.v[0]), pt(pts, T.v[1]), pt(pts, T.v[2]),
+                               pt(pts, T.v[3])};
+        double D[4][3];
+        for (int i = 0; i < 4; ++i)
+          for (int k = 0; k < 3; ++k) D[i][k] = vp[i][k] - p[k];
+        const double mx = max4(std::fabs(D[0][0]), std::fabs(D[1][0]), std::fabs(D[2][0]),
+                               std::fabs(D[3][0]));
+        const double my = max4(std::fabs(D[0][1]), std::fabs(D[1][1]), std::fabs(D[2][1]),
+                               std::fabs(D[3][1]));
+        const double mz = max4(std::fabs(D[0][2]), std::fabs(D[1][2]), std::fabs(D[2][2]),
+                               std::fabs(D[3][2]));
+        const double lo = std::min(mx, std::min(my, mz));
+        const double hi = std::max(mx, std::max(my, mz));
+        const bool filter_ok = lo >= kO3Lo && hi <= kO3Hi;
+        const double bound = kO3Bound * (mx * my * mz);
+        rnd ^= rnd << 13;
+        rnd ^= rnd >> 7;
+        rnd ^= rnd << 17;
+        const int first = static_cast<int>((rnd >> 20) & 3);
+        int zeros = 0;
+        for (int kk = 0; kk < 4; ++kk) {
+          const int j = (first + kk) & 3;
+          if (j == came) continue;
+          const int* f = kFaceIdx[j];
+          double det = det3(D[f[0]], D[f[1]], D[f[2]]);
+          if (j == 0 || j == 2) det = -det;
+          int sg = 0;
+          if (filter_ok) sg = det > bound ? 1 : (det < -bound ? -1 : 0);
+          if (sg == 0) {
+            const double* wv[4] = {vp[0], vp[1], vp[2], vp[3]};
+            wv[j] = p;
+            sg = orient3d_sign(wv[0], wv[1], wv[2], wv[3], tet_grain(grains, T, pgrain));
+          }
+          if (sg < 0) {
+            next = j;
+            break;
+          }
+          if (sg == 0) ++zeros;
+        }
+        if (next < 0 && zeros == 3) return w.fail(tets, 0, 0);  // duplicate: not here
+        if (next < 0) break;
+      }
+      const std::uint32_t r = T.n[next] & kMask;
+      if (!w.lock(r >> 2)) return w.fail(tets, 0, 0);
+      came = T.v[3] == kInf ? -1 : static_cast<int>(r & 3);
+      t = r >> 2;
+    }
+    // Cavity, locking every tet tested and, for infinite ones, the finite tet behind.
+    std::size_t ncav = 1, nrej = 0, nb = 0;
+    if (w.cav.size() < 64) w.cav.resize(64);
+    if (w.rej.size() < 64) w.rej.resize(64);
+    if (w.bnd.size() < 64) w.bnd.resize(64);
+    std::ptrdiff_t finite_old = tets[t].v[3] != kInf ? 1 : 0;
+    tets[t].n[0] |= kMark;
+    w.cav[0] = t;
+    for (std::size_t i = 0; i < ncav; ++i) {
+      const TetId c = w.cav[i];
+      if (ncav + 4 > w.cav.size()) w.cav.resize(2 * w.cav.size());
+      if (nrej + 4 > w.rej.size()) w.rej.resize(2 * w.rej.size());
+      if (nb + 4 > w.bnd.size()) w.bnd.resize(2 * w.bnd.size());
+      for (std::uint32_t j = 0; j < 4; ++j) {
+        const TetId u = (tets[c].n[j] & kMask) >> 2;
+        if (!w.lock(u)) return w.fail(tets, ncav, nrej);
+        Tet& U = tets[u];
+        if (U.n[0] & kMark) continue;
+        if (U.n[1] & kMark) {
+          w.bnd[nb++] = c * 4 + j;
+          continue;
+        }
+        if (U.v[3] == kInf && !w.lock((U.n[3] & kMask) >> 2)) return w.fail(tets, ncav, nrej);
+        if (tet_conflict(tets, pts, grains, u, p, pgrain)) {
+          U.n[0] |= kMark;
+          w.cav[ncav++] = u;
+          finite_old += U.v[3] != kInf ? 1 : 0;
+          for (int k = 0; k < 4; ++k) {
+            const TetId x = (U.n[k] & kMask) >> 2;
+            __builtin_prefetch(tets + x);
+            __builtin_prefetch(w.sh->locks + x);
+          }
+        } else {
+          U.n[1] |= kMark;
+          w.rej[nrej++] = u;
+          w.bnd[nb++] = c * 4 + j;
+        }
+      }
+    }
+    if (!w.reserve_slots(nb)) return w.fail(tets, ncav, nrej);
+    // Take and lock the new tets' slots before changing anything: a dead slot can still be
+    // some other thread's stale walk start (it then locks it, sees it dead and gives up).
+    if (w.created.size() < nb) w.created.resize(2 * nb);
+    for (std::size_t b = 0; b < nb; ++b) {
+      TetId nt;
+      if (w.free_head != Delaunay3::kNoTet) {
+        nt = w.free_head;
+        w.free_head = tets[nt].n[0];
+        --w.nfree;
+      } else {
+        nt = static_cast<TetId>(w.chunk_next++);
+        tets[nt].v[0] = Delaunay3::kDeadMark;
+      }
+      w.created[b] = nt;
+      if (!w.lock(nt)) {
+        for (std::size_t k = 0; k <= b; ++k) {  // back to the free list, still dead
+          tets[w.created[k]].n[0] = w.free_head;
+          w.free_head = w.created[k];
+          ++w.nfree;
+        }
+        return w.fail(tets, ncav, nrej);
+      }
+    }
+    for (std::size_t i = 0; i < nrej; ++i) tets[w.rej[i]].n[1] &= kMask;
+    // Fill and glue (edge hash, as the sequential path for large cavities).
+    std::size_t tsize = 64;
+    while (tsize < 3 * nb) tsize *= 2;
+    if (w.edges.size() < tsize) {
+      w.edges.assign(tsize, Delaunay3::Scratch::EdgeSlot{0, 0, 0});
+      w.stamp = 0;
+    }
+    if (++w.stamp == 0) {
+      for (auto& e : w.edges) e.stamp = 0;
+      w.stamp = 1;
+    }
+    const std::size_t hmask = tsize - 1;
+    std::ptrdiff_t finite_new = 0;
+    for (std::size_t b = 0; b < nb; ++b) {
+      const TetId c = w.bnd[b] >> 2;
+      const std::uint32_t j = w.bnd[b] & 3;
+      const TetId nt = w.created[b];
+      Tet& N = tets[nt];
+      const Tet& C = tets[c];
+      for (int k = 0; k < 4; ++k) N.v[k] = C.v[k];
+      N.v[j] = v;
+      const std::uint32_t outer = C.n[j] & kMask;
+      N.n[j] = outer;
+      tets[outer >> 2].n[outer & 3] = nt * 4 + j;
+      if (N.v[3] != kInf)
+        ++finite_new;
+      else
+        w.some_infinite = nt;
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t i = kThrough[j][k];
+        VertexId e0 = N.v[kEdge[j][i][0]], e1 = N.v[kEdge[j][i][1]];
+        if (e0 > e1) std::swap(e0, e1);
+        const std::uint64_t key = (static_cast<std::uint64_t>(e0) << 32) | e1;
+        std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 32) & hmask;
+        for (;;) {
+          auto& e = w.edges[h];
+          if (e.stamp != w.stamp) {
+            e.key = key;
+            e.ref = nt * 4 + i;
+            e.stamp = w.stamp;
+            break;
+          }
+          if (e.key == key) {
+            N.n[i] = e.ref;
+            tets[e.ref >> 2].n[e.ref & 3] = nt * 4 + i;
+            break;
+          }
+          h = (h + 1) & hmask;
+        }
+      }
+    }
+    for (std::size_t b = 0; b < nb; ++b) {
+      const Tet& N = tets[w.created[b]];
+      for (int k = 0; k < 4; ++k)
+        if (N.v[k] != kInf)
+          std::atomic_ref<TetId>(d.vertex_tet_[N.v[k]])
+              .store(w.created[b], std::memory_order_relaxed);
+    }
+    for (std::size_t i = 0; i < ncav; ++i) {  // to the private free list
+      const TetId c = w.cav[i];
+      tets[c].v[0] = Delaunay3::kDeadMark;
+      tets[c].n[0] = w.free_head;
+      w.free_head = c;
+      ++w.nfree;
+    }
+    w.alive_delta += static_cast<std::ptrdiff_t>(nb) - static_cast<std::ptrdiff_t>(ncav);
+    w.finite_delta += finite_new - finite_old;
+    w.last_tet = w.created[0];
+    w.release();
+    return true;
+  }
+
+  static void insert_round_parallel(Delaunay3& d, std::span<const Vec3> points,
+                                    std::span<const std::uint32_t> order,
+                                    std::vector<VertexId>* vertex_of, unsigned threads,
+                                    bool check_existing) {
+    // 1. Duplicates: equal points are consecutive in the round; points equal to vertices
+    //    inserted before this batch are found by a (read-only, parallel) locate.
+    std::vector<VertexId> dup(order.size(), Delaunay3::kNoVertex);
+    if (check_existing) {
+      tbb::task_arena arena(std::min(static_cast<int>(threads), tbb::info::default_concurrency()));
+      arena.execute([&] {
+        tbb::parallel_for(std::size_t{0}, order.size(), [&](std::size_t k) {
+          const Location loc = d.locate(points[order[k]]);
+          if (loc.type == LocateType::on_vertex) dup[k] = d.tets_[loc.tet].v[loc.i];
+        });
+      });
+    }
+    // 2. Vertex ids in BRIO order.
+    const auto first = static_cast<VertexId>(d.num_vertices_);
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const std::uint32_t idx = order[k];
+      if (dup[k] == Delaunay3::kNoVertex && k > 0 && points[idx] == points[order[k - 1]])
+        dup[k] = dup[k - 1];  // the vertex of the equal predecessor
+      if (dup[k] != Delaunay3::kNoVertex) {
+        ++d.num_duplicates_;
+        if (vertex_of != nullptr) (*vertex_of)[idx] = dup[k];
+        continue;
+      }
+      const double q[3] = {points[idx][0], points[idx][1], points[idx][2]};
+      const VertexId v = d.add_vertex(q);
+      dup[k] = v;
+      if (vertex_of != nullptr) (*vertex_of)[idx] = v;
+    }
+    const auto last = static_cast<VertexId>(d.num_vertices_);
+    const std::size_t count = last - first;
+    if (count == 0) return;
+    // 3. Room: slots and one lock byte per slot.
+    d.grow_tets(d.num_tet_slots_ + static_cast<std::size_t>(7.5 * static_cast<double>(count)) +
+                2 * kChunk * threads);
+    Shared sh{d, nullptr, {d.num_tet_slots_}, d.tet_capacity_};
+    auto locks = std::make_unique<std::atomic<std::uint8_t>[]>(d.tet_capacity_);
+    for (std::size_t i = 0; i < d.tet_capacity_; ++i) locks[i].store(0, std::memory_order_relaxed);
+    sh.locks = locks.get();
+    std::vector<Worker> workers(threads);
+    const TetId seed_tet = d.vertex_tet_[d.last_vertex_];
+    for (unsigned i = 0; i < threads; ++i) {
+      workers[i].sh = &sh;
+      workers[i].id = static_cast<std::uint8_t>(i + 1);
+      workers[i].last_tet = seed_tet;
+    }
+    // Each piece starts its walk from the tet of the piece's first point's predecessor
+    // in the previous round's geometry: use a locate per piece start.
+    for (unsigned i = 0; i < threads; ++i) {
+      const VertexId v0 = first + static_cast<VertexId>(count * i / threads);
+      const Location loc = d.locate_from(d.point_data(v0), d.grain_[v0], seed_tet, v0);
+      workers[i].last_tet = loc.tet;
+    }
+    // 4. In parallel.
+    tbb::task_arena arena(std::min(static_cast<int>(threads), tbb::info::default_concurrency()));
+    arena.execute([&] {
+      tbb::parallel_for(0u, threads, [&](unsigned i) {
+        Worker& w = workers[i];
+        const VertexId b = first + static_cast<VertexId>(count * i / threads);
+        const VertexId e = first + static_cast<VertexId>(count * (i + 1) / threads);
+        for (VertexId v = b; v < e; ++v)
+          if (!insert_locked(w, v)) w.deferred.push_back(v);
+      });
+    });
+    // 5. Merge: slots, free lists, counts.
+    const std::size_t final_slots = std::min(sh.next_slot.load(), sh.capacity);
+    for (Worker& w : workers) {
+      if (w.chunk_next < w.chunk_end) w.unused.emplace_back(w.chunk_next, w.chunk_end - w.chunk_next);
+      for (const auto& [s0, n] : w.unused)
+        for (std::size_t t = s0; t < std::min(s0 + n, final_slots); ++t) {
+          d.tets_[t].v[0] = Delaunay3::kDeadMark;
+          d.tets_[t].n[0] = w.free_head;
+          w.free_head = static_cast<TetId>(t);
+        }
+    }
+    d.num_tet_slots_ = final_slots;
+    for (Worker& w : workers) {
+      for (TetId t = w.free_head; t != Delaunay3::kNoTet;) {
+        const TetId nx = d.tets_[t].n[0];
+        d.tets_[t].n[0] = d.free_head_;
+        d.free_head_ = t;
+        ++d.num_free_;
+        t = nx;
+      }
+      d.num_alive_tets_ = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(d.num_alive_tets_) + w.alive_delta);
+      d.num_finite_tets_ = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(d.num_finite_tets_) + w.finite_delta);
+      if (w.some_infinite != Delaunay3::kNoTet && d.is_alive(w.some_infinite) &&
+          d.is_infinite(w.some_infinite))
+        d.infinite_tet_ = w.some_infinite;
+    }
+    if (!d.is_alive(d.infinite_tet_) || !d.is_infinite(d.infinite_tet_))
+      for (TetId t = 0; t < d.num_tet_slots_; ++t)
+        if (d.is_alive(t) && d.is_infinite(t)) {
+          d.infinite_tet_ = t;
+          break;
+        }
+    // 6. The deferred points, sequentially.
+    for (Worker& w : workers)
+      for (VertexId v : w.deferred) {
+        TetId start = d.infinite_tet_;
+        if (d.last_vertex_ < d.num_vertices_ && d.vertex_tet_[d.last_vertex_] != Delaunay3::kNoTet)
+          start = d.vertex_tet_[d.last_vertex_];
+        const Location loc = d.locate_from(d.point_data(v), d.grain_[v], start, v);
+        if (loc.type == LocateType::on_vertex)
+          throw std::logic_error("Delaunay3: parallel insertion met an undetected duplicate");
+        d.insert_existing_vertex(v, loc.tet, nullptr);
+        d.last_vertex_ = v;
+      }
+    d.last_vertex_ = last - 1;
+    if (d.vertex_tet_[d.last_vertex_] == Delaunay3::kNoTet)
+      throw std::logic_error("Delaunay3: parallel insertion lost a vertex");
+  }
+};
+
 void Delaunay3::insert(std::span<const Vec3> points, std::vector<VertexId>* vertex_of) {
   if (vertex_of != nullptr) vertex_of->assign(points.size(), kNoVertex);
   if (points.empty()) return;
@@ -1159,19 +1577,34 @@ void Delaunay3::insert(std::span<const Vec3> points, std::vector<VertexId>* vert
   reserve(num_vertices_ + points.size());
   BrioOptions bo;
   bo.seed = options_.seed;
-  std::vector<std::uint32_t> order = brio_order(points, bo);
-  peak_used_bytes_ = std::max(peak_used_bytes_, order.capacity() * sizeof(std::uint32_t));
-  constexpr std::size_t kAhead = 16;  // the input is read in BRIO order: prefetch it
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    if (k + kAhead < order.size()) __builtin_prefetch(points[order[k + kAhead]].data());
-    const std::uint32_t idx = order[k];
-    const double q[3] = {points[idx][0], points[idx][1], points[idx][2]};
-    const TetId start =
-        last_vertex_ < num_vertices_ ? vertex_tet_[last_vertex_] : start_tet(kNoVertex);
-    const InsertResult r = insert_point(q, start, nullptr);
-    if (vertex_of != nullptr) (*vertex_of)[idx] = r.vertex;
-  }
+  std::vector<std::size_t> rounds;
+  std::vector<std::uint32_t> order = brio_order(points, bo, &rounds);
   const std::size_t extra = order.capacity() * sizeof(std::uint32_t);
+  peak_used_bytes_ = std::max(peak_used_bytes_, extra);
+  unsigned threads = options_.threads;
+  if (threads == 0) threads = static_cast<unsigned>(tbb::this_task_arena::max_concurrency());
+  threads = std::clamp(threads, 1u, 64u);
+  const bool had_vertices = num_vertices_ > 0;
+  rounds.push_back(order.size());
+  for (std::size_t r = 0; r + 1 < rounds.size(); ++r) {
+    const std::size_t b = rounds[r], e = rounds[r + 1];
+    if (threads > 1 && e - b >= std::max<std::size_t>(options_.parallel_round, 1) * threads &&
+        num_alive_tets_ > 0) {
+      Delaunay3Access::insert_round_parallel(*this, points, std::span(order).subspan(b, e - b),
+                                             vertex_of, threads, had_vertices);
+      continue;
+    }
+    constexpr std::size_t kAhead = 16;  // the input is read in BRIO order: prefetch it
+    for (std::size_t k = b; k < e; ++k) {
+      if (k + kAhead < e) __builtin_prefetch(points[order[k + kAhead]].data());
+      const std::uint32_t idx = order[k];
+      const double q[3] = {points[idx][0], points[idx][1], points[idx][2]};
+      const TetId start =
+          last_vertex_ < num_vertices_ ? vertex_tet_[last_vertex_] : start_tet(kNoVertex);
+      const InsertResult res = insert_point(q, start, nullptr);
+      if (vertex_of != nullptr) (*vertex_of)[idx] = res.vertex;
+    }
+  }
   note_peak();
   peak_used_bytes_ = std::max(peak_used_bytes_, memory_stats().used_bytes + extra);
 }

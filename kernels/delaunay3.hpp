@@ -35,6 +35,12 @@ struct Delaunay3Options {
   // Seed of the BRIO rounds' pseudo-random assignment (batch insertion). The
   // tetrahedralization does not depend on it, only the running time does.
   std::uint64_t seed = 0x5eed5eedULL;
+  // Threads for batch insertion (oneTBB): 1 = sequential, 0 = TBB's default. The set of
+  // tets, the vertex ids and vertex_of do not depend on it; tet ids do.
+  unsigned threads = 1;
+  // A BRIO round is inserted in parallel only if it has at least this many points per
+  // thread (below it the threads' start-up and border conflicts cost more than they save).
+  std::size_t parallel_round = 20000;
 };
 
 class Delaunay3 {
@@ -118,8 +124,14 @@ class Delaunay3 {
   InsertResult insert(const Vec3& p, VertexId hint = kNoVertex,
                       std::vector<VertexId>* neighbors = nullptr);
 
-  // Batch insertion in BRIO/Hilbert order; vertex_of as in the range constructor.
+  // Batch insertion in BRIO/Hilbert order; vertex_of as in the range constructor. Large
+  // rounds are inserted by options().threads threads (partitioned along the Hilbert
+  // curve, tets locked by atomic ownership, a point whose cavity meets another thread's
+  // locks is retried sequentially after the round).
   void insert(std::span<const Vec3> points, std::vector<VertexId>* vertex_of = nullptr);
+
+  const Options& options() const { return options_; }
+  void set_options(const Options& options) { options_ = options; }
 
   // Point location by a stochastic visibility walk from `hint` (terminates on any input).
   Location locate(const Vec3& p, VertexId hint = kNoVertex) const;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <utility>
 
 namespace sharpmesh {
@@ -154,7 +155,8 @@ void hilbert_sort(std::span<const Eigen::Vector3d> points, std::span<std::uint32
 }
 
 std::vector<std::uint32_t> brio_order(std::span<const Eigen::Vector3d> points,
-                                      const BrioOptions& options) {
+                                      const BrioOptions& options,
+                                      std::vector<std::size_t>* round_starts) {
   const std::size_t n = points.size();
   std::vector<std::uint32_t> order(n);
   if (n == 0) return order;
@@ -176,7 +178,16 @@ std::vector<std::uint32_t> brio_order(std::span<const Eigen::Vector3d> points,
   }
   std::vector<Keyed> buf(n);
   for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t state = options.seed ^ (0xD1B54A32D192ED03ULL * (i + 1));
+    // The draw hashes the coordinates: equal points share their round (and, sorted by
+    // coordinates within a key, end up consecutive).
+    std::uint64_t state = options.seed;
+    for (int k = 0; k < 3; ++k) {
+      const double x = points[i][k] + 0.0;  // -0.0 -> +0.0
+      std::uint64_t bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      state ^= bits;
+      state = next_random(state);
+    }
     const std::uint64_t u = next_random(state);
     int k = 0;
     while (k < rounds && u < threshold[k]) ++k;
@@ -184,7 +195,12 @@ std::vector<std::uint32_t> brio_order(std::span<const Eigen::Vector3d> points,
     buf[i] = Keyed{(round << 57) | key_of(g, points[i]), static_cast<std::uint32_t>(i)};
   }
   sort_keyed(points, buf);
-  for (std::size_t i = 0; i < n; ++i) order[i] = buf[i].index;
+  if (round_starts != nullptr) round_starts->clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    order[i] = buf[i].index;
+    if (round_starts != nullptr && (i == 0 || (buf[i].key >> 57) != (buf[i - 1].key >> 57)))
+      round_starts->push_back(i);
+  }
   return order;
 }
 

@@ -34,10 +34,13 @@ std::uint64_t hilbert_index(const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
 void hilbert_sort(std::span<const Eigen::Vector3d> points, std::span<std::uint32_t> indices);
 
 // A permutation of 0..points.size()-1 in BRIO order, each round Hilbert-sorted as by
-// hilbert_sort (same box and grid for every round, so the rounds follow the same curve). Equal points end up
-// consecutive within a round. Temporary memory: 16 bytes per point, freed on return; the
-// points are read sequentially.
+// hilbert_sort (same box and grid for every round, so the rounds follow the same curve).
+// A point's round is drawn from a hash of its coordinates and the seed, so equal points
+// share a round and end up consecutive. If round_starts is given it receives the position
+// in the order where each round begins. Temporary memory: 16 bytes per point, freed on
+// return; the points are read sequentially.
 std::vector<std::uint32_t> brio_order(std::span<const Eigen::Vector3d> points,
-                                      const BrioOptions& options = BrioOptions());
+                                      const BrioOptions& options = BrioOptions(),
+                                      std::vector<std::size_t>* round_starts = nullptr);
 
 }  // namespace sharpmesh

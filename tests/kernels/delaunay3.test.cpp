@@ -434,3 +434,50 @@ TEST_CASE("non-finite coordinates are refused") {
   CHECK_THROWS_AS(Delaunay3{bad}, std::invalid_argument);
   CHECK(check_valid(dt) == "ok");
 }
+
+TEST_CASE("parallel batch insertion: same tets and vertex ids for 1, 2 and 3 threads") {
+  struct Case {
+    const char* name;
+    std::vector<Vec3> pts;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"uniform", random_points(12000, 11)});
+  cases.push_back({"grid 22^3", grid_points(22)});
+  for (const Case& c : cases) {
+    CAPTURE(c.name);
+    std::vector<VertexId> vid1;
+    const Delaunay3 seq(c.pts, &vid1);
+    const auto expected = tet_set(seq);
+    for (unsigned threads : {2u, 3u}) {
+      CAPTURE(threads);
+      Delaunay3::Options opt;
+      opt.threads = threads;
+      opt.parallel_round = 500;  // small rounds in parallel too: many border conflicts
+      std::vector<VertexId> vid;
+      const Delaunay3 par(c.pts, &vid, opt);
+      CHECK(check_valid(par) == "ok");
+      CHECK(vid == vid1);
+      CHECK(par.num_finite_tets() == seq.num_finite_tets());
+      CHECK(tet_set(par) == expected);
+    }
+  }
+  // Into an existing mesh, with points equal to existing vertices and to each other.
+  auto base = grid_points(8, 0.125);
+  auto batch = random_points(10000, 12);
+  for (int i = 0; i < 200; ++i) batch.push_back(base[static_cast<std::size_t>(i) * 2]);
+  for (int i = 0; i < 200; ++i) batch.push_back(batch[static_cast<std::size_t>(i) * 7]);
+  std::vector<VertexId> vb1, vb2;
+  Delaunay3 a(base);
+  a.insert(batch, &vb1);
+  Delaunay3::Options opt;
+  opt.threads = 2;
+  opt.parallel_round = 500;
+  Delaunay3 b(base, nullptr, opt);
+  b.insert(batch, &vb2);
+  CHECK(check_valid(b) == "ok");
+  CHECK(vb1 == vb2);
+  CHECK(b.num_duplicates() == 400);
+  CHECK(b.num_vertices() == a.num_vertices());
+  for (std::size_t i = 0; i < batch.size(); ++i) CHECK(b.point(vb2[i]) == batch[i]);
+  CHECK(tet_set(a) == tet_set(b));
+}
