@@ -7,6 +7,7 @@
 #include "io/read_input.hpp"
 #include "io/read_tetgen_mesh.hpp"
 #include "modules/plc.hpp"
+#include "tests/io/check_fixture.hpp"
 
 #include <Eigen/Geometry>
 #include <doctest/doctest.h>
@@ -19,41 +20,10 @@
 #include <vector>
 
 using namespace sharpmesh;
+using check_test::grid_id;
+using check_test::kuhn_grid;
 
 namespace {
-
-// The Freudenthal-Kuhn triangulation of an n x n x n grid of unit cells: each cell split
-// into 6 tets around its diagonal from (0,0,0) to (1,1,1); the cells' triangulations match
-// across shared faces. Vertex (i,j,k) has id i + (n+1)(j + (n+1)k). Delaunay, with every
-// cell's 8 corners cospherical.
-TetMesh kuhn_grid(int n) {
-  TetMesh m;
-  const int s = n + 1;
-  const auto vid = [s](int i, int j, int k) { return static_cast<std::uint32_t>(i + s * (j + s * k)); };
-  for (int k = 0; k <= n; ++k)
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) m.points.emplace_back(i, j, k);
-  const int perms[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        for (int p = 0; p < 6; ++p) {
-          int c[3] = {i, j, k};
-          std::array<std::uint32_t, 4> t{};
-          t[0] = vid(c[0], c[1], c[2]);
-          for (int step = 0; step < 3; ++step) {
-            ++c[perms[p][step]];
-            t[step + 1] = vid(c[0], c[1], c[2]);
-          }
-          if (p >= 3) std::swap(t[1], t[2]);  // odd permutations are left-handed
-          m.tets.push_back(t);
-        }
-  return m;
-}
-
-std::uint32_t grid_id(int n, int i, int j, int k) {
-  return static_cast<std::uint32_t>(i + (n + 1) * (j + (n + 1) * k));
-}
 
 // The cube [0, size]^3 as a PlcInput: 8 corners, 6 square facets.
 PlcInput cube_input(double size) {
