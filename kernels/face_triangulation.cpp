@@ -655,7 +655,19 @@ void FaceTriangulation::neighbors(VertexId v, std::vector<VertexId>& out) const 
   out.clear();
   if (v >= vtri_.size()) throw std::out_of_range("FaceTriangulation: vertex id out of range");
   if (!triangulated_) {
-    // Collinear vertices: the neighbours along the line.
+    // Collinear vertices: the neighbours along the line (lexicographic order).
+    auto less = [&](VertexId x, VertexId y) {
+      return pt(x)[0] != pt(y)[0] ? pt(x)[0] < pt(y)[0] : pt(x)[1] < pt(y)[1];
+    };
+    VertexId before = kNoVertex, after = kNoVertex;
+    for (const VertexId w : pending_) {
+      if (w == v) continue;
+      if (less(w, v) && (before == kNoVertex || less(before, w))) before = w;
+      if (less(v, w) && (after == kNoVertex || less(w, after))) after = w;
+    }
+    if (before != kNoVertex) out.push_back(before);
+    if (after != kNoVertex) out.push_back(after);
+    std::sort(out.begin(), out.end());
     return;
   }
   const TriangleId t0 = vtri_[v];

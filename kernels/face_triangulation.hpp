@@ -284,7 +284,7 @@ class FaceTriangulation {
   // Triangles incident to v, counterclockwise around it (ghosts too if include_ghosts).
   void incident_triangles(VertexId v, std::vector<TriangleId>& out,
                           bool include_ghosts = false) const;
-  // Finite vertices adjacent to v (sorted).
+  // Finite vertices adjacent to v (sorted); while dimension() < 2, its neighbours on the line.
   void neighbors(VertexId v, std::vector<VertexId>& out) const;
   // The triangle t and edge index i with edge (a, b) and t to the left of a -> b; false if
   // (a, b) is not an edge.

@@ -41,6 +41,11 @@ void FaceTriangulation::trace(VertexId s, const double* q, Trace& out) const {
   out.vertex = kNoVertex;
   out.triangle = kNoTriangle;
   const double* ps = pt(s);
+  if (detail::ft::same_point(ps, q)) {
+    out.end = End::vertex_q;
+    out.vertex = s;
+    return;
+  }
   // The triangle around s whose angle at s contains the direction of q.
   const TriangleId t0 = vtri_[s];
   TriangleId t = t0, found = kNoTriangle;
@@ -231,6 +236,8 @@ FaceTriangulation::ConstraintResult FaceTriangulation::insert_constraint(VertexI
   Trace tr;
   res.chain.push_back(a);
   for (VertexId s = a; s != b;) {
+    if (res.chain.size() > gid_.size())
+      throw std::logic_error("FaceTriangulation: segment walk does not advance");
     trace(s, pt(b), tr);
     for (const auto& [t, i] : tr.crossed) {
       if (is_constraint_edge(t, i)) {
@@ -380,6 +387,13 @@ FaceTriangulation::SplitResult FaceTriangulation::split_constraint_2d(VertexId a
     return res;
   }
   const double q[2] = {q0[0] + 0.0, q0[1] + 0.0};
+  for (const VertexId w : {a, b}) {
+    if (detail::ft::same_point(pt(w), q)) {
+      res.status = Status::duplicate;
+      res.vertex = w;
+      return res;
+    }
+  }
   const ConstraintInfo info = it->second;
   const std::uint8_t bits = info.kind == ConstraintKind::boundary ? 3 : 1;
 

@@ -379,6 +379,13 @@ TEST_CASE("degenerate sets: grid, cocircular lattice points, collinear runs, dup
     CHECK(dup.status == Status::duplicate);
     CHECK(ft.global_id(dup.vertex) == 19);  // 19 * 17 % 40 == 3
     CHECK(ft.find_vertex(999) == FT::kNoVertex);
+    std::vector<VertexId> nb;
+    ft.neighbors(19, nb);  // the points k = 2 and k = 4 along the line
+    CHECK(nb == std::vector<VertexId>{12, 26});
+    FT::ConflictRegion region;
+    ft.conflict_region(Vec2(1, 5), FT::kNoVertex, region);
+    CHECK(region.vertices.size() == 40);
+    CHECK(ft.insert_constraint(0, 1, Kind::interior).status == Status::degenerate);
     REQUIRE(ft.insert_2d(Vec2(1, 5), 100).inserted());
     CHECK(ft.dimension() == 2);
     require_valid(ft);
@@ -756,6 +763,8 @@ TEST_CASE("split_constraint refuses what it cannot do, modifying nothing") {
   const auto before = triangle_set(ft);
   CHECK(ft.split_constraint_2d(a, c, Vec2(1, 1.5), 10).status == Status::not_a_constraint);
   CHECK(ft.split_constraint_2d(a, b, Vec2(1, 1), 10).status == Status::duplicate);
+  CHECK(ft.split_constraint_2d(a, b, Vec2(0, 0), 10).status == Status::duplicate);
+  CHECK(ft.split_constraint_2d(a, b, Vec2(4, 0), 10).vertex == b);
   // p on the other constraint (c, e): c + 0.5 (e - c) = (1.5, 2)
   const auto on = ft.split_constraint_2d(a, b, Vec2(1.5, 2), 10);
   CHECK(on.status == Status::on_constraint);
@@ -878,7 +887,23 @@ TEST_CASE("handles, incident triangles, circumcenters, locate") {
   CHECK((tilted.to_world(q) - p).norm() == 0);
 }
 
+// Wall time and this process's CPU time of a step (the machine may be shared).
+struct StepClock {
+  std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
+  std::clock_t cpu = std::clock();
+  void report(const std::string& what) {
+    const auto w = std::chrono::steady_clock::now();
+    const std::clock_t c = std::clock();
+    MESSAGE(what << ": " << std::chrono::duration<double>(w - wall).count() << " s wall, "
+                 << static_cast<double>(c - cpu) / CLOCKS_PER_SEC << " s cpu");
+    wall = w;
+    cpu = c;
+  }
+};
+
 TEST_CASE("performance: 1e5 random points and 1e4 constraints") {
+  // The figures of docs/face_triangulation.md ("Measured"); run with
+  // test_kernels_face_triangulation -tc="performance*" to see them.
   const std::size_t n = 100000;
   const auto pts = random_points(n, 81);
   std::vector<Vec3> p3;
@@ -887,38 +912,65 @@ TEST_CASE("performance: 1e5 random points and 1e4 constraints") {
     p3.emplace_back(pts[k][0], pts[k][1], 0.0);
     ids.push_back(static_cast<std::uint32_t>(k));
   }
-  // 100 horizontal polylines of 101 vertices each (10^4 constraints).
+  // 100 wavy polylines of 101 vertices each (10^4 short constraints).
   for (int line = 0; line < 100; ++line)
     for (int i = 0; i <= 100; ++i) {
       p3.emplace_back(0.005 + 0.0099 * i, 0.005 + 0.01 * line + 0.002 * std::sin(i), 0.0);
       ids.push_back(static_cast<std::uint32_t>(p3.size() - 1));
     }
   FT ft = make_xy();
-  // Wall time and this process's CPU time (the machine may be shared).
-  const auto w0 = std::chrono::steady_clock::now();
-  const std::clock_t c0 = std::clock();
+  StepClock clock;
   std::vector<VertexId> vertex_of;
   ft.insert_points(p3, ids, &vertex_of);
-  const auto w1 = std::chrono::steady_clock::now();
-  const std::clock_t c1 = std::clock();
-  std::size_t constraints = 0;
+  clock.report("insert_points, " + std::to_string(p3.size()) + " random points");
   for (int line = 0; line < 100; ++line)
     for (int i = 0; i < 100; ++i) {
       const std::size_t k = n + static_cast<std::size_t>(line) * 101 + static_cast<std::size_t>(i);
-      const auto r = ft.insert_constraint(vertex_of[k], vertex_of[k + 1], Kind::interior);
-      REQUIRE(r.status == Status::ok);
-      ++constraints;
+      REQUIRE(ft.insert_constraint(vertex_of[k], vertex_of[k + 1], Kind::interior).status == Status::ok);
     }
-  const auto w2 = std::chrono::steady_clock::now();
-  const std::clock_t c2 = std::clock();
-  auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-  const double cpu1 = static_cast<double>(c1 - c0) / CLOCKS_PER_SEC;
-  const double cpu2 = static_cast<double>(c2 - c1) / CLOCKS_PER_SEC;
-  MESSAGE("insert_points(" << p3.size() << "): " << secs(w0, w1) << " s wall, " << cpu1
-                            << " s cpu; " << constraints << " constraints: " << secs(w1, w2)
-                            << " s wall, " << cpu2 << " s cpu");
+  clock.report("10^4 short constraints (a few crossings each)");
+  // 20 long constraints across the square, crossing several hundred edges each, between
+  // the polylines; then split 500 times each, breadth first at rounded midpoints.
+  std::vector<std::array<VertexId, 2>> longs;
+  for (int i = 0; i < 20; ++i) {
+    const double y = 0.0095 + 0.05 * i;
+    longs.push_back({ft.insert_2d(Vec2(-0.01, y), 500000 + 2 * i).vertex,
+                     ft.insert_2d(Vec2(1.01, y + 0.0005), 500001 + 2 * i).vertex});
+  }
+  clock = StepClock();
+  for (const auto& l : longs) REQUIRE(ft.insert_constraint(l[0], l[1], Kind::interior).status == Status::ok);
+  clock.report("20 long constraints (hundreds of crossings each)");
+  std::uint32_t id = 600000;
+  for (const auto& l : longs) {
+    std::vector<std::array<VertexId, 2>> queue{l};
+    for (std::size_t k = 0; k < 500; ++k) {
+      const auto [a, b] = queue[k];
+      const auto r = ft.split_constraint_2d(a, b, 0.5 * (ft.point(a) + ft.point(b)), id++);
+      REQUIRE(r.status == Status::ok);
+      queue.push_back({a, r.vertex});
+      queue.push_back({r.vertex, b});
+    }
+  }
+  clock.report("10^4 constraint splits");
+  // Conflict regions of triangle circumcenters, the walk starting at a vertex of the
+  // triangle (Step 2b's rejection test).
+  std::vector<TriangleId> tris;
+  ft.for_each_triangle([&](TriangleId t) { tris.push_back(t); });
+  std::mt19937_64 rng(82);
+  FT::ConflictRegion region;
+  std::size_t total = 0;
+  clock = StepClock();
+  for (int k = 0; k < 100000; ++k) {
+    const TriangleId t = tris[rng() % tris.size()];
+    ft.conflict_region(ft.circumcenter_2d(t), ft.vertex(t, 0), region);
+    total += region.vertices.size();
+  }
+  clock.report("10^5 conflict regions of circumcenters (hint: a vertex of the triangle)");
+  MESSAGE("mean prospective neighbours: " << static_cast<double>(total) / 1e5);
+  REQUIRE(ft.classify());
+  clock.report("classify()");
   require_valid(ft);
-  CHECK(ft.num_constraints() >= constraints);
+  clock.report("is_valid()");
 }
 
 TEST_CASE("the brute-force checker sees through missing constraints") {
