@@ -276,6 +276,7 @@ class Checker {
     auto& c = r_.conformity;
     c.passed = c.missing_vertices.count == 0 && c.broken_segments.count == 0 &&
                c.uncovered_faces.count == 0 && c.crossing_edges.count == 0 &&
+               c.flat_tets_on_faces.count == 0 &&
                c.unlisted_faces.count == 0 && c.unlisted_edges.count == 0;
     return std::move(r_);
   }
@@ -388,7 +389,13 @@ class Checker {
       if (!good_[t1] || !good_[t2]) continue;
       const auto& v = mesh_.tets[t1];  // orient3d(v) < 0: swap two for insphere's convention
       const Sign in = insphere(pt(v[1]), pt(v[0]), pt(v[2]), pt(v[3]), pt(d2));
-      if (in == Sign::positive) add(d.violations, {tid(t1), tid(t2), id(d2)}, ex());
+      if (in == Sign::positive) {
+        add(d.violations, {tid(t1), tid(t2), id(d2)}, ex());
+        const Vec3 c = circumcenter(P(v[0]), P(v[1]), P(v[2]), P(v[3]));
+        const double radius = (P(v[0]) - c).norm();
+        const double depth = (radius - (P(d2) - c).norm()) / radius;
+        if (std::isfinite(depth)) d.max_violation_depth = std::max(d.max_violation_depth, depth);
+      }
       else if (in == Sign::zero) add(d.cospherical, {tid(t1), tid(t2), id(d2)}, ex());
     }
     r_.num_triangles = tris_.size();
@@ -706,6 +713,15 @@ class Checker {
           }
         }
       }
+      // Tets with all four vertices on the face: flat up to rounding, their two sides
+      // would both count as the face.
+      for (const std::uint32_t u : on_list)
+        for (std::uint32_t k = vt_offset_[u]; k < vt_offset_[u + 1]; ++k) {
+          const auto& t = mesh_.tets[vt_[k]];
+          if (*std::min_element(t.begin(), t.end()) != u) continue;
+          if (std::all_of(t.begin(), t.end(), [&](std::uint32_t w) { return on_[w] == f; }))
+            add(r_.conformity.flat_tets_on_faces, {tid(vt_[k]), static_cast<std::int64_t>(f)}, ex());
+        }
       check_cover_of_face(f, face, geom, on_list, verifiable);
       find_crossings(f, geom, on_list, crossings);
     }
@@ -1027,6 +1043,7 @@ std::string to_json(const CheckReport& r) {
   j.key("passed").boolean(r.delaunay.passed);
   j.count("violations", r.delaunay.violations);
   j.count("cospherical", r.delaunay.cospherical);
+  j.key("max_violation_depth").number(r.delaunay.max_violation_depth);
   j.close('}');
 
   const auto& c = r.conformity;
@@ -1036,6 +1053,7 @@ std::string to_json(const CheckReport& r) {
   j.count("broken_segments", c.broken_segments);
   j.count("uncovered_faces", c.uncovered_faces);
   j.count("crossing_edges", c.crossing_edges);
+  j.count("flat_tets_on_faces", c.flat_tets_on_faces);
   j.count("unlisted_faces", c.unlisted_faces);
   j.count("unlisted_edges", c.unlisted_edges);
   j.key("segment_edges").integer(static_cast<std::int64_t>(c.segment_edges));
@@ -1106,7 +1124,9 @@ std::string summary(const CheckReport& r) {
 
   s += std::string("(b) Delaunay: ") + (d.passed ? "ok" : "FAILED") + " (" + n(d.violations.count) +
        " of " + n(r.num_interior_triangles) + " interior triangles not locally Delaunay, " +
-       n(d.cospherical.count) + " cospherical)\n";
+       n(d.cospherical.count) + " cospherical" +
+       (d.violations.count > 0 ? ", deepest violation " + fmt(d.max_violation_depth) + " of the radius" : "") +
+       ")\n";
   line_if(s, d.violations, "violations (tet, neighbour, its vertex inside the sphere)");
 
   s += std::string("(c) conformity to the input: ") + (c.passed ? "ok" : "FAILED") + " (" +
@@ -1119,6 +1139,7 @@ std::string summary(const CheckReport& r) {
   line_if(s, c.broken_segments, "segments not a chain of mesh edges (segment, vertex reached)");
   line_if(s, c.uncovered_faces, "faces not a union of mesh triangles (face[, edge where it fails])");
   line_if(s, c.crossing_edges, "mesh edges crossing a face (edge, face)");
+  line_if(s, c.flat_tets_on_faces, "tets lying flat in a face, all four vertices on it (tet, face)");
   line_if(s, c.unlisted_faces, "listed boundary triangles that are no mesh triangle");
   line_if(s, c.unlisted_edges, "listed subsegments that are no mesh edge");
 

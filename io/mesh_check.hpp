@@ -119,6 +119,9 @@ struct CheckReport {
     bool passed = false;
     CheckCount violations;   // strictly inside: a failure
     CheckCount cospherical;  // on the sphere: not a failure
+    // How deep the worst violating vertex lies inside the circumsphere, relative to the
+    // radius: (R - |e - c|) / R (rounded; tiny values mean nearly cospherical).
+    double max_violation_depth = 0;
   } delaunay;
 
   // (c) PLC vertex, segment and face ids are the Plc's; mesh ids get id_base.
@@ -128,6 +131,7 @@ struct CheckReport {
     CheckCount broken_segments;   // [segment, mesh vertex]: the chain from the segment's first endpoint stops at that vertex (-1: an endpoint is missing)
     CheckCount uncovered_faces;   // [face] or [face, u, w]: the covering is wrong at mesh edge u-w (or in area)
     CheckCount crossing_edges;    // [u, w, face]: mesh edge u-w crosses the face
+    CheckCount flat_tets_on_faces;  // [tet, face]: all four vertices on the face (a sliver flat up to rounding)
     CheckCount unlisted_faces;    // [a, b, c]: a listed boundary triangle (TetMesh::faces) is no mesh triangle
     CheckCount unlisted_edges;    // [u, w]: a listed subsegment (TetMesh::edges) is no mesh edge
     std::uint64_t segment_edges = 0;   // mesh edges in all segment chains

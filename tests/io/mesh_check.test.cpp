@@ -273,6 +273,38 @@ TEST_CASE("(c) a Steiner point moved off its face: within the tolerance passes, 
   }
 }
 
+TEST_CASE("(c) a tet lying flat in a face (a sliver of rounding height) is caught") {
+  // A bipyramid over the triangle abc (an inner face), with the sliver abcd on it: d is a
+  // Steiner point just above the face, inside the triangle.
+  PlcInput in;
+  in.source = "bipyramid";
+  in.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0.6, 0.4, 1}, {0.6, 0.4, -1}};  // a b c t s
+  for (const std::vector<std::uint32_t>& f : std::vector<std::vector<std::uint32_t>>{
+           {0, 1, 3}, {1, 2, 3}, {2, 0, 3}, {0, 1, 4}, {1, 2, 4}, {2, 0, 4}, {0, 1, 2}}) {
+    PlcInput::Facet facet;
+    facet.polygons.push_back(f);
+    in.facets.push_back(facet);
+  }
+  const Plc plc = build(in);
+  for (const double height : {1e-15, 1e-3}) {
+    CAPTURE(height);
+    TetMesh m;
+    m.points = {in.points.begin(), in.points.end()};
+    m.points.emplace_back(0.7, 0.3, height);  // d = 5
+    m.tets = {{0, 2, 1, 4}, {0, 1, 2, 5}, {0, 1, 5, 3}, {1, 2, 5, 3}, {2, 0, 5, 3}};
+    const CheckReport r = check_mesh(plc, m);
+    INFO(summary(r));
+    CHECK(r.triangulation.passed);
+    if (height < 1e-12) {  // d counts as on the face: the sliver's two sides both lie on it
+      CHECK(r.conformity.flat_tets_on_faces.count == 1);
+      CHECK(has_example(r.conformity.flat_tets_on_faces, {1, 6}));
+      CHECK(r.conformity.uncovered_faces.count == 1);
+    } else {  // d is off the face: abc alone covers it
+      CHECK(r.conformity.passed);
+    }
+  }
+}
+
 TEST_CASE("(c) a missing input vertex, a broken segment chain, listed faces and edges") {
   {
     PlcInput in = cube_input(2);
@@ -374,7 +406,9 @@ TEST_CASE("TetGen's own output (tetgen -pq, -pqa): (a) and (c) pass") {
   };
   for (const Case c : {Case{"cube.poly", "-pq"}, Case{"pyramid.poly", "-pq"},
                        Case{"cube.poly", "-pqa0.01"}, Case{"pyramid.poly", "-pqa0.005"},
-                       Case{"nested_cubes.poly", "-pq"}, Case{"tjunction.poly", "-pqa0.01"}}) {
+                       Case{"nested_cubes.poly", "-pq"}, Case{"tjunction.poly", "-pqa0.01"},
+                       Case{"cube.poly", "-pqO0a0.01"}, Case{"pyramid.poly", "-pqO0a0.005"},
+                       Case{"nested_cubes.poly", "-pqO0"}}) {
     TetgenMesh tg;
     Plc plc = cube_with_square();
     if (!run_tetgen(c.input, c.switches, tg, plc)) {
@@ -389,8 +423,10 @@ TEST_CASE("TetGen's own output (tetgen -pq, -pqa): (a) and (c) pass") {
     INFO(summary(r));
     CHECK(r.triangulation.passed);
     CHECK(r.conformity.passed);
-    // TetGen's output is constrained Delaunay, so (b) may fail; the counts are in the
-    // summary (docs/check.md records what was seen).
+    // TetGen's default mesh optimization (-O2: flips and smoothing for dihedral angles)
+    // leaves non-Delaunay triangles, so (b) may fail; without it (-O0) these inputs'
+    // meshes are Delaunay (docs/check.md records what was seen).
+    if (std::string(c.switches).find("O0") != std::string::npos) CHECK(r.delaunay.passed);
     MESSAGE(name << ": " << r.num_tets << " tets, "
                     << r.delaunay.violations.count << " non-Delaunay, "
                     << r.delaunay.cospherical.count << " cospherical");
