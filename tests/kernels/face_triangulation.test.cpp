@@ -1180,3 +1180,32 @@ TEST_CASE("random operation sequences keep the triangulation valid") {
     require_valid(ft);
   }
 }
+
+TEST_CASE("extreme magnitudes: tiny, huge and mixed coordinates") {
+  for (const int e : {-1000, -500, 500, 960}) {
+    FT ft = make_xy();
+    const auto pts = random_points(200, 99);
+    for (std::size_t k = 0; k < pts.size(); ++k)
+      REQUIRE(ft.insert_2d(Vec2(std::ldexp(pts[k][0], e), std::ldexp(pts[k][1], e)), k).inserted());
+    // Grid points at the same scale (cocircular after scaling by a power of two).
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) ft.insert_2d(Vec2(std::ldexp(i / 5.0, e), std::ldexp(j / 5.0, e)), 1000 + 10 * i + j);
+    const VertexId a = ft.find_vertex(1000), b = ft.find_vertex(1055);
+    const auto c = ft.insert_constraint(a, b, Kind::interior);  // the diagonal y = x
+    REQUIRE(c.status == Status::ok);
+    CHECK(c.chain.size() == 6);
+    const VertexId x = c.chain[0], y = c.chain[1];
+    const auto r = ft.split_constraint_2d(x, y, 0.5 * (ft.point(x) + ft.point(y)), 5000);
+    CHECK(r.status == Status::ok);
+    require_valid(ft);
+    check_cdt_brute_force(ft);
+  }
+  // Mixed: a unit cloud, and points 2^-900 apart near the origin.
+  FT ft = make_xy();
+  const auto pts = random_points(100, 100);
+  for (std::size_t k = 0; k < pts.size(); ++k) ft.insert_2d(pts[k], k);
+  for (int i = 0; i < 20; ++i)
+    ft.insert_2d(Vec2(std::ldexp(static_cast<double>(i % 5), -900), std::ldexp(static_cast<double>(i / 5), -900)), 500 + i);
+  require_valid(ft);
+  check_cdt_brute_force(ft);
+}
