@@ -570,6 +570,10 @@ std::size_t FaceTriangulation::insert_points(std::span<const Vec3> points,
     const Vec2 q = to_local(points[k]);
     local[k] = Vec3(q[0], q[1], 0.0);
   }
+  tris_.reserve(tris_.size() + 2 * points.size() + 4);
+  xy_.reserve(xy_.size() + 2 * points.size());
+  gid_.reserve(gid_.size() + points.size());
+  vtri_.reserve(vtri_.size() + points.size());
   BrioOptions brio;
   brio.seed = options_.seed;
   const std::vector<std::uint32_t> order = brio_order(local, brio);

@@ -304,6 +304,9 @@ class FaceTriangulation {
   // Exact diametral test against two vertices (see in_diametral_circle): positive iff q is
   // strictly inside the circle with diameter (a, b).
   Sign in_diametral_circle(VertexId a, VertexId b, const Vec2& q) const;
+  Sign in_diametral_circle(VertexId a, VertexId b, const Vec3& p) const {
+    return in_diametral_circle(a, b, to_local(p));
+  }
   Sign in_diametral_circle(VertexId a, VertexId b, VertexId q) const;
 
   // Constrained-Delaunay test of one edge: true for constraints, hull edges, and edges whose

@@ -558,6 +558,11 @@ TEST_CASE("L-shaped face with a square hole, an interior segment and isolated po
   CHECK(ft.face_position(Vec2(4, 1.0 + 0.0)) == FP::inside);
   // The 3D overload projects.
   CHECK(ft.face_position(ft.to_world(Vec2(1, 3))) == FP::inside);
+  // Diametral circles of the loop edge (0,0)-(6,0): (3, 2.9) inside, (3, 3) on it.
+  CHECK(ft.in_diametral_circle(outer_v[0], outer_v[1], Vec2(3, 2.9)) == Sign::positive);
+  CHECK(ft.in_diametral_circle(outer_v[0], outer_v[1], Vec2(3, 3)) == Sign::zero);
+  CHECK(ft.in_diametral_circle(outer_v[0], outer_v[1], outer_v[3]) == Sign::positive);  // (2,2)
+  CHECK(ft.in_diametral_circle(outer_v[0], outer_v[1], outer_v[4]) == Sign::negative);  // (2,6)
   CHECK(ft.face_position(ft.to_world(Vec2(1, 1))) == FP::outside);
   check_cdt_brute_force(ft);
 
