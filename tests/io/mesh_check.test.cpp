@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -336,6 +337,59 @@ TEST_CASE("(c) a missing input vertex, a broken segment chain, listed faces and 
     const CheckReport r = check_mesh(cube_with_square(), m);
     CHECK(r.conformity.unlisted_faces.count == 1);
     CHECK(r.conformity.unlisted_edges.count == 1);
+    CHECK_FALSE(r.valid());
+  }
+}
+
+TEST_CASE("random corruptions of a valid mesh are never reported valid, and never crash") {
+  std::mt19937 rng(2008);  // raw mt19937 output is the same on every platform
+  const auto pick = [&](std::size_t n) { return static_cast<std::size_t>(rng() % n); };
+  const Plc plc = cube_with_square();
+  const TetMesh base = kuhn_grid(kN);
+  for (int i = 0; i < 200; ++i) {
+    TetMesh m = base;
+    auto& t = m.tets[pick(m.tets.size())];
+    switch (i % 4) {
+      case 0:  // two vertices of a tet exchanged: it is inverted
+      {
+        const std::size_t k = pick(4);
+        std::swap(t[k], t[(k + 1 + pick(3)) % 4]);
+      }
+        break;
+      case 1: {  // a vertex of a tet replaced by another vertex
+        std::uint32_t w = 0;
+        do w = static_cast<std::uint32_t>(pick(m.points.size()));
+        while (std::count(t.begin(), t.end(), w));
+        t[pick(4)] = w;
+        break;
+      }
+      case 2: {  // a vertex on the boundary or the inner square moved off its plane
+        std::uint32_t v = 0;
+        for (;;) {
+          v = static_cast<std::uint32_t>(pick(m.points.size()));
+          const auto& p = m.points[v];
+          const bool on_square = p.z() == 2 && p.x() >= 1 && p.x() <= 3 && p.y() >= 1 && p.y() <= 3;
+          if (on_square || p.minCoeff() == 0 || p.maxCoeff() == kN) break;
+        }
+        auto& p = m.points[v];
+        const int axis = p.z() == 2 && p.x() > 0 && p.x() < kN && p.y() > 0 && p.y() < kN ? 2
+                         : p.x() == 0 || p.x() == kN ? 0
+                         : p.y() == 0 || p.y() == kN ? 1
+                                                     : 2;
+        p[axis] += (rng() % 2 ? 0.3 : -0.3);
+        p[(axis + 1) % 3] += 0.1 * (static_cast<double>(rng() % 1000) / 1000 - 0.5);
+        break;
+      }
+      default: {  // the coordinates of two vertices exchanged
+        const std::size_t a = pick(m.points.size());
+        std::size_t b = pick(m.points.size() - 1);
+        if (b >= a) ++b;
+        std::swap(m.points[a], m.points[b]);
+      }
+    }
+    CAPTURE(i);
+    CheckReport r;
+    CHECK_NOTHROW(r = check_mesh(plc, m));
     CHECK_FALSE(r.valid());
   }
 }
