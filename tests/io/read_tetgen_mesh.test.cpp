@@ -224,6 +224,45 @@ TEST_CASE("malformed files are InputErrors naming the file and the line") {
   }
 }
 
+TEST_CASE("truncated or mutated files: parsed, or an InputError, never anything else") {
+  const Files good = files_of(writer_test::cube_mesh());
+  std::uint32_t state = 12345;  // a fixed LCG: the same mutations everywhere
+  const auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  const auto outcome = [](const Files& f) {
+    try {
+      const TetgenMesh r = parse_tetgen_mesh(f.text(), "m");
+      sharpmesh::validate(r.mesh);  // what parses is a consistent TetMesh
+      return 0;
+    } catch (const InputError&) {
+      return 1;
+    } catch (...) {
+      return 2;
+    }
+  };
+  for (int which = 0; which < 4; ++which) {
+    std::string Files::*member = which == 0 ? &Files::node
+                                       : which == 1 ? &Files::ele
+                                       : which == 2 ? &Files::face
+                                                    : &Files::edge;
+    const std::string& text = good.*member;
+    for (std::size_t n = 0; n < text.size(); ++n) {
+      Files f = good;
+      f.*member = text.substr(0, n);
+      CAPTURE(n);
+      CHECK(outcome(f) != 2);
+    }
+    for (int k = 0; k < 300; ++k) {
+      Files f = good;
+      std::string& t = f.*member;
+      const char* alphabet = "0123456789 -+.e#\n\tx";
+      for (int edits = 1 + static_cast<int>(next() % 3); edits > 0; --edits)
+        t[next() % t.size()] = alphabet[next() % 20];
+      CAPTURE(t);
+      CHECK(outcome(f) != 2);
+    }
+  }
+}
+
 TEST_CASE("read_tetgen_mesh: files on disk, .face/.edge optional, missing .ele an InputError") {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("sharpmesh-read-tetgen-mesh-" + std::to_string(::getpid()));
