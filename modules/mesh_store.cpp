@@ -249,6 +249,26 @@ Insertion MeshStore::insert(const PointRequest& r) {
 }
 
 std::vector<Index> MeshStore::insert_batch(std::span<const PointRequest> requests) {
+  // Plc vertices go first, as a batch of their own, so that segment points of the same
+  // batch may have them as endpoints (Step 0: the box corners and the edge midpoints).
+  const auto is_vertex = [](const PointRequest& r) { return r.owner.dim == FeatureDim::vertex; };
+  const std::size_t num_plc_vertices =
+      static_cast<std::size_t>(std::count_if(requests.begin(), requests.end(), is_vertex));
+  if (num_plc_vertices != 0 && num_plc_vertices != requests.size()) {
+    check_limit(requests.size());
+    std::vector<PointRequest> vertices, others;
+    std::vector<std::size_t> vertex_pos, other_pos;
+    for (std::size_t i = 0; i < requests.size(); ++i) {
+      (is_vertex(requests[i]) ? vertices : others).push_back(requests[i]);
+      (is_vertex(requests[i]) ? vertex_pos : other_pos).push_back(i);
+    }
+    std::vector<Index> ids(requests.size());
+    const std::vector<Index> vid = insert_batch(vertices);
+    for (std::size_t k = 0; k < vid.size(); ++k) ids[vertex_pos[k]] = vid[k];
+    const std::vector<Index> oid = insert_batch(others);
+    for (std::size_t k = 0; k < oid.size(); ++k) ids[other_pos[k]] = oid[k];
+    return ids;
+  }
   for (const PointRequest& r : requests) check_request(r);
   check_limit(requests.size());
 

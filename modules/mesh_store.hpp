@@ -151,7 +151,9 @@ class MeshStore {
   // depend on the order of `requests` except through vertex numbering. All checks are
   // made before anything is inserted (same errors as insert()), except that a point
   // equal to an existing vertex is detected by the 3D mesh: the others are then
-  // inserted and recorded, and MeshingError names the duplicate.
+  // inserted and recorded, and MeshingError names the duplicate. Plc vertices of the
+  // batch are inserted first, as a batch of their own, so that the batch's segment
+  // points may have them as endpoints (the checks of the other points then follow).
   std::vector<Index> insert_batch(std::span<const PointRequest> requests);
 
   // --- Vertices ------------------------------------------------------------------------
