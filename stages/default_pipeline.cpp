@@ -1,0 +1,44 @@
+#include "stages/default_pipeline.hpp"
+
+#include "modules/errors.hpp"
+#include "stages/stage0_delaunay.hpp"
+#include "stages/stage1a_groom.hpp"
+#include "stages/stage1b_fs1.hpp"
+#include "stages/stage2a_split.hpp"
+
+#include <algorithm>
+
+namespace sharpmesh {
+
+std::vector<std::string> default_stage_names() { return {"0", "1a", "1b", "2a"}; }
+
+void add_default_stages(Pipeline& pipeline, const MeshOptions& options, std::string_view until) {
+  validate(options);
+  const std::vector<std::string> names = default_stage_names();
+  std::size_t last = names.size() - 1;
+  if (!until.empty()) {
+    const auto it = std::find(names.begin(), names.end(), until);
+    if (it == names.end()) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw InputError("unknown stage \"" + std::string(until) + "\" (stages: " + known + ")");
+    }
+    last = static_cast<std::size_t>(it - names.begin());
+  }
+  for (std::size_t i = 0; i <= last; ++i) {
+    const std::string& n = names[i];
+    if (n == "0") pipeline.add(make_stage0());
+    else if (n == "1a") pipeline.add(make_stage1a());
+    else if (n == "1b") pipeline.add(make_stage1b());
+    else if (n == "2a") pipeline.add(make_stage2a(options.split_parts));
+  }
+}
+
+Pipeline make_default_pipeline(Plc plc, const MeshOptions& options, std::string_view until) {
+  validate(options);
+  Pipeline pipeline(std::move(plc), options.pipeline);
+  add_default_stages(pipeline, options, until);
+  return pipeline;
+}
+
+}  // namespace sharpmesh
