@@ -242,8 +242,8 @@ Insertion MeshStore::insert(const PointRequest& r) {
   out.vertex = res.vertex;
   record(out.vertex, r);
   if (r.owner.dim == FeatureDim::segment) link(r.owner.id, out.vertex, slot);
-  // Issue 5: insert into every face mesh containing the segment (or into the face's own
-  // mesh for a face point) here, before returning.
+  face_meshes_.clear_created();
+  update_face_meshes(out.vertex);
   out.new_neighbors.assign(nb.begin(), nb.end());
   return out;
 }
@@ -351,6 +351,8 @@ std::vector<Index> MeshStore::insert_batch(std::span<const PointRequest> request
     chain_prev_.resize(records_.size(), kNoIndex);
     chain_next_.resize(records_.size(), kNoIndex);
   }
+  face_meshes_.clear_created();
+  update_face_meshes(static_cast<Index>(n_before));
   if (!duplicates.empty() || delaunay_.num_duplicates() != dups_before) {
     const std::size_t i = duplicates.empty() ? 0 : duplicates.front();
     throw MeshingError("cannot insert " + describe_point(pts[i]) + " on " +
@@ -359,6 +361,17 @@ std::vector<Index> MeshStore::insert_batch(std::span<const PointRequest> request
                        " duplicate point(s) in the batch were not inserted)");
   }
   return ids;
+}
+
+void MeshStore::update_face_meshes(Index first) {
+  for (Index v = first; v < records_.size(); ++v) {
+    if (records_[v].owner.dim == FeatureDim::vertex) {
+      ++plc_vertices_inserted_;
+      continue;
+    }
+    if (face_meshes_.built()) face_meshes_.inserted(*this, v);
+  }
+  if (!face_meshes_.built() && plc_vertices_inserted_ == plc_.num_points()) face_meshes_.build(*this);
 }
 
 void MeshStore::prospective_neighbors(const Vec3& p, std::vector<Index>& out, Index hint) const {
@@ -523,6 +536,7 @@ void MeshStore::check_invariants() const {
   for (Index f = 0; f < plc_.num_faces(); ++f)
     if (faces_[f].vertices.size() != on_face[f])
       fail("face " + std::to_string(f) + ": vertex list does not match the owners");
+  face_meshes_.check(*this);
 }
 
 }  // namespace sharpmesh

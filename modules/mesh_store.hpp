@@ -4,8 +4,8 @@
 // vertices inside it (where issue 5's face meshes and issue 6's collar records live).
 //
 // Insertion goes through the store, never around it. Every insertion puts the point into
-// every mesh that contains it (3D mesh, its segment chain, and -- once face meshes exist --
-// every face mesh containing its segment) before it returns: the paper's partial order,
+// every mesh that contains it (3D mesh, its segment chain, and every face mesh containing
+// its segment or, for a point constructed in a face, that face's mesh) before it returns: the paper's partial order,
 // "forced insertions before simplex splits" (Rand & Walkington, Section 4). The owner of
 // a new vertex comes from the construction (the caller says which feature the point was
 // constructed on), never from a geometric test on the rounded coordinates.
@@ -15,6 +15,7 @@
 
 #include "kernels/delaunay3.hpp"
 #include "modules/errors.hpp"
+#include "modules/face_meshes.hpp"
 #include "modules/plc.hpp"
 
 #include <cstddef>
@@ -218,11 +219,17 @@ class MeshStore {
 
   // --- Faces ---------------------------------------------------------------------------
   const FaceRecord& face_record(Index f) const { return faces_[f]; }
+  // The face meshes (modules/face_meshes.hpp), one per input face, box faces included:
+  // built as soon as every Plc vertex is in the 3D mesh (Step 0), then updated by every
+  // insertion. Face triangles incident to a vertex: face_meshes().triangles_at; whether
+  // a point lies inside a face: face_meshes().position; a face triangle's face: its
+  // FaceTriangleRef::face.
+  const FaceMeshes& face_meshes() const { return face_meshes_; }
 
   // --- Checks --------------------------------------------------------------------------
   // Throws std::logic_error saying what is wrong: the 3D mesh is not valid
   // (Delaunay3::is_valid), a record or a chain is inconsistent (order by t, owners,
-  // counts, links), or a face list is.
+  // counts, links), a face list is, or a face mesh is invalid (FaceMeshes::check).
   void check_invariants() const;
 
  private:
@@ -242,6 +249,9 @@ class MeshStore {
   void check_slot(Index s, double t, const Vec3& p, const SegmentSlot& slot) const;
   void record(Index v, const PointRequest& r);
   void link(Index s, Index v, const SegmentSlot& slot);
+  // Puts vertices [first, num_vertices()) into the face meshes (building them once every
+  // Plc vertex is inserted).
+  void update_face_meshes(Index first);
 
   Plc plc_;
   Delaunay3 delaunay_;
@@ -250,6 +260,8 @@ class MeshStore {
   std::vector<Chain> chains_;
   std::vector<Index> chain_prev_, chain_next_;  // per vertex, for segment-owned vertices
   std::vector<FaceRecord> faces_;
+  FaceMeshes face_meshes_;
+  Index plc_vertices_inserted_ = 0;
   std::vector<std::string> stage_names_{std::string()};
   std::uint8_t current_stage_ = 0;
   std::size_t vertex_limit_ = 0;

@@ -5,12 +5,13 @@
 #include "stages/stage1a_groom.hpp"
 #include "stages/stage1b_fs1.hpp"
 #include "stages/stage2a_split.hpp"
+#include "stages/stage2b_lfs.hpp"
 
 #include <algorithm>
 
 namespace sharpmesh {
 
-std::vector<std::string> default_stage_names() { return {"0", "1a", "1b", "2a"}; }
+std::vector<std::string> default_stage_names() { return {"0", "1a", "1b", "2a", "2b"}; }
 
 void add_default_stages(Pipeline& pipeline, const MeshOptions& options, std::string_view until) {
   validate(options);
@@ -31,6 +32,7 @@ void add_default_stages(Pipeline& pipeline, const MeshOptions& options, std::str
     else if (n == "1a") pipeline.add(make_stage1a());
     else if (n == "1b") pipeline.add(make_stage1b());
     else if (n == "2a") pipeline.add(make_stage2a(options.split_parts));
+    else if (n == "2b") pipeline.add(make_stage2b());
   }
 }
 

@@ -1,5 +1,5 @@
 // The paper's pipeline (Rand & Walkington, Section 4) as far as it is built: Steps 0,
-// 1a, 1b and 2a. Users build other pipelines from the same stages (skip 1b, halves in
+// 1a, 1b, 2a and 2b. Users build other pipelines from the same stages (skip 1b, halves in
 // 2a, their own stage) with Pipeline::add.
 #pragma once
 
@@ -12,7 +12,7 @@
 
 namespace sharpmesh {
 
-// Names of the default stages, in order: "0", "1a", "1b", "2a".
+// Names of the default stages, in order: "0", "1a", "1b", "2a", "2b".
 std::vector<std::string> default_stage_names();
 
 // Appends the default stages up to and including `until` (all when empty). Throws

@@ -127,7 +127,7 @@ TEST_CASE("a pipeline without 1b runs: 0, 1a, 2a") {
 
 TEST_CASE("--until names a default stage") {
   const Plc plc = load_plc("generated/cube.poly");
-  CHECK(default_stage_names() == std::vector<std::string>{"0", "1a", "1b", "2a"});
+  CHECK(default_stage_names() == std::vector<std::string>{"0", "1a", "1b", "2a", "2b"});
   CHECK_THROWS_AS(make_default_pipeline(plc, quiet_options(), "3"), InputError);
   Pipeline p = make_default_pipeline(plc, quiet_options(), "1a");
   CHECK(p.num_stages() == 2);

@@ -1,0 +1,85 @@
+// Step 2b (Rand & Walkington, Section 4): estimate the local feature size on all segments.
+// A RefinementStage with the chain [face triangles, subsegments] -- triangles first, then
+// segments longest first (the paper's queue priority):
+//  - subsegments (modules/subsegment_level.hpp, WitnessRule::fs1_or_lfs): encroached when
+//    an endpoint q has a Delaunay neighbour p that is a 1-feature-size or a local-feature-
+//    size witness for s with |p - q| < |s|, or by End Segment Balance; midpoint splits,
+//    end segments at an input vertex split together (Step 1b's level and split code);
+//  - face triangles (FaceTriangleLevel): a triangle t of a face mesh, inside its face, is
+//    encroached when one of its vertices q has a 3D Delaunay neighbour p that does not lie
+//    on t's face with |p - q| < 2 r_t; its split point is its circumcenter c, inserted on
+//    the face. Rejection (the paper's rule against two acutely adjacent faces splitting
+//    each other forever): c is not inserted if one of its prospective 3D Delaunay
+//    neighbours p is an endpoint of a subsegment s on t's face with |c - p| < |s|; and a
+//    circumcenter that is not strictly inside the face is never inserted. Both are
+//    counted as rejections of the face-triangle level.
+// Establishes Lemma 6: |s| <= 5/3 lfs(s) and |s| <= sqrt(2) fs_1(s) for every subsegment.
+#pragma once
+
+#include "modules/face_meshes.hpp"
+#include "modules/refinement_stage.hpp"
+#include "modules/subsegment_level.hpp"
+
+#include <memory>
+#include <queue>
+#include <set>
+#include <tuple>
+#include <vector>
+
+namespace sharpmesh {
+
+class FaceTriangleLevel : public RefinementLevel {
+ public:
+  enum class Verdict : std::uint8_t { none, encroached };
+
+  std::string_view name() const override { return "face triangles"; }
+  void initialize(const MeshStore& store) override;
+  std::size_t queue_size() const override { return queue_.size(); }
+  std::optional<Refinement> next(const MeshStore& store) override;
+  // Drops a circumcenter outside its face or near a subsegment endpoint of its face.
+  Conflict screen(const MeshStore& store, const Refinement& r) override;
+  void defer() override;
+  void inserted(const MeshStore& store, const Insertion& insertion) override;
+  // Counters: "circumcenters outside the face", "circumcenters near a segment endpoint",
+  // "face triangle stale pops".
+  void report(StageReport& report) const override;
+
+  // Whether live face triangle t is encroached (Face Encroachment rule).
+  static bool encroached(const MeshStore& store, const FaceTriangleRef& t);
+  // Why t's circumcenter c would be rejected: 0 none, 1 not strictly inside the face,
+  // 2 a prospective neighbour is an endpoint p of a subsegment s on the face with
+  // |c - p| < |s|.
+  static int rejection(const MeshStore& store, Index face, const Vec3& c);
+
+ private:
+  struct Entry {
+    double radius;
+    Index face;
+    std::array<Index, 3> corners;  // sorted store ids: a deterministic tie-break
+    FaceTriangleRef ref;
+  };
+  struct Before {  // largest circumradius first, then by face and corners
+    bool operator()(const Entry& x, const Entry& y) const {
+      if (x.radius != y.radius) return x.radius < y.radius;
+      if (x.face != y.face) return x.face > y.face;
+      return x.corners > y.corners;
+    }
+  };
+  // Queues t if it is encroached (known_bad: the caller established it).
+  void push(const MeshStore& store, const FaceTriangleRef& t, bool known_bad);
+
+  std::priority_queue<Entry, std::vector<Entry>, Before> queue_;
+  Entry last_{};
+  using Key = std::tuple<Index, std::uint32_t, std::uint32_t>;  // face, slot, generation
+  std::set<Key> queued_;  // the triangles in the queue (each queued once)
+  std::vector<FaceTriangleRef> scratch_;
+  std::uint64_t outside_ = 0, near_endpoint_ = 0, stale_ = 0;
+};
+
+// The subsegment level options of Step 2b: both witness kinds, balance, common length.
+SubsegmentLevelOptions stage2b_level_options();
+
+// RefinementStage "2b": [FaceTriangleLevel, SubsegmentLevel(options)].
+std::unique_ptr<Stage> make_stage2b(SubsegmentLevelOptions options = stage2b_level_options());
+
+}  // namespace sharpmesh

@@ -1,0 +1,192 @@
+// Step 2b: Lemma 6 and the properties the later steps rely on, by brute force.
+#include "stages/stage2b_lfs.hpp"
+
+#include "stage_test_util.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace sharpmesh;
+using namespace sharpmesh::test;
+
+namespace {
+
+// Inputs small enough for the brute-force lfs in Release.
+std::vector<std::string> corpus_2b() {
+  return {"generated/pyramid.poly", "generated/tjunction.poly"};
+}
+constexpr double kMargin = 0.1;
+
+// The Face Encroachment rule, re-derived from owners and Plc incidence.
+bool brute_triangle_encroached(const MeshStore& store, const FaceTriangleRef& t) {
+  const Plc& plc = store.plc();
+  const FaceMeshes& fm = store.face_meshes();
+  const double r = fm.mesh(t.face).circumradius(t.handle.id);
+  std::vector<Index> nb;
+  for (Index q : fm.corners(t)) {
+    store.neighbors(q, nb);
+    for (Index p : nb) {
+      const FeatureRef o = store.vertex(p).owner;
+      const bool on_face = (o.dim == FeatureDim::face && o.id == t.face) ||
+                           (o.dim == FeatureDim::segment && plc.face_has_segment(t.face, o.id)) ||
+                           (o.dim == FeatureDim::vertex && plc.face_has_vertex(t.face, o.id));
+      if (!on_face && (store.point(p) - store.point(q)).norm() < 2 * r) return true;
+    }
+  }
+  return false;
+}
+
+// The rejection rule, re-derived: circumcenter not strictly inside the face (its
+// distance-to-face in the plane by the face's triangles), or a prospective neighbour that
+// ends a subsegment on the face longer than its distance to c.
+bool brute_rejected(const MeshStore& store, const FaceTriangleRef& t) {
+  const Plc& plc = store.plc();
+  const FaceTriangulation& ft = store.face_meshes().mesh(t.face);
+  const Vec3 c = ft.circumcenter(t.handle.id);
+  if (store.face_meshes().position(t.face, c) != FaceMeshes::FacePosition::inside) return true;
+  std::vector<Index> nb;
+  store.prospective_neighbors(c, nb);
+  std::vector<Subsegment> subs;
+  for (Index p : nb) {
+    subs.clear();
+    store.subsegments_at(p, subs);
+    for (const Subsegment& s : subs)
+      if (plc.face_has_segment(t.face, s.segment) && (store.point(p) - c).norm() < store.length(s))
+        return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("after 2b every subsegment satisfies Lemma 6") {
+  for (const std::string& name : corpus_2b()) {
+    CAPTURE(name);
+    const Plc plc = load_plc(name, kMargin);
+    Pipeline p = run_until(plc, "2b");
+    const MeshStore& store = p.store();
+    const std::vector<Feature> features1 = dim1_features(plc);
+    const std::vector<AnyFeature> features = all_features(plc);
+    std::size_t lfs_violations = 0, fs1_violations = 0;
+    double worst_lfs = 0, worst_fs1 = 0;
+    for (const Subsegment& s : all_subsegments(store)) {
+      const double len = store.length(s);
+      const double rl = len / lfs(plc, features, s.segment, store.point(s.a), store.point(s.b));
+      const double rf = len / fs1(store, features1, s);
+      worst_lfs = std::max(worst_lfs, rl);
+      worst_fs1 = std::max(worst_fs1, rf);
+      if (rl > 5.0 / 3.0 * (1 + kLemmaSlack)) ++lfs_violations;
+      if (rf > std::sqrt(2.0) * (1 + kLemmaSlack)) ++fs1_violations;
+    }
+    CAPTURE(worst_lfs);
+    CAPTURE(worst_fs1);
+    CHECK(lfs_violations == 0);
+    CHECK(fs1_violations == 0);
+  }
+}
+
+TEST_CASE("after 2b nothing is still encroached, end segments share one length") {
+  for (const std::string& name : corpus_2b()) {
+    CAPTURE(name);
+    const Plc plc = load_plc(name, kMargin);
+    Pipeline p = run_until(plc, "2b");
+    const MeshStore& store = p.store();
+    const std::vector<AnyFeature> features = all_features(plc);
+    std::size_t encroached = 0;
+    for (const Subsegment& s : all_subsegments(store))
+      encroached += brute_2b_encroached(store, features, s);
+    CHECK(encroached == 0);
+    // Every face triangle still encroached is one whose circumcenter the rule rejects.
+    std::size_t bad_triangles = 0, rejected = 0;
+    const FaceMeshes& fm = store.face_meshes();
+    for (Index f = 0; f < fm.size(); ++f)
+      fm.mesh(f).for_each_inside_triangle([&](FaceTriangulation::TriangleId t) {
+        const FaceTriangleRef ref{f, fm.mesh(f).handle(t)};
+        if (!brute_triangle_encroached(store, ref)) return;
+        CHECK(FaceTriangleLevel::encroached(store, ref));
+        if (brute_rejected(store, ref)) ++rejected;
+        else ++bad_triangles;
+      });
+    CHECK(bad_triangles == 0);
+    const StageReport& r = p.reports().back();
+    CHECK(r.stage == "2b");
+    CHECK(r.rejected == r.counter("face triangles rejected"));
+    CHECK(r.rejected == r.counter("circumcenters outside the face") +
+                            r.counter("circumcenters near a segment endpoint"));
+    const auto lengths = end_lengths(store);
+    for (Index v = 0; v < plc.num_input_points(); ++v) {
+      if (lengths[v].empty()) continue;
+      CAPTURE(v);
+      const auto [lo, hi] = std::minmax_element(lengths[v].begin(), lengths[v].end());
+      CHECK(*hi - *lo <= kLemmaSlack * *hi);
+    }
+  }
+}
+
+TEST_CASE("2b splits faces and records face points; the wheel with its near base terminates") {
+  for (const std::string name : {"generated/wheel12.poly"}) {
+    CAPTURE(name);
+    const Plc plc = load_plc(name);
+    MeshOptions o = quiet_options();
+    o.pipeline.check_invariants = false;  // the other cases check them; this one is larger
+    o.pipeline.max_vertices = 2'000'000;  // a runaway would throw VertexLimitError
+    Pipeline p = run_until(plc, "2b", o);
+    const StageReport& r = p.reports().back();
+    CHECK(r.completed);
+    CHECK(r.counter("face triangles splits") > 0);
+    CHECK(r.rejected > 0);  // the base face and the spokes' ends are acutely near
+    std::size_t face_points = 0;
+    for (Index v = 0; v < p.store().num_vertices(); ++v)
+      if (p.store().stage_names()[p.store().vertex(v).stage] == "2b" &&
+          p.store().vertex(v).owner.dim == FeatureDim::face)
+        ++face_points;
+    CHECK(face_points == r.counter("face triangles splits"));
+  }
+}
+
+TEST_CASE("2b's result does not depend on the thread count") {
+  for (const std::string name : {"generated/pyramid.poly"}) {
+    CAPTURE(name);
+    const Plc plc = load_plc(name, kMargin);
+    for (const int parts : {4, 2}) {
+      CAPTURE(parts);
+      MeshOptions o1 = quiet_options(parts), o2 = quiet_options(parts);
+      o1.pipeline.threads = 1;
+      o2.pipeline.threads = 2;
+      Pipeline p1 = run_until(plc, "2b", o1);
+      Pipeline p2 = run_until(plc, "2b", o2);
+      auto points = [](const MeshStore& s) {
+        std::vector<std::array<double, 3>> out;
+        for (Index v = 0; v < s.num_vertices(); ++v) {
+          const Vec3 x = s.point(v);
+          out.push_back({x.x(), x.y(), x.z()});
+        }
+        std::sort(out.begin(), out.end());
+        return out;
+      };
+      CHECK(points(p1.store()) == points(p2.store()));
+    }
+  }
+}
+
+TEST_CASE("2b on a hand-made PLC: a square above a near disjoint segment") {
+  // A unit square face and a segment parallel to it at height 0.05: the segment's
+  // vertices are lfs witnesses for the square's boundary subsegments and encroach its
+  // triangles, so 2b refines both until Lemma 6 holds.
+  PlcInput in;
+  in.source = "square-and-segment";
+  in.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.2, 0.5, 0.05}, {0.8, 0.5, 0.05}};
+  in.facets.push_back({{{0, 1, 2, 3}}, {}, 0, 0});
+  in.segments.push_back({4, 5, 0, 0});
+  const Plc plc = Plc::build(in, {});
+  Pipeline p = run_until(plc, "2b");
+  const MeshStore& store = p.store();
+  const std::vector<AnyFeature> features = all_features(plc);
+  for (const Subsegment& s : all_subsegments(store)) {
+    const double l = lfs(plc, features, s.segment, store.point(s.a), store.point(s.b));
+    CHECK(store.length(s) <= 5.0 / 3.0 * l * (1 + kLemmaSlack));
+  }
+  CHECK(p.reports().back().inserted > 0);
+}
