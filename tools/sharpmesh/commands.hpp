@@ -40,6 +40,8 @@ void add_gen_command(CLI::App& app, Context& context);
 void add_convert_command(CLI::App& app, Context& context);
 // `sharpmesh check INPUT PREFIX [--kappa K] [--json]`
 void add_check_command(CLI::App& app, Context& context);
+// sharpmesh mesh INPUT [-o PREFIX] [--until STAGE] ...: run the pipeline (cmd_mesh.cpp).
+void add_mesh_command(CLI::App& app, Context& context);
 
 // An output file could not be written (a bad -o path, a full disk): like bad usage, the
 // tool exits 2. The message names the file and the system's reason.

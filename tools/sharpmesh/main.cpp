@@ -50,6 +50,7 @@ int run(int argc, char** argv) {
   add_gen_command(app, context);
   add_convert_command(app, context);
   add_check_command(app, context);
+  add_mesh_command(app, context);
 
   try {
     app.parse(argc, argv);
