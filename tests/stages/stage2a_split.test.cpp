@@ -5,6 +5,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace sharpmesh;
@@ -22,11 +23,11 @@ TEST_CASE("2a splits every subsegment into equal parts") {
   for (const int parts : {4, 2}) {
     CAPTURE(parts);
     const Plc plc = load_plc("generated/wheel12.poly");
-    Pipeline p = make_default_pipeline(plc, quiet_options(parts));
+    Pipeline p = make_default_pipeline(plc, quiet_options(parts), "2a");
     p.run_until("1b");
     const std::vector<Subsegment> before = all_subsegments(p.store());
     const std::size_t vertices_before = p.store().num_vertices();
-    p.run();
+    p.run_until("2a");
     const MeshStore& store = p.store();
     CHECK(store.num_vertices() == vertices_before + (parts - 1) * before.size());
     for (const Subsegment& parent : before) {
@@ -70,4 +71,22 @@ TEST_CASE("after 2a with 4 parts Lemma 5 holds except for non-end pieces of end 
     CHECK(checked > 0);
     CHECK(violations == 0);
   }
+}
+
+TEST_CASE("the paper's remark after Lemma 5: non-end pieces of end segments can exceed it") {
+  // On the needle (a 1 degree dihedral angle) the pieces cut from an end segment away
+  // from its input vertex have a 1-mesh feature size far below the parent's 1-local
+  // feature size, so the bound of Lemma 5 fails for some of them (it is not claimed there).
+  const Pipeline& p = cached_run("generated/needle.poly", "2a", 4);
+  const MeshStore& store = p.store();
+  const std::vector<Feature> features = dim1_features(store.plc());
+  double worst = 0;
+  for (const Subsegment& s : all_subsegments(store)) {
+    Index a = s.a, b = s.b;
+    while (from_stage(store, a, "2a")) a = store.prev_on_segment(s.segment, a);
+    while (from_stage(store, b, "2a")) b = store.next_on_segment(s.segment, b);
+    if (!(store.is_plc_vertex(a) || store.is_plc_vertex(b)) || store.is_end(s)) continue;
+    worst = std::max(worst, store.length(s) * 2 * std::sqrt(2.0) / fs1(store, features, s));
+  }
+  CHECK(worst > 2);
 }
