@@ -28,7 +28,7 @@ Snapshot mesh_with_threads(const Plc& plc, int threads, int parts) {
   MeshOptions o = quiet_options(parts);
   o.pipeline.threads = threads;
   o.pipeline.check_invariants = false;
-  Pipeline p = make_default_pipeline(plc, o);
+  Pipeline p = make_default_pipeline(plc, o, "2a");
   Snapshot snap;
   p.add_snapshot_observer(
       [&](const MeshStore& s, const StageReport&) { snap.counts.push_back(s.num_vertices()); });
