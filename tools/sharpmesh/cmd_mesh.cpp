@@ -215,7 +215,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
 void add_mesh_command(CLI::App& app, Context& context) {
   auto o = std::make_shared<MeshCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "mesh", "Mesh a PLC: Steps 0, 1a, 1b, 2a of Rand & Walkington (so far)");
+      "mesh", "Mesh a PLC with Rand & Walkington's algorithm (the steps built so far; see --until)");
   cmd->add_option("INPUT", o->input, "Input PLC (.poly .smesh .node .off .stl .obj .mesh)")
       ->required();
   cmd->add_option("-o,--output", o->prefix,
