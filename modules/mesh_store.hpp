@@ -14,6 +14,7 @@
 #pragma once
 
 #include "kernels/delaunay3.hpp"
+#include "modules/collar.hpp"
 #include "modules/errors.hpp"
 #include "modules/face_meshes.hpp"
 #include "modules/plc.hpp"
@@ -226,6 +227,37 @@ class MeshStore {
   // FaceTriangleRef::face.
   const FaceMeshes& face_meshes() const { return face_meshes_; }
 
+  // --- Collar (Step 2c and Step 3; modules/collar.hpp) ----------------------------------
+  const CollarRecords& collar() const { return collar_; }
+  // Records where the collar is placed (Step 2c's policy): one flag per Plc segment and
+  // per Plc vertex (std::invalid_argument on other sizes).
+  void set_collar_placement(std::vector<std::uint8_t> collared_segments,
+                            std::vector<std::uint8_t> collared_vertices);
+  // Adds a collar piece (see CollarPiece) whose vertices are all in the store already and
+  // lie on piece.face (collar points owned by the face, chain vertices of its segments, its
+  // Plc vertices). Each chain edge becomes an interior constraint of the face mesh;
+  // piece.disks, when empty, is set to the chain edges' diametral disks. Throws
+  // MeshingError naming the face and the vertices when a chain edge cannot be a
+  // constraint (it would cross one), and std::invalid_argument on a malformed piece.
+  // Returns the piece id.
+  Index add_collar_piece(CollarPiece piece);
+  // The point split_collar_segment(s) inserts: the midpoint of a strip's collar segment;
+  // for a sector, the point of its circle (centre base_a, the piece's radius) halfway in
+  // angle between the segment's endpoints (the arc midpoint).
+  Vec3 collar_split_point(const CollarSegmentRef& s) const;
+  // Splits collar segment s at collar_split_point(s): inserts the point (owner: the
+  // piece's face, kind collar) into the 3D mesh and into the face mesh as the split of the
+  // chain edge's constraint, updates the piece's chain and gives the two children their
+  // protecting disks (child_disk). Same errors as insert(); nothing is modified on error.
+  Insertion split_collar_segment(const CollarSegmentRef& s);
+
+  // Step 2c's practical variant ("a blank copy of the input PLC plus all segment
+  // vertices", Rand & Walkington Section 5): discards every vertex owned by a face or the
+  // volume except the box points (VertexKind::box) and rebuilds the 3D mesh and the face
+  // meshes from the others. Vertex ids are renumbered densely, kept vertices in their old
+  // order; records keep their stage. Requires empty collar records (std::logic_error).
+  void discard_face_and_volume_vertices();
+
   // --- Checks --------------------------------------------------------------------------
   // Throws std::logic_error saying what is wrong: the 3D mesh is not valid
   // (Delaunay3::is_valid), a record or a chain is inconsistent (order by t, owners,
@@ -261,6 +293,7 @@ class MeshStore {
   std::vector<Index> chain_prev_, chain_next_;  // per vertex, for segment-owned vertices
   std::vector<FaceRecord> faces_;
   FaceMeshes face_meshes_;
+  CollarRecords collar_;
   Index plc_vertices_inserted_ = 0;
   std::vector<std::string> stage_names_{std::string()};
   std::uint8_t current_stage_ = 0;

@@ -23,6 +23,17 @@ void validate(const MeshOptions& options) {
   if (!std::isfinite(options.box_margin) || !(options.box_margin > 0))
     throw InputError("option box_margin must be a positive number, got " +
                      std::to_string(options.box_margin));
+  if (!std::isfinite(options.quality.kappa) || !(options.quality.kappa >= 2))
+    throw InputError("option kappa (radius-edge bound) must be a number >= 2, got " +
+                     std::to_string(options.quality.kappa));
+  const auto threshold = [](const char* name, double v) {
+    if (!std::isfinite(v) || !(v > 0) || v > 180)
+      throw InputError(std::string("option ") + name + " must be an angle in (0, 180] degrees, got " +
+                       std::to_string(v));
+  };
+  threshold("face_face_threshold", options.collar.face_face_threshold);
+  threshold("segment_segment_threshold", options.collar.segment_segment_threshold);
+  threshold("segment_face_threshold", options.collar.segment_face_threshold);
   validate(options.pipeline);
 }
 

@@ -7,6 +7,7 @@
 #include "modules/plc.hpp"
 
 #include <cstddef>
+#include <cstdint>
 
 namespace sharpmesh {
 
@@ -39,6 +40,45 @@ struct PipelineOptions {
   double progress_interval = 1.0;
 };
 
+// Where Step 2c places a collar (Rand & Walkington, Step 2c and Section 5).
+enum class CollarPolicy : std::uint8_t {
+  everywhere,    // every input segment and vertex (the paper's analysis)
+  where_needed,  // only where plain Ruppert refinement is not known to terminate (Section 5)
+  none,          // no collar (Step 2c then only halves the non-end subsegments)
+};
+
+// Options of Step 2c.
+struct CollarOptions {
+  CollarPolicy policy = CollarPolicy::where_needed;
+  // where_needed: a segment is collared when a dihedral angle between two faces at it is
+  // below face_face_threshold (the paper: "any acute angle between adjacent faces is
+  // protected with a collar"), or an angle between it and another segment at a shared
+  // endpoint is below segment_segment_threshold, or an angle between it and a face at a
+  // shared endpoint is below segment_face_threshold (the paper: "for angles involving
+  // segments, this bound can be weakened as stated in [4]" -- Miller, Pav and Walkington;
+  // 60 degrees is the bound of their analysis of Ruppert's algorithm, docs/collar.md). A
+  // vertex is collared when a collared segment ends at it or an angle between features at
+  // it is below the matching threshold. Degrees.
+  double face_face_threshold = 90;
+  double segment_segment_threshold = 60;
+  double segment_face_threshold = 60;
+  // true: discard the face points of Step 2b and put the collar on a blank copy of the PLC
+  // plus all segment vertices (the paper's practical variant, Section 5); false: keep the
+  // Step 2b mesh (the variant the analysis covers).
+  bool rebuild = true;
+};
+
+// Options of Step 3.
+struct QualityOptions {
+  // Radius-edge bound: tetrahedra with circumradius / shortest edge > kappa are split. The
+  // paper's termination proof needs kappa > 2; 2 (TetGen's -q default) is accepted, and
+  // the vertex limit guards it. Values below 2 are refused.
+  double kappa = 2.0;
+  // Refine only tetrahedra inside the input (not in the region connected to the enclosing
+  // box). Set by --drop-exterior.
+  bool skip_exterior = false;
+};
+
 // Options of the paper's pipeline (Rand & Walkington, Section 4).
 struct MeshOptions {
   // The enclosing box is the bounding box of the input enlarged on every side by
@@ -47,6 +87,8 @@ struct MeshOptions {
   // Step 2a: every subsegment is split into this many equal parts. 4 is the paper's
   // algorithm (Lemma 5); 2 is the practical variant of its Section 5. Only 2 and 4.
   int split_parts = 4;
+  CollarOptions collar;
+  QualityOptions quality;
   PipelineOptions pipeline;
 
   // The Plc::Options these options imply (box margin; other fields at their defaults).
@@ -59,7 +101,8 @@ struct MeshOptions {
 
 // Throws InputError naming the option and its value when an option is out of range
 // (split_parts not 2 or 4, threads < 0, box_margin not positive and finite,
-// progress_interval negative or not finite).
+// progress_interval negative or not finite, kappa below 2 or not finite, a collar
+// threshold outside (0, 180]).
 void validate(const MeshOptions& options);
 void validate(const PipelineOptions& options);
 
