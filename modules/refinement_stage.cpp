@@ -61,7 +61,7 @@ StageReport RefinementStage::run(MeshStore& store, const RunContext& context) {
     }
 
     for (const PointRequest& p : r->points) {
-      const Insertion ins = store.insert(p);
+      const Insertion ins = level.apply(store, p);
       ++report.inserted;
       for (auto& l : levels_) l->inserted(store, ins);
     }

@@ -64,6 +64,11 @@ class RefinementLevel {
   virtual Conflict veto(const MeshStore& /*store*/, const Refinement& /*r*/) {
     return Conflict::none;
   }
+  // Inserts one point of this level's refinement (the one next() returned and nobody
+  // vetoed). Default: store.insert(p). A level whose points are not plain insertions
+  // overrides it (Step 3's collar level splits a collar segment through
+  // MeshStore::split_collar_segment).
+  virtual Insertion apply(MeshStore& store, const PointRequest& p) { return store.insert(p); }
   // Called after every insertion, by whichever level: queue the elements around the new
   // vertex that may have become bad.
   virtual void inserted(const MeshStore& store, const Insertion& insertion) = 0;
