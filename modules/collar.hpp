@@ -41,6 +41,10 @@ namespace sharpmesh {
 
 class MeshStore;
 
+// Tag of a collar segment's constraint in its face mesh: this bit set, the piece id in the
+// low bits (segment constraints carry their Plc segment id, always below it).
+inline constexpr std::uint32_t kCollarConstraintTag = 0x80000000u;
+
 // A disk in a face's plane: centre (a 3D point on the plane) and radius.
 struct CollarDisk {
   Vec3 center = Vec3::Zero();

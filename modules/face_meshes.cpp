@@ -159,6 +159,48 @@ void FaceMeshes::inserted(const MeshStore& store, Index v) {
   }
 }
 
+void FaceMeshes::add_collar_constraint(const MeshStore& store, Index f, Index a, Index b,
+                                       std::uint32_t tag) {
+  FT& ft = meshes_[f];
+  const FT::VertexId la = ft.find_vertex(static_cast<FT::GlobalId>(a));
+  const FT::VertexId lb = ft.find_vertex(static_cast<FT::GlobalId>(b));
+  if (la == FT::kNoVertex || lb == FT::kNoVertex)
+    throw std::logic_error(face_error(store, f, "collar segment " + std::to_string(a) + "-" +
+                                                    std::to_string(b) +
+                                                    ": a vertex is not in the face mesh"));
+  changes_.clear();
+  const auto r = ft.insert_constraint(la, lb, FT::ConstraintKind::interior, tag, &changes_);
+  if (r.status != FT::Status::ok)
+    throw MeshingError(face_error(store, f, "collar segment " + std::to_string(a) + "-" +
+                                                std::to_string(b) + " cannot be a constraint (" +
+                                                status_name(r.status) + ")"));
+  // A vertex exactly on the open segment splits the constraint into a chain: the face mesh
+  // is then no longer the collar the store records, so the meshing fails here.
+  if (r.chain.size() != 2)
+    throw MeshingError(face_error(store, f, "collar segment " + std::to_string(a) + "-" +
+                                                std::to_string(b) +
+                                                " passes through another vertex"));
+  note_created(f, changes_);
+}
+
+void FaceMeshes::split_collar_constraint(const MeshStore& store, Index f, Index a, Index b,
+                                         const Vec3& p, Index v) {
+  FT& ft = meshes_[f];
+  const FT::VertexId la = ft.find_vertex(static_cast<FT::GlobalId>(a));
+  const FT::VertexId lb = ft.find_vertex(static_cast<FT::GlobalId>(b));
+  if (la == FT::kNoVertex || lb == FT::kNoVertex)
+    throw std::logic_error(face_error(store, f, "collar segment " + std::to_string(a) + "-" +
+                                                    std::to_string(b) +
+                                                    ": a vertex is not in the face mesh"));
+  changes_.clear();
+  const auto r = ft.split_constraint(la, lb, p, static_cast<FT::GlobalId>(v), &changes_);
+  if (!r.inserted())
+    throw MeshingError(face_error(store, f, "cannot split collar segment " + std::to_string(a) +
+                                                "-" + std::to_string(b) + " (" +
+                                                status_name(r.status) + ")"));
+  note_created(f, changes_);
+}
+
 void FaceMeshes::faces_of_vertex(const MeshStore& store, Index v, std::vector<Index>& out) const {
   out.clear();
   const FeatureRef o = store.vertex(v).owner;
@@ -244,6 +286,21 @@ void FaceMeshes::check(const MeshStore& store) const {
     std::sort(segs.begin(), segs.end());
     segs.erase(std::unique(segs.begin(), segs.end()), segs.end());
     for (Index s : segs) check_chain(s);
+    for (const CollarPiece& piece : store.collar().pieces()) {
+      if (piece.face != f) continue;
+      for (std::size_t i = 0; i + 1 < piece.chain.size(); ++i) {
+        const auto a = ft.find_vertex(static_cast<FT::GlobalId>(piece.chain[i]));
+        const auto b = ft.find_vertex(static_cast<FT::GlobalId>(piece.chain[i + 1]));
+        FT::ConstraintInfo info;
+        if (a == FT::kNoVertex || b == FT::kNoVertex || !ft.constraint_info(a, b, info) ||
+            (info.tag & kCollarConstraintTag) == 0)
+          throw std::logic_error(face_error(store, f,
+                                            "collar segment " + std::to_string(piece.chain[i]) +
+                                                "-" + std::to_string(piece.chain[i + 1]) +
+                                                " is not a collar constraint"));
+        ++expected_constraints;
+      }
+    }
     if (ft.num_constraints() != expected_constraints)
       throw std::logic_error(face_error(store, f,
                                         std::to_string(ft.num_constraints()) +

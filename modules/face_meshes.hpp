@@ -18,6 +18,7 @@
 #include "modules/plc.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace sharpmesh {
@@ -45,6 +46,17 @@ class FaceMeshes {
   // recorded and linked it); the triangles it creates are appended to last_created().
   // Throws MeshingError naming the face if the face mesh refuses the point.
   void inserted(const MeshStore& store, Index v);
+  // Collar segments (MeshStore::add_collar_piece / split_collar_segment): makes edge
+  // (a, b) of face f (store vertices of f's mesh) an interior constraint tagged `tag`;
+  // throws MeshingError naming the face when it would cross a constraint (nothing
+  // modified) or passes exactly through another vertex (the constraint is then a chain).
+  void add_collar_constraint(const MeshStore& store, Index f, Index a, Index b,
+                             std::uint32_t tag);
+  // Splits the collar constraint (a, b) of face f at the new point p with global id v (the
+  // store vertex it will be); its triangles are appended to last_created(). Throws
+  // MeshingError naming the face when the split is impossible (nothing modified).
+  void split_collar_constraint(const MeshStore& store, Index f, Index a, Index b,
+                               const Vec3& p, Index v);
   // Empties last_created() (the store calls it when an insertion call begins).
   void clear_created() { last_created_.clear(); }
 

@@ -474,6 +474,151 @@ bool MeshStore::is_lfs_witness(Index p, const Subsegment& s) const {
   return false;
 }
 
+// --- Collar ----------------------------------------------------------------------------
+
+void MeshStore::set_collar_placement(std::vector<std::uint8_t> collared_segments,
+                                     std::vector<std::uint8_t> collared_vertices) {
+  if (collared_segments.size() != plc_.num_segments() ||
+      collared_vertices.size() != plc_.num_points())
+    throw std::invalid_argument("MeshStore::set_collar_placement: " +
+                                std::to_string(collared_segments.size()) + " segment and " +
+                                std::to_string(collared_vertices.size()) +
+                                " vertex flags for a Plc of " +
+                                std::to_string(plc_.num_segments()) + " segments and " +
+                                std::to_string(plc_.num_points()) + " vertices");
+  collar_.collared_segments_ = std::move(collared_segments);
+  collar_.collared_vertices_ = std::move(collared_vertices);
+}
+
+Index MeshStore::add_collar_piece(CollarPiece piece) {
+  auto bad = [&](const std::string& why) {
+    throw std::invalid_argument("MeshStore::add_collar_piece (face " + std::to_string(piece.face) +
+                                "): " + why);
+  };
+  if (piece.face >= plc_.num_faces()) bad("no such face");
+  if (!face_meshes_.built()) bad("the face meshes are not built yet");
+  if (piece.chain.size() < 2) bad("a chain needs at least 2 vertices");
+  for (Index v : piece.chain)
+    if (v >= num_vertices() || !face_meshes_.on_face(*this, v, piece.face))
+      bad("chain vertex " + std::to_string(v) + " is not a vertex on the face");
+  if (piece.kind == CollarPieceKind::strip) {
+    if (piece.segment >= plc_.num_segments() || !plc_.face_has_segment(piece.face, piece.segment))
+      bad("strip segment " + std::to_string(piece.segment) + " is not a segment of the face");
+    if (!is_subsegment({piece.segment, piece.base_a, piece.base_b}))
+      bad("strip base " + std::to_string(piece.base_a) + "-" + std::to_string(piece.base_b) +
+          " is not a subsegment of segment " + std::to_string(piece.segment));
+  } else {
+    if (piece.base_a >= num_vertices() || !is_plc_vertex(piece.base_a) ||
+        !face_meshes_.on_face(*this, piece.base_a, piece.face))
+      bad("sector centre " + std::to_string(piece.base_a) + " is not a Plc vertex of the face");
+    if (!(piece.radius > 0) || !std::isfinite(piece.radius)) bad("sector radius must be positive");
+  }
+  if (piece.disks.empty())
+    for (std::size_t i = 0; i + 1 < piece.chain.size(); ++i)
+      piece.disks.push_back(diametral_disk(point(piece.chain[i]), point(piece.chain[i + 1])));
+  if (piece.disks.size() != piece.chain.size() - 1) bad("one disk per chain edge expected");
+
+  const Index id = collar_.num_pieces();
+  if (id >= kCollarConstraintTag) throw std::length_error("MeshStore: too many collar pieces");
+  face_meshes_.clear_created();
+  for (std::size_t i = 0; i + 1 < piece.chain.size(); ++i)
+    face_meshes_.add_collar_constraint(*this, piece.face, piece.chain[i], piece.chain[i + 1],
+                                       kCollarConstraintTag | id);
+  for (Index v : piece.chain) collar_.index_vertex(v, id);
+  collar_.index_vertex(piece.base_a, id);
+  if (piece.base_b != kNoIndex) collar_.index_vertex(piece.base_b, id);
+  collar_.pieces_.push_back(std::move(piece));
+  return id;
+}
+
+Vec3 MeshStore::collar_split_point(const CollarSegmentRef& s) const {
+  const CollarPiece& piece = collar_.piece(s.piece);
+  const Vec3 x = point(piece.chain[s.edge]), y = point(piece.chain[s.edge + 1]);
+  if (piece.kind == CollarPieceKind::strip) return 0.5 * (x + y);
+  // The arc midpoint: on the circle about the centre, halfway in angle (the chords span at
+  // most 90 degrees, so the bisector of the two radii is well defined).
+  const Vec3 q0 = point(piece.base_a);
+  const Vec3 dx = (x - q0).normalized(), dy = (y - q0).normalized();
+  const Vec3 w = (dx + dy).normalized();
+  return q0 + piece.radius * w;
+}
+
+Insertion MeshStore::split_collar_segment(const CollarSegmentRef& s) {
+  if (s.piece >= collar_.num_pieces() || s.edge + 1 >= collar_.piece(s.piece).chain.size())
+    throw std::invalid_argument("MeshStore::split_collar_segment: no collar segment " +
+                                std::to_string(s.edge) + " in piece " + std::to_string(s.piece));
+  check_limit(1);
+  const Index f = collar_.piece(s.piece).face;
+  const Vec3 m = collar_split_point(s);
+  if (!m.allFinite())
+    throw MeshingError("cannot split collar segment " + std::to_string(s.edge) + " of piece " +
+                       std::to_string(s.piece) + " in face " + std::to_string(f) +
+                       ": its split point is not finite");
+  const auto [x, y] = collar_.endpoints(s);
+  // The face mesh first: it refuses without modifying anything, and the 3D mesh accepts
+  // any point that is not a duplicate (which the face mesh would have refused too, unless
+  // the duplicate is a vertex off this face -- then the store is left inconsistent and the
+  // meshing fails).
+  const Index v = static_cast<Index>(num_vertices());
+  face_meshes_.clear_created();
+  face_meshes_.split_collar_constraint(*this, f, x, y, m, v);
+  std::vector<Delaunay3::VertexId> nb;
+  const auto res = delaunay_.insert(m, static_cast<Delaunay3::VertexId>(x), &nb);
+  if (!res.inserted || res.vertex != v)
+    throw MeshingError("collar split point " + describe_point(m) + " in face " +
+                       std::to_string(f) + " equals vertex " + std::to_string(res.vertex) +
+                       "; the meshing cannot go on");
+  record(v, PointRequest::on_face(f, m, VertexKind::collar));
+  CollarPiece& piece = collar_.pieces_[s.piece];
+  const CollarDisk parent = piece.disks[s.edge];
+  const Vec3 px = point(x), py = point(y);
+  piece.chain.insert(piece.chain.begin() + s.edge + 1, v);
+  piece.disks[s.edge] = child_disk(parent, px, m);
+  piece.disks.insert(piece.disks.begin() + s.edge + 1, child_disk(parent, py, m));
+  collar_.index_vertex(v, s.piece);
+  Insertion out;
+  out.vertex = v;
+  out.new_neighbors.assign(nb.begin(), nb.end());
+  return out;
+}
+
+void MeshStore::discard_face_and_volume_vertices() {
+  if (!collar_.empty())
+    throw std::logic_error("MeshStore::discard_face_and_volume_vertices: collar pieces exist");
+  std::vector<PointRequest> keep;
+  std::vector<std::uint8_t> stages;
+  keep.reserve(records_.size());
+  for (Index v = 0; v < records_.size(); ++v) {
+    const VertexRecord& r = records_[v];
+    PointRequest q;
+    switch (r.owner.dim) {
+      case FeatureDim::vertex: q = PointRequest::plc_vertex(r.owner.id); break;
+      case FeatureDim::segment: q = PointRequest::on_segment(r.owner.id, r.t, r.kind); break;
+      case FeatureDim::face:
+        if (r.kind != VertexKind::box) continue;
+        q = PointRequest::on_face(r.owner.id, point(v), r.kind);
+        break;
+      case FeatureDim::volume:
+        if (r.kind != VertexKind::box) continue;
+        q = PointRequest::in_volume(point(v), r.kind);
+        break;
+    }
+    keep.push_back(q);
+    stages.push_back(r.stage);
+  }
+  MeshStore fresh(plc_);
+  fresh.stage_names_ = stage_names_;
+  fresh.current_stage_ = current_stage_;
+  fresh.vertex_limit_ = 0;  // the kept vertices were admitted already
+  fresh.delaunay_.set_options(delaunay_.options());
+  const std::vector<Index> ids = fresh.insert_batch(keep);
+  for (std::size_t i = 0; i < ids.size(); ++i) fresh.records_[ids[i]].stage = stages[i];
+  fresh.vertex_limit_ = vertex_limit_;
+  fresh.collar_.collared_segments_ = std::move(collar_.collared_segments_);
+  fresh.collar_.collared_vertices_ = std::move(collar_.collared_vertices_);
+  *this = std::move(fresh);
+}
+
 void MeshStore::check_invariants() const {
   auto fail = [](const std::string& why) { throw std::logic_error("MeshStore invariant: " + why); };
   if (records_.size() != delaunay_.num_vertices())
@@ -536,6 +681,18 @@ void MeshStore::check_invariants() const {
   for (Index f = 0; f < plc_.num_faces(); ++f)
     if (faces_[f].vertices.size() != on_face[f])
       fail("face " + std::to_string(f) + ": vertex list does not match the owners");
+  for (Index pi = 0; pi < collar_.num_pieces(); ++pi) {
+    const CollarPiece& piece = collar_.piece(pi);
+    if (piece.disks.size() + 1 != piece.chain.size())
+      fail("collar piece " + std::to_string(pi) + ": disks do not match its chain");
+    for (Index v : piece.chain) {
+      if (v >= records_.size()) fail("collar piece " + std::to_string(pi) + ": bad vertex");
+      const auto ps = collar_.pieces_of_vertex(v);
+      if (!std::binary_search(ps.begin(), ps.end(), pi))
+        fail("collar piece " + std::to_string(pi) + ": vertex " + std::to_string(v) +
+             " is not indexed");
+    }
+  }
   face_meshes_.check(*this);
 }
 
