@@ -1,5 +1,9 @@
 #include "modules/pipeline.hpp"
 
+#if defined(__unix__) || defined(__APPLE__)
+#include <sys/resource.h>
+#endif
+
 #include "modules/log.hpp"
 
 #include <tbb/task_arena.h>
@@ -9,6 +13,25 @@
 #include <stdexcept>
 
 namespace sharpmesh {
+
+namespace {
+
+std::size_t peak_rss_bytes() {
+#if defined(__unix__) || defined(__APPLE__)
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+#if defined(__APPLE__)
+  return static_cast<std::size_t>(usage.ru_maxrss);  // bytes on macOS
+#else
+  return static_cast<std::size_t>(usage.ru_maxrss) * 1024;  // kilobytes on Linux
+#endif
+#else
+  return 0;
+#endif
+}
+
+}  // namespace
+
 
 Pipeline::Pipeline(Plc plc, PipelineOptions options)
     : options_(options), store_(std::make_unique<MeshStore>(std::move(plc))) {
@@ -85,6 +108,7 @@ const StageReport& Pipeline::step() {
   report.stage = name;
   report.vertices = store.num_vertices();
   report.tets = store.delaunay().num_finite_tets();
+  report.peak_rss_bytes = peak_rss_bytes();
   reports_.push_back(report);
 
   if (error) {

@@ -31,6 +31,10 @@ struct StageReport {
   std::size_t inserted = 0;    // vertices the stage inserted
   std::size_t rejected = 0;    // points the stage proposed but did not insert
   double seconds = 0;          // wall-clock time of the stage
+  // Peak resident memory of the whole process at the end of the stage (getrusage's
+  // ru_maxrss: a high-water mark since the process started, so it never decreases along
+  // a pipeline); 0 where the platform does not report it.
+  std::size_t peak_rss_bytes = 0;
   // Stage-specific counts, in a fixed order, e.g. {"witness splits", 123}.
   std::vector<std::pair<std::string, std::uint64_t>> counters;
   bool completed = true;       // false when the stage ended by an exception
