@@ -47,8 +47,11 @@ bool CollarRecords::is_collar_subsegment(const MeshStore& store, Index a, Index 
     s = store.plc().find_segment(store.vertex(a).owner.id, store.vertex(b).owner.id);
     if (s == kNoIndex) return false;
   }
-  if (!segment_collared(s)) return false;
-  return store.is_subsegment({s, a, b}) || store.is_subsegment({s, b, a});
+  if (!store.is_subsegment({s, a, b}) && !store.is_subsegment({s, b, a})) return false;
+  if (segment_collared(s)) return true;
+  for (Index v : {a, b})
+    if (store.is_plc_vertex(v) && vertex_collared(store.vertex(v).owner.id)) return true;
+  return false;
 }
 
 void CollarRecords::segments_at(Index piece, Index v, std::vector<CollarSegmentRef>& out) const {

@@ -102,8 +102,10 @@ class CollarRecords {
   // The piece of which triangle (a, b, c) is a collar simplex (its three vertices are
   // vertices of one piece), or kNoIndex. O(pieces of a).
   Index collar_triangle_piece(Index a, Index b, Index c) const;
-  // Whether mesh edge (a, b) is a subsegment of a collared segment (a collar simplex):
-  // needs the store's chains.
+  // Whether mesh edge (a, b) is a subsegment protected by the collar (a collar simplex):
+  // a subsegment of a collared segment, or an end subsegment at a collared vertex (it
+  // bounds that vertex's sectors even when its segment is not collared). Step 3 splits
+  // only the other subsegments. Needs the store's chains.
   bool is_collar_subsegment(const MeshStore& store, Index a, Index b) const;
 
   // The collar segments of the piece that have store vertex v as an endpoint (appended).

@@ -161,7 +161,10 @@ TEST_CASE("collar pieces become constraints of their face mesh and index their v
   CHECK(c.is_collar_subsegment(fx.store, fx.b50, fx.b25));
   CHECK(c.is_collar_subsegment(fx.store, fx.store.mesh_vertex(0), fx.b25));
   CHECK_FALSE(c.is_collar_subsegment(fx.store, fx.b25, fx.b75));  // not consecutive
-  CHECK_FALSE(c.is_collar_subsegment(fx.store, fx.store.mesh_vertex(0), fx.l25));
+  // The end subsegment of the uncollared left segment at the collared vertex 0 bounds the
+  // sector: protected too. Its end at the uncollared vertex 3 is not.
+  CHECK(c.is_collar_subsegment(fx.store, fx.store.mesh_vertex(0), fx.l25));
+  CHECK_FALSE(c.is_collar_subsegment(fx.store, fx.l25, fx.store.mesh_vertex(3)));
   CHECK_THROWS_AS(fx.store.set_collar_placement({1}, verts), std::invalid_argument);
 }
 
