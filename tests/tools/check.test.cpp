@@ -5,10 +5,9 @@
 #include "io/write_tetgen.hpp"
 #include "tests/io/check_fixture.hpp"
 
-#include <doctest/doctest.h>
+#include "tests/tools/tool_runner.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
+#include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -19,72 +18,12 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using namespace sharpmesh::tool_test;
 using check_test::grid_id;
 using check_test::kuhn_grid;
 using sharpmesh::TetMesh;
 
 namespace {
-
-const fs::path& scratch() {
-  struct Dir {
-    fs::path path;
-    Dir() {
-      path = fs::temp_directory_path() / ("sharpmesh-check-test-" + std::to_string(::getpid()));
-      fs::remove_all(path);
-      fs::create_directories(path);
-    }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const Dir dir;
-  return dir.path;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write_file(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-  REQUIRE(out.good());
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct Result {
-  int code = -1;  // exit status; -1 if the tool did not exit normally
-  std::string out, err;
-  // The last line of stdout.
-  std::string last_line() const {
-    std::string s = out;
-    while (!s.empty() && s.back() == '\n') s.pop_back();
-    const auto nl = s.rfind('\n');
-    return nl == std::string::npos ? s : s.substr(nl + 1);
-  }
-};
-
-Result run(const std::string& args) {
-  static int counter = 0;
-  const fs::path out = scratch() / ("stdout." + std::to_string(counter));
-  const fs::path err = scratch() / ("stderr." + std::to_string(counter++));
-  const std::string cmd = quote(SHARPMESH_TOOL) + " " + args + " >" + quote(out) + " 2>" + quote(err);
-  const int status = std::system(cmd.c_str());
-  Result r;
-  if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
 
 // The input .poly and a mesh written with write_tetgen under PREFIX = scratch()/name.
 std::string poly() {
@@ -101,8 +40,6 @@ std::string write_mesh(const TetMesh& m, const std::string& name) {
 Result check_json(const std::string& input, const std::string& prefix) {
   return run("check " + quote(input) + " " + quote(prefix) + " --json");
 }
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 }  // namespace
 

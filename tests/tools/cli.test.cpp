@@ -4,10 +4,9 @@
 #include "io/read_input.hpp"
 #include "modules/plc.hpp"
 
-#include <doctest/doctest.h>
+#include "tests/tools/tool_runner.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
+#include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -18,69 +17,10 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using namespace sharpmesh::tool_test;
 using namespace sharpmesh;
 
 namespace {
-
-// A scratch directory for this test process, removed at exit.
-const fs::path& scratch() {
-  struct Dir {
-    fs::path path;
-    Dir() {
-      path = fs::temp_directory_path() / ("sharpmesh-cli-test-" + std::to_string(::getpid()));
-      fs::remove_all(path);
-      fs::create_directories(path);
-    }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const Dir dir;
-  return dir.path;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write_file(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-  REQUIRE(out.good());
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct Result {
-  int code = -1;    // exit status; -1 if the tool did not exit normally (crash, signal)
-  std::string out;  // its stdout
-  std::string err;  // its stderr
-};
-
-// Runs `sharpmesh ARGS` (ARGS already shell-quoted where needed).
-Result run(const std::string& args) {
-  static int counter = 0;
-  const fs::path out = scratch() / ("stdout." + std::to_string(counter));
-  const fs::path err = scratch() / ("stderr." + std::to_string(counter++));
-  const std::string cmd =
-      quote(SHARPMESH_TOOL) + " " + args + " >" + quote(out) + " 2>" + quote(err);
-  const int status = std::system(cmd.c_str());
-  Result r;
-  if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-std::string corpus(const std::string& rel) { return std::string(SHARPMESH_CORPUS_DIR) + "/" + rel; }
 
 struct Counts {
   std::size_t vertices = 0, segments = 0, faces = 0;
