@@ -1,70 +1,23 @@
 // `sharpmesh mesh`, run as a child process: outputs, --until, --stats, --snapshots, the
-// vertex limit (exit 1 with the partial mesh written) and bad input or usage (exit 2).
-#include <doctest/doctest.h>
+// vertex limit (exit 1 with the partial mesh written), bad input or usage (exit 2), the
+// Step 2c/3 options, region ids and --drop-exterior, --check and --figures.
+#include "tests/tools/tool_runner.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
+#include <doctest/doctest.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
+using namespace sharpmesh::tool_test;
 
 namespace {
-
-const fs::path& scratch() {
-  struct Dir {
-    fs::path path;
-    Dir() {
-      path = fs::temp_directory_path() / ("sharpmesh-mesh-test-" + std::to_string(::getpid()));
-      fs::remove_all(path);
-      fs::create_directories(path);
-    }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const Dir dir;
-  return dir.path;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-Result run(const std::string& args) {
-  static int counter = 0;
-  const fs::path out = scratch() / ("stdout." + std::to_string(counter));
-  const fs::path err = scratch() / ("stderr." + std::to_string(counter++));
-  const std::string cmd = quote(SHARPMESH_TOOL) + " " + args + " >" + quote(out.string()) +
-                          " 2>" + quote(err.string());
-  const int status = std::system(cmd.c_str());
-  Result r;
-  if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-std::string corpus(const std::string& rel) { return std::string(SHARPMESH_CORPUS_DIR) + "/" + rel; }
 
 // The vertex count in a TetGen .node file's header.
 long node_count(const fs::path& node) {
@@ -77,7 +30,44 @@ long node_count(const fs::path& node) {
   return -1;
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+// Tets per region attribute in a TetGen .ele file written with one attribute column.
+std::map<long, long> ele_regions(const fs::path& ele) {
+  std::istringstream in(slurp(ele));
+  std::string line;
+  std::map<long, long> out;
+  long n = -1, attrs = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    if (n < 0) {
+      long per = 0;
+      ls >> n >> per >> attrs;
+      continue;
+    }
+    long id = 0, v = 0, region = 0;
+    ls >> id >> v >> v >> v >> v >> region;
+    if (attrs == 1) ++out[region];
+  }
+  return out;
+}
+
+// The values of attribute `name` of every element of class `cls` in an SVG text.
+std::vector<long> svg_attribute(const std::string& svg, const std::string& cls, const std::string& name) {
+  std::vector<long> out;
+  const std::regex element("<[a-z]+ class=\"" + cls + "\"[^>]*>");
+  const std::regex attribute(" " + name + "=\"([0-9]+)\"");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), element); it != std::sregex_iterator(); ++it) {
+    std::smatch m;
+    const std::string e = it->str();
+    if (std::regex_search(e, m, attribute)) out.push_back(std::stol(m[1].str()));
+  }
+  return out;
+}
+
+bool well_formed_svg(const std::string& svg) {
+  return svg.rfind("<?xml", 0) == 0 && contains(svg, "<svg ") && svg.size() > 7 &&
+         svg.compare(svg.size() - 7, 7, "</svg>\n") == 0;
+}
 
 }  // namespace
 
@@ -153,4 +143,146 @@ TEST_CASE("bad input and bad usage exit 2 and write nothing") {
   CHECK(run("mesh " + quote(corpus("generated/cube.poly")) + " -o " +
             quote((scratch() / "no-such-dir" / "x").string())).code == 2);
   CHECK_FALSE(fs::exists(prefix.string() + ".node"));
+}
+
+TEST_CASE("the Step 2c and Step 3 options are accepted, reported in --stats, and refused out of range") {
+  const fs::path prefix = scratch() / "opts";
+  const fs::path stats = scratch() / "opts.json";
+  const Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 1b -o " + quote(prefix.string()) +
+                       " --kappa 3.5 --collar everywhere --keep-2b-mesh --stats " + quote(stats.string()));
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  const std::string json = slurp(stats);
+  CHECK(contains(json, "\"kappa\": 3.5, \"collar\": \"everywhere\", \"keep_2b_mesh\": true, \"drop_exterior\": false"));
+  for (const char* policy : {"where-needed", "none"})
+    CHECK_MESSAGE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 0 -o " + quote(prefix.string()) +
+                      " --collar " + policy).code == 0, policy);
+
+  const std::string base = "mesh " + quote(corpus("generated/cube.poly")) + " --until 0 -o " +
+                           quote((scratch() / "refused").string());
+  Result bad = run(base + " --kappa 1.5");
+  CHECK(bad.code == 2);
+  CHECK(contains(bad.err, "kappa"));
+  CHECK(contains(bad.err, "1.5"));
+  CHECK(run(base + " --kappa nan").code == 2);
+  CHECK(run(base + " --kappa inf").code == 2);
+  CHECK(run(base + " --kappa two").code == 2);
+  CHECK(run(base + " --collar sometimes").code == 2);
+  CHECK(run(base + " --figure-faces 0").code == 2);  // needs --figures
+  bad = run(base + " --figures " + quote((scratch() / "figs-bad").string()) + " --figure-faces 0,99");
+  CHECK(bad.code == 2);
+  CHECK(contains(bad.err, "--figure-faces: there is no face 99"));
+  CHECK(run(base + " --figures " + quote((scratch() / "figs-bad").string()) + " --figure-faces x").code == 2);
+  CHECK_FALSE(fs::exists(scratch() / "refused.node"));
+  // --kappa 2 (TetGen's -q default) is accepted.
+  CHECK(run(base + " --kappa 2").code == 0);
+}
+
+TEST_CASE("tets carry region ids from the flood fill; --drop-exterior leaves out the exterior") {
+  // The cube conforms after Step 2b: the exterior (0) and the cube (1).
+  const fs::path full = scratch() / "regions-full", kept = scratch() / "regions-kept";
+  const fs::path stats = scratch() / "regions.json";
+  Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b -o " + quote(full.string()) +
+                 " --stats " + quote(stats.string()));
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  const std::map<long, long> all = ele_regions(full.string() + ".ele");
+  REQUIRE(all.size() == 2);
+  REQUIRE(all.count(0) == 1);
+  REQUIRE(all.count(1) == 1);
+  const std::string json = slurp(stats);
+  CHECK(contains(json, "\"regions\": {\"count\": 2, \"exterior\": 1, \"holes\": 0, \"encloses_volume\": true, "
+                       "\"dropped_tets\": " + std::to_string(all.at(0))));
+  CHECK(contains(json, "{\"attribute\": 1, \"tets\": " + std::to_string(all.at(1)) + ", \"exterior\": false"));
+  CHECK(contains(json, "\"conformity\": {\"after\": \"2b\", \"conforms\": true"));
+  CHECK(contains(r.out, "conformity: ok"));
+
+  r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b --drop-exterior -o " + quote(kept.string()) +
+          " --stats " + quote(stats.string()));
+  REQUIRE(r.code == 0);
+  const std::map<long, long> inside = ele_regions(kept.string() + ".ele");
+  REQUIRE(inside.size() == 1);
+  CHECK(inside.at(1) == all.at(1));
+  // The vertices of the dropped tets only are gone (the cube's are all kept).
+  CHECK(node_count(kept.string() + ".node") < node_count(full.string() + ".node"));
+  CHECK(contains(slurp(stats), "\"exterior_dropped\": true"));
+  CHECK(contains(slurp(stats), "\"drop_exterior\": true"));
+}
+
+TEST_CASE("--drop-exterior on a PLC that encloses no volume is refused with exit 2") {
+  // wheel12: twelve spokes and a base face, all open.
+  const fs::path prefix = scratch() / "open";
+  const Result r = run("mesh " + quote(corpus("generated/wheel12.poly")) + " --until 1a --drop-exterior -o " +
+                       quote(prefix.string()));
+  CHECK(r.code == 2);
+  CHECK(contains(r.err, "wheel12.poly: --drop-exterior: the input encloses no volume"));
+  CHECK_FALSE(fs::exists(prefix.string() + ".node"));
+  CHECK_FALSE(fs::exists(prefix.string() + ".ele"));
+}
+
+TEST_CASE("--check validates the written mesh: exit 0 when valid, 1 when not") {
+  const fs::path prefix = scratch() / "checked";
+  Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b --check -o " + quote(prefix.string()));
+  CAPTURE(r.err);
+  CHECK(r.code == 0);
+  CHECK(contains(r.out, "checked " + prefix.string() + " against "));
+  CHECK(contains(r.out, "(c) conformity to the input: ok"));
+  CHECK(contains(r.out, "result: valid"));
+  // With --drop-exterior the full mesh (a triangulation of the box) is what is checked.
+  r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b --check --drop-exterior -o " +
+          quote(prefix.string()));
+  CHECK(r.code == 0);
+  CHECK(contains(r.out, "checked the full mesh"));
+  CHECK(contains(r.out, "result: valid"));
+  // After Step 0 the pyramid's segments are not all mesh edges: the check fails, exit 1,
+  // the mesh and the stats are written all the same.
+  const fs::path stats = scratch() / "checked.json";
+  r = run("mesh " + quote(corpus("generated/pyramid.poly")) + " --until 0 --check -o " + quote(prefix.string()) +
+          " --stats " + quote(stats.string()));
+  CHECK(r.code == 1);
+  CHECK(contains(r.out, "result: INVALID"));
+  CHECK(fs::exists(prefix.string() + ".ele"));
+  CHECK(contains(slurp(stats), "\"check\": {\"valid\":false,"));
+}
+
+TEST_CASE("--figures writes the face series, the histograms and the stage chart as SVG") {
+  const fs::path dir = scratch() / "figures";
+  const fs::path prefix = scratch() / "fig";
+  const Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b -o " + quote(prefix.string()) +
+                       " --figures " + quote(dir.string()) + " --figure-faces 0,3");
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  for (const char* name : {"face0.svg", "face3.svg", "radius_edge.svg", "dihedral.svg", "stages.svg"}) {
+    CAPTURE(name);
+    REQUIRE(fs::exists(dir / name));
+    CHECK(well_formed_svg(slurp(dir / name)));
+  }
+  // One panel per stage; a square face's triangulation with V vertices of which B on the
+  // boundary (its subsegments, drawn bold) has 2 (V - B) + B - 2 triangles.
+  const std::string face = slurp(dir / "face3.svg");
+  const std::vector<long> v = svg_attribute(face, "panel", "data-vertices");
+  const std::vector<long> t = svg_attribute(face, "panel", "data-triangles");
+  const std::vector<long> b = svg_attribute(face, "panel", "data-bold-edges");
+  REQUIRE(v.size() == 5);
+  REQUIRE(t.size() == 5);
+  REQUIRE(b.size() == 5);
+  CHECK(t[0] == 2);   // Step 0: the square
+  CHECK(t[1] == 10);  // 1a: two points on each side
+  for (std::size_t i = 0; i < 5; ++i) CHECK(t[i] == 2 * (v[i] - b[i]) + b[i] - 2);
+  // The ratio histogram counts every tet written; the dihedral one six angles per tet.
+  long tets = 0, angles = 0;
+  for (long c : svg_attribute(slurp(dir / "radius_edge.svg"), "bar", "data-count")) tets += c;
+  for (long c : svg_attribute(slurp(dir / "dihedral.svg"), "bar", "data-count")) angles += c;
+  long written = 0;
+  for (const auto& [region, n] : ele_regions(prefix.string() + ".ele")) written += n;
+  CHECK(tets == written);
+  CHECK(angles == 6 * written);
+  const std::vector<long> bars = svg_attribute(slurp(dir / "stages.svg"), "bar", "data-value");
+  REQUIRE(bars.size() == 5);
+  CHECK(bars.back() == node_count(prefix.string() + ".node"));
+  // Default face: the input face with the smallest angle (all the cube's are 90: face 0).
+  const fs::path dir2 = scratch() / "figures-default";
+  REQUIRE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 0 -o " + quote(prefix.string()) +
+              " --figures " + quote(dir2.string())).code == 0);
+  CHECK(fs::exists(dir2 / "face0.svg"));
 }

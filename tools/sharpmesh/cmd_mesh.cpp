@@ -1,30 +1,43 @@
-// `sharpmesh mesh INPUT [-o PREFIX] [--until STAGE] [--split-parts 2|4] [--threads N]
+// `sharpmesh mesh INPUT [-o PREFIX] [--kappa K] [--until STAGE] [--split-parts 2|4]
+//  [--collar everywhere|where-needed|none] [--keep-2b-mesh] [--drop-exterior] [--threads N]
 //  [--max-vertices N] [--box-margin M] [--format node,vtu,mesh,msh] [--stats FILE.json]
-//  [--snapshots DIR]`
+//  [--snapshots DIR] [--figures DIR [--figure-faces LIST]] [--check]`
 //
 // Reads and validates the input, runs the default pipeline (stages/default_pipeline.hpp)
 // up to --until, and writes PREFIX.node/.ele/.face/.edge always plus the other formats
-// asked for. --stats writes a JSON report (per stage: vertices, tets, inserted, rejected,
-// seconds, the stage's counters). --snapshots DIR writes DIR/stage_<name>.vtu after each
-// stage. A meshing failure (e.g. the vertex limit) writes the partial mesh and the stats,
-// then propagates to main(), which exits 1; bad input or usage exits 2.
+// asked for, every tet with its region id (modules/regions.hpp; --drop-exterior leaves out
+// the exterior and the holes). --stats writes a JSON report (per stage: vertices, tets,
+// inserted, rejected, seconds, the stage's counters; regions; conformity; the check).
+// --snapshots DIR writes DIR/stage_<name>.vtu after each stage, --figures DIR the SVG
+// pictures (mesh_figures.hpp). After Step 3 the mesh must conform (modules/conformity.hpp):
+// if not, the mesh is written and the tool exits 1. --check validates the written result
+// as `sharpmesh check` does and exits 1 when it is not valid. A meshing failure (e.g. the
+// vertex limit) writes the partial mesh and the stats, then propagates to main(), which
+// exits 1; bad input or usage exits 2 (docs/tool.md).
 #include "commands.hpp"
 
 #include "io/atomic_file.hpp"
+#include "io/mesh_check.hpp"
 #include "io/read_input.hpp"
+#include "io/read_tetgen_mesh.hpp"
 #include "io/tet_mesh.hpp"
 #include "io/write_mesh.hpp"
 #include "io/write_vtu.hpp"
+#include "modules/conformity.hpp"
 #include "modules/errors.hpp"
 #include "modules/log.hpp"
 #include "modules/mesh_export.hpp"
+#include "modules/regions.hpp"
 #include "stages/default_pipeline.hpp"
+#include "tools/sharpmesh/mesh_figures.hpp"
 
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <algorithm>
 #include <vector>
 
 namespace sharpmesh::cli {
@@ -39,15 +52,29 @@ struct MeshCommandOptions {
   int threads = 0;
   std::size_t max_vertices = PipelineOptions{}.max_vertices;
   double box_margin = MeshOptions{}.box_margin;
+  double kappa = QualityOptions{}.kappa;
+  std::string collar = "where-needed";
+  bool keep_2b_mesh = false;
+  bool drop_exterior = false;
+  bool check = false;
   std::vector<std::string> formats;
   std::string stats;
   std::string snapshots;
+  std::string figures;
+  std::vector<long long> figure_faces;
 };
 
-// The store's mesh as the writers' TetMesh: right-handed tets, owners and kinds of the
-// vertices, the subsegments that are mesh edges (marker: segment id) and the mesh
-// triangles on input faces (marker: face id).
-TetMesh to_tet_mesh(const MeshStore& store) {
+CollarPolicy collar_policy(const std::string& name) {
+  if (name == "everywhere") return CollarPolicy::everywhere;
+  if (name == "none") return CollarPolicy::none;
+  return CollarPolicy::where_needed;
+}
+
+// The store's mesh as the writers' TetMesh: right-handed tets with their region
+// attributes, owners and kinds of the vertices, the subsegments that are mesh edges
+// (marker: segment id) and the mesh triangles on input faces (marker: face id).
+TetMesh to_tet_mesh(const MeshStore& store, const Regions& regions,
+                    std::span<const MeshTriangleOnFace> face_triangles) {
   TetMesh m;
   const Delaunay3& dt = store.delaunay();
   const std::size_t n = store.num_vertices();
@@ -70,13 +97,83 @@ TetMesh to_tet_mesh(const MeshStore& store) {
     m.tets.push_back({dt.tet_vertex(t, 0), dt.tet_vertex(t, 1), dt.tet_vertex(t, 3),
                       dt.tet_vertex(t, 2)});
   });
+  m.tet_region = regions.tet_attributes(dt);  // the same enumeration order
   for (const MeshEdgeOnSegment& e : mesh_subsegment_edges(store))
     m.edges.push_back({{e.v[0], e.v[1]}, static_cast<int>(e.segment)});
-  for (const MeshTriangleOnFace& f : mesh_face_triangles(store))
+  for (const MeshTriangleOnFace& f : face_triangles)
     m.faces.push_back({{f.v[0], f.v[1], f.v[2]}, static_cast<int>(f.face)});
   return m;
 }
 
+TetMesh to_tet_mesh(const MeshStore& store) {
+  const std::vector<MeshTriangleOnFace> faces = mesh_face_triangles(store);
+  return to_tet_mesh(store, compute_regions(store, faces), faces);
+}
+
+// `full` without the tets of dropped regions (exterior and holes, Regions::dropped in
+// for_each_finite_tet order), the vertices no kept tet uses (renumbered densely in their
+// order), and the boundary triangles and subsegments that are no face or edge of a kept tet.
+TetMesh drop_regions(const TetMesh& full, const Regions& regions, const Delaunay3& dt) {
+  std::vector<char> keep;
+  keep.reserve(full.tets.size());
+  dt.for_each_finite_tet([&](Delaunay3::TetId t) {
+    keep.push_back(!regions.regions()[regions.region_of_tet(t)].dropped());
+  });
+  TetMesh m;
+  std::vector<std::uint32_t> id(full.points.size(), ~std::uint32_t(0));
+  std::vector<std::array<std::uint32_t, 3>> kept_faces;
+  std::vector<std::array<std::uint32_t, 2>> kept_edges;
+  for (std::size_t i = 0; i < full.tets.size(); ++i) {
+    if (!keep[i]) continue;
+    const auto& t = full.tets[i];
+    for (std::uint32_t v : t)
+      if (id[v] == ~std::uint32_t(0)) id[v] = 0;
+    for (int a = 0; a < 4; ++a) {
+      std::array<std::uint32_t, 3> f{};
+      int k = 0;
+      for (int b = 0; b < 4; ++b)
+        if (b != a) f[k++] = t[b];
+      std::sort(f.begin(), f.end());
+      kept_faces.push_back(f);
+      for (int b = a + 1; b < 4; ++b) kept_edges.push_back({std::min(t[a], t[b]), std::max(t[a], t[b])});
+    }
+  }
+  std::sort(kept_faces.begin(), kept_faces.end());
+  kept_faces.erase(std::unique(kept_faces.begin(), kept_faces.end()), kept_faces.end());
+  std::sort(kept_edges.begin(), kept_edges.end());
+  kept_edges.erase(std::unique(kept_edges.begin(), kept_edges.end()), kept_edges.end());
+  std::uint32_t next = 0;
+  for (std::size_t v = 0; v < full.points.size(); ++v) {
+    if (id[v] == ~std::uint32_t(0)) continue;
+    id[v] = next++;
+    m.points.push_back(full.points[v]);
+    if (!full.point_owner_dim.empty()) {
+      m.point_owner_dim.push_back(full.point_owner_dim[v]);
+      m.point_owner_id.push_back(full.point_owner_id[v]);
+    }
+    if (!full.point_kind.empty()) m.point_kind.push_back(full.point_kind[v]);
+    if (!full.point_marker.empty()) m.point_marker.push_back(full.point_marker[v]);
+  }
+  for (std::size_t i = 0; i < full.tets.size(); ++i) {
+    if (!keep[i]) continue;
+    const auto& t = full.tets[i];
+    m.tets.push_back({id[t[0]], id[t[1]], id[t[2]], id[t[3]]});
+    if (!full.tet_region.empty()) m.tet_region.push_back(full.tet_region[i]);
+    if (!full.tet_quality.empty()) m.tet_quality.push_back(full.tet_quality[i]);
+  }
+  for (const TetMesh::Face& f : full.faces) {
+    std::array<std::uint32_t, 3> s = f.v;
+    std::sort(s.begin(), s.end());
+    if (std::binary_search(kept_faces.begin(), kept_faces.end(), s))
+      m.faces.push_back({{id[f.v[0]], id[f.v[1]], id[f.v[2]]}, f.marker});
+  }
+  for (const TetMesh::Edge& e : full.edges) {
+    const std::array<std::uint32_t, 2> s{std::min(e.v[0], e.v[1]), std::max(e.v[0], e.v[1])};
+    if (std::binary_search(kept_edges.begin(), kept_edges.end(), s))
+      m.edges.push_back({{id[e.v[0]], id[e.v[1]]}, e.marker});
+  }
+  return m;
+}
 std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
@@ -111,8 +208,20 @@ InputCounts input_counts(const Plc& plc) {
   return c;
 }
 
+// What the run found besides the stage reports, for --stats.
+struct RunSummary {
+  const Regions* regions = nullptr;
+  bool dropped = false;                       // --drop-exterior applied to the outputs
+  std::size_t written_vertices = 0, written_tets = 0;
+  std::optional<ConformityReport> conformity;  // after the last stage that ran
+  std::string conformity_after;                // its name
+  std::string check_json;                      // --check: io's report (empty: not run)
+};
+
+const char* json_bool(bool b) { return b ? "true" : "false"; }
+
 std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const Pipeline& p,
-                       const std::string& error) {
+                       const RunSummary& sum, const std::string& error) {
   std::ostringstream os;
   os.precision(9);
   os << "{\n  \"input\": " << json_string(o.input) << ",\n";
@@ -120,7 +229,9 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
      << ", \"faces\": " << in.faces << "},\n";
   os << "  \"options\": {\"until\": " << json_string(o.until) << ", \"split_parts\": "
      << o.split_parts << ", \"threads\": " << o.threads << ", \"max_vertices\": "
-     << o.max_vertices << ", \"box_margin\": " << o.box_margin << "},\n";
+     << o.max_vertices << ", \"box_margin\": " << o.box_margin << ", \"kappa\": " << o.kappa
+     << ", \"collar\": " << json_string(o.collar) << ", \"keep_2b_mesh\": "
+     << json_bool(o.keep_2b_mesh) << ", \"drop_exterior\": " << json_bool(o.drop_exterior) << "},\n";
   os << "  \"stages\": [";
   bool first = true;
   for (const StageReport& r : p.reports()) {
@@ -139,6 +250,39 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
   os << "\n  ],\n";
   os << "  \"vertices\": " << p.store().num_vertices() << ",\n";
   os << "  \"tets\": " << p.store().delaunay().num_finite_tets() << ",\n";
+  os << "  \"written\": {\"vertices\": " << sum.written_vertices << ", \"tets\": " << sum.written_tets
+     << ", \"exterior_dropped\": " << json_bool(sum.dropped) << "},\n";
+  if (sum.regions) {
+    const Regions& r = *sum.regions;
+    std::size_t exterior = 0, holes = 0;
+    for (const RegionInfo& info : r.regions()) {
+      exterior += info.exterior;
+      holes += info.hole;
+    }
+    os << "  \"regions\": {\"count\": " << r.num_regions() << ", \"exterior\": " << exterior
+       << ", \"holes\": " << holes << ", \"encloses_volume\": " << json_bool(r.encloses_volume())
+       << ", \"dropped_tets\": " << r.num_dropped_tets() << ", \"list\": [";
+    for (std::size_t i = 0; i < r.num_regions(); ++i) {
+      const RegionInfo& info = r.regions()[i];
+      os << (i ? ", " : "") << "{\"attribute\": " << info.attribute << ", \"tets\": " << info.num_tets
+         << ", \"exterior\": " << json_bool(info.exterior) << ", \"hole\": " << json_bool(info.hole) << "}";
+    }
+    os << "]},\n";
+  }
+  if (sum.conformity) {
+    const ConformityReport& c = *sum.conformity;
+    os << "  \"conformity\": {\"after\": " << json_string(sum.conformity_after)
+       << ", \"conforms\": " << json_bool(c.conforms()) << ", \"subsegments\": " << c.num_subsegments
+       << ", \"missing_subsegments\": " << c.missing_subsegments << ", \"faces\": " << c.num_faces
+       << ", \"uncovered_faces\": " << c.uncovered_faces << ", \"face_triangles\": " << c.num_face_triangles
+       << ", \"max_area_deviation\": " << c.max_area_deviation << ", \"mesh_valid\": " << json_bool(c.mesh_valid)
+       << "},\n";
+  }
+  // INTEGRATION POINT (Step 3's Theorem 4 report, modules/quality_report.hpp): once it
+  // exists, write its block here, e.g. `os << "  \"theorem4\": " << ... << ",\n";`, from
+  // a report computed in run_mesh() after the pipeline ran (see the matching comment
+  // there).
+  if (!sum.check_json.empty()) os << "  \"check\": " << sum.check_json << ",\n";
   os << "  \"completed\": " << (error.empty() ? "true" : "false");
   if (!error.empty()) os << ",\n  \"error\": " << json_string(error);
   os << "\n}\n";
@@ -151,12 +295,36 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   options.box_margin = o.box_margin;
   options.pipeline.threads = o.threads;
   options.pipeline.max_vertices = o.max_vertices;
+  options.quality.kappa = o.kappa;
+  options.quality.skip_exterior = o.drop_exterior;
+  options.collar.policy = collar_policy(o.collar);
+  options.collar.rebuild = !o.keep_2b_mesh;
   validate(options);
 
   const PlcInput input = read_input(o.input);
   Plc plc = Plc::build(input, options.plc_options());
   print_result(context, describe(plc));
   const InputCounts counts = input_counts(plc);
+
+  std::optional<MeshFigures> figures;
+  if (!o.figures.empty()) {
+    std::vector<Index> faces;
+    if (o.figure_faces.empty()) {
+      const Index f = default_figure_face(plc);
+      if (f != kNoIndex) faces.push_back(f);
+    }
+    for (const long long f : o.figure_faces) {
+      if (f < 0 || f >= static_cast<long long>(plc.num_faces()))
+        throw InputError(o.input + ": --figure-faces: there is no face " + std::to_string(f) +
+                         " (face ids 0-" + std::to_string(plc.num_faces() - 1) +
+                         ", the box's last, as in the .face markers)");
+      faces.push_back(static_cast<Index>(f));
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(o.figures, ec);
+    if (ec) throw OutputError(o.figures + ": cannot create the figure directory: " + ec.message());
+    figures.emplace(o.figures, std::move(faces));
+  }
 
   Pipeline pipeline = make_default_pipeline(std::move(plc), options, o.until);
 
@@ -171,6 +339,9 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
       print_result(context, "wrote " + path);
     });
   }
+  if (figures)
+    pipeline.add_snapshot_observer(
+        [&figures](const MeshStore& store, const StageReport& r) { figures->record(store, r); });
 
   std::string prefix = o.prefix;
   if (prefix.empty()) prefix = std::filesystem::path(o.input).stem().string();
@@ -178,18 +349,88 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   for (const std::string& f : o.formats)
     if (f != "node") formats.push_back(f);
 
-  auto write_outputs = [&](const std::string& error) {
-    const TetMesh mesh = to_tet_mesh(pipeline.store());
+  // Writes the outputs of the mesh as it is (`error`: the meshing failure, empty after a
+  // complete run) and returns the exit code; throws MeshingError when the mesh after
+  // Step 3 does not conform (after writing it).
+  auto write_outputs = [&](const std::string& error) -> int {
+    const MeshStore& store = pipeline.store();
+    const std::vector<MeshTriangleOnFace> face_triangles = mesh_face_triangles(store);
+    const Regions regions = compute_regions(store, face_triangles);
+    // A partial mesh is written whole: its regions may be merged (it need not conform).
+    const bool drop = o.drop_exterior && error.empty();
+    if (drop && !regions.encloses_volume())
+      throw InputError(o.input + ": --drop-exterior: the input encloses no volume (every "
+                       "tetrahedron is in the exterior region, connected to the enclosing box, "
+                       "or in a hole), so nothing would be left to write");
+    RunSummary sum;
+    sum.regions = &regions;
+    sum.dropped = drop;
+    const std::span<const StageReport> reports = pipeline.reports();
+    const bool after_step3 = error.empty() && !reports.empty() && reports.back().stage == "3";
+    if (after_step3 || !o.stats.empty()) {
+      sum.conformity = check_conformity(store, face_triangles);
+      sum.conformity_after = reports.empty() ? std::string() : reports.back().stage;
+      print_result(context, sum.conformity->summary());
+    }
+    // INTEGRATION POINT (Step 3's Theorem 4 report): compute it here from `store` when
+    // after_step3, print its one-line summary and pass it to stats_json through RunSummary.
+
+    const TetMesh full = to_tet_mesh(store, regions, face_triangles);
+    const TetMesh kept = drop ? drop_regions(full, regions, store.delaunay()) : TetMesh{};
+    const TetMesh& mesh = drop ? kept : full;
+    sum.written_vertices = mesh.points.size();
+    sum.written_tets = mesh.tets.size();
     std::vector<std::string> files;
     write_output(prefix, [&] { files = write_mesh(mesh, prefix, formats); });
     for (const std::string& f : files) print_result(context, "wrote " + f);
+    if (drop)
+      print_result(context, "left out " + std::to_string(full.tets.size() - kept.tets.size()) +
+                                " tets of the exterior and the holes");
+
+    int code = kExitSuccess;
+    if (o.check && error.empty()) {
+      Plc::Options plc_options;
+      plc_options.add_box = false;  // as `sharpmesh check`: the hull is checked in (a)
+      const Plc checked_plc = Plc::build(input, plc_options);
+      CheckOptions check;
+      check.kappa = o.kappa;
+      CheckReport report;
+      std::string what;
+      if (drop) {
+        // The kept tets do not fill the hull of their vertices: check the full mesh.
+        report = check_mesh(checked_plc, full, check);
+        what = "the full mesh (all tets of the box; ids 0-based)";
+      } else {
+        const TetgenMesh written = read_tetgen_mesh(prefix);
+        check.id_base = written.index_base;
+        report = check_mesh(checked_plc, written.mesh, check);
+        what = prefix;
+      }
+      std::string text = summary(report);
+      if (!text.empty() && text.back() == '\n') text.pop_back();
+      print_result(context, "checked " + what + " against " + o.input + "\n" + text);
+      sum.check_json = to_json(report);
+      if (!report.valid()) {
+        logger()->error("the written mesh is not valid (sharpmesh check)");
+        code = kExitFailure;
+      }
+    }
     if (!o.stats.empty()) {
-      const std::string json = stats_json(o, counts, pipeline, error);
+      const std::string json = stats_json(o, counts, pipeline, sum, error);
       write_output(o.stats, [&] {
         write_file_atomically(o.stats, [&](std::ostream& os) { os << json; });
       });
       print_result(context, "wrote " + o.stats);
     }
+    if (figures) {
+      std::vector<std::string> svgs;
+      write_output(o.figures, [&] { svgs = figures->write(mesh, reports, o.kappa); });
+      for (const std::string& f : svgs) print_result(context, "wrote " + f);
+    }
+    if (after_step3 && !sum.conformity->conforms())
+      throw MeshingError("the mesh after Step 3 does not conform to the input (written as it is):\n" +
+                         sum.conformity->summary());
+    return code;
   };
 
   try {
@@ -206,8 +447,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
          << r.inserted << "), " << r.tets << " tets, " << r.seconds << " s";
     print_result(context, line.str());
   }
-  write_outputs("");
-  return kExitSuccess;
+  return write_outputs("");
 }
 
 }  // namespace
@@ -224,11 +464,27 @@ void add_mesh_command(CLI::App& app, Context& context) {
   std::vector<std::string> stages = default_stage_names();
   cmd->add_option("--until", o->until, "Last stage to run (default: the last one)")
       ->check(CLI::IsMember(stages));
+  cmd->add_option("--kappa", o->kappa,
+                  "Step 3: radius-edge bound, at least 2 (the termination proof needs more "
+                  "than 2; at 2 the vertex limit guards)")
+      ->capture_default_str();
   cmd->add_option("--split-parts", o->split_parts,
                   "Step 2a splits every subsegment into this many parts (4: the paper's "
                   "algorithm; 2: its Section 5 variant)")
       ->check(CLI::IsMember({2, 4}))
       ->capture_default_str();
+  cmd->add_option("--collar", o->collar,
+                  "Step 2c: where to put a collar (everywhere: the paper's analysis; "
+                  "where-needed: its Section 5; none)")
+      ->check(CLI::IsMember({"everywhere", "where-needed", "none"}))
+      ->capture_default_str();
+  cmd->add_flag("--keep-2b-mesh", o->keep_2b_mesh,
+                "Step 2c: keep the Step 2b mesh instead of rebuilding from the PLC and the "
+                "segment vertices (the variant the paper's analysis covers)");
+  cmd->add_flag("--drop-exterior", o->drop_exterior,
+                "Leave the exterior region (connected to the box) and the holes out of the "
+                "outputs, and out of Step 3's quality refinement; refused for an input that "
+                "encloses no volume");
   cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -248,6 +504,17 @@ void add_mesh_command(CLI::App& app, Context& context) {
       ->check(CLI::IsMember(formats));
   cmd->add_option("--stats", o->stats, "Write per-stage counts and times as JSON to FILE");
   cmd->add_option("--snapshots", o->snapshots, "Write DIR/stage_<name>.vtu after each stage");
+  CLI::Option* fig = cmd->add_option(
+      "--figures", o->figures,
+      "Write SVG pictures to DIR: faces after every stage, radius-edge and dihedral "
+      "histograms, vertices per stage");
+  cmd->add_option("--figure-faces", o->figure_faces,
+                  "Faces drawn by --figures, comma-separated ids as in the .face markers "
+                  "(default: the input face with the smallest angle)")
+      ->delimiter(',')
+      ->needs(fig);
+  cmd->add_flag("--check", o->check,
+                "Validate the written mesh as `sharpmesh check` does; exit 1 if it is not valid");
   cmd->callback([o, &context] {
     context.run = [o, &context] { return run_mesh(*o, context); };
   });
