@@ -16,16 +16,36 @@ double parameter_at_distance(const MeshStore& store, Index s, Index q_mesh, doub
   return q_mesh == store.segment_start(s) ? d / len : 1.0 - d / len;
 }
 
+// Whether feature f is part of the enclosing box (a corner, an edge or a face of it).
+bool on_box(const Plc& plc, FeatureRef f) {
+  switch (f.dim) {
+    case FeatureDim::vertex: return plc.is_box_vertex(f.id);
+    case FeatureDim::segment: return plc.segment(f.id).box;
+    case FeatureDim::face: return plc.face(f.id).box;
+    case FeatureDim::volume: return false;
+  }
+  return false;
+}
+
 }  // namespace
 
-SubsegmentLevel::SubsegmentLevel(SubsegmentLevelOptions options) : options_(options) {}
+SubsegmentLevel::SubsegmentLevel(SubsegmentLevelOptions options)
+    : options_(options),
+      queue_(Before{options.ties == TieOrder::descending}) {}
 
-void SubsegmentLevel::push(const MeshStore& store, const Subsegment& s) {
-  queue_.push({store.length(s), s.segment, store.parameter(s.segment, s.a), s.a, s.b});
+void SubsegmentLevel::push(const MeshStore& store, const Subsegment& s, const Encroachment* known) {
+  if (!options_.refine_box_segments && store.plc().segment(s.segment).box) return;
+  Entry e{store.length(s), s.segment, store.parameter(s.segment, s.a), s.a, s.b, {}};
+  if (!options_.recheck_on_pop) {
+    e.why = known ? *known : explain(store, s);
+    if (e.why.reason == Reason::none) return;
+  }
+  queue_.push(e);
 }
 
 void SubsegmentLevel::initialize(const MeshStore& store) {
-  queue_ = {};
+  queue_ = std::priority_queue<Entry, std::vector<Entry>, Before>(
+      Before{options_.ties == TieOrder::descending});
   witness_splits_ = balance_splits_ = common_points_ = stale_ = 0;
   for (Index s = 0; s < store.plc().num_segments(); ++s) {
     if (store.segment_start(s) == kNoIndex) continue;
@@ -35,6 +55,7 @@ void SubsegmentLevel::initialize(const MeshStore& store) {
 }
 
 bool SubsegmentLevel::is_witness(const MeshStore& store, Index p, const Subsegment& s) const {
+  if (!options_.box_witnesses && on_box(store.plc(), store.vertex(p).owner)) return false;
   if (options_.fs1_scope == WitnessScope::subsegment) {
     if (store.is_fs1_witness(p, s)) return true;
   } else {
@@ -46,28 +67,39 @@ bool SubsegmentLevel::is_witness(const MeshStore& store, Index p, const Subsegme
   return options_.witnesses == WitnessRule::fs1_or_lfs && store.is_lfs_witness(p, s);
 }
 
-SubsegmentLevel::Reason SubsegmentLevel::encroachment(const MeshStore& store,
-                                                      const Subsegment& s) const {
+Index SubsegmentLevel::witness_at(const MeshStore& store, Index q, const Subsegment& s,
+                                  double len2) const {
+  const Vec3 pq = store.point(q);
+  store.neighbors(q, neighbors_);
+  for (Index p : neighbors_) {
+    if (p == s.a || p == s.b) continue;
+    if (closer((store.point(p) - pq).squaredNorm(), len2) && is_witness(store, p, s)) return p;
+  }
+  return kNoIndex;
+}
+
+SubsegmentLevel::Encroachment SubsegmentLevel::explain(const MeshStore& store,
+                                                       const Subsegment& s) const {
   const Vec3 pa = store.point(s.a), pb = store.point(s.b);
   const double len2 = (pb - pa).squaredNorm();
-  for (Index q : {s.a, s.b}) {
-    const Vec3 pq = store.point(q);
-    store.neighbors(q, neighbors_);
-    for (Index p : neighbors_) {
-      if (p == s.a || p == s.b) continue;
-      if ((store.point(p) - pq).squaredNorm() < len2 && is_witness(store, p, s))
-        return Reason::witness;
-    }
+  if (options_.witness_endpoints == WitnessEndpoints::either) {
+    for (Index q : {s.a, s.b})
+      if (const Index p = witness_at(store, q, s, len2); p != kNoIndex)
+        return {Reason::witness, q, p};
+  } else {
+    const Index pa_w = witness_at(store, s.a, s, len2);
+    if (pa_w != kNoIndex && witness_at(store, s.b, s, len2) != kNoIndex)
+      return {Reason::witness, s.a, pa_w};
   }
   if (options_.end_segment_balance && !store.is_end(s)) {
     const Index before = store.prev_on_segment(s.segment, s.a);
     const Index after = store.next_on_segment(s.segment, s.b);
     if (store.is_plc_vertex(before) && (pa - store.point(before)).squaredNorm() < len2)
-      return Reason::balance;
+      return {Reason::balance, s.a, before};
     if (store.is_plc_vertex(after) && (store.point(after) - pb).squaredNorm() < len2)
-      return Reason::balance;
+      return {Reason::balance, s.b, after};
   }
-  return Reason::none;
+  return {};
 }
 
 Refinement SubsegmentLevel::split(const MeshStore& store, const Subsegment& s) const {
@@ -99,13 +131,15 @@ std::optional<Refinement> SubsegmentLevel::next(const MeshStore& store) {
       ++stale_;
       continue;
     }
-    const Reason why = encroachment(store, s);
-    if (why == Reason::none) {
+    const Encroachment why = options_.recheck_on_pop ? explain(store, s) : e.why;
+    if (why.reason == Reason::none) {
       ++stale_;
       continue;
     }
     last_ = e;
-    (why == Reason::witness ? witness_splits_ : balance_splits_) += 1;
+    last_.why = why;
+    (why.reason == Reason::witness ? witness_splits_ : balance_splits_) += 1;
+    if (observer_) observer_(store, s, why);
     Refinement r = split(store, s);
     common_points_ += r.points.size() - 1;
     return r;
@@ -134,7 +168,13 @@ void SubsegmentLevel::inserted(const MeshStore& store, const Insertion& insertio
     for (const Subsegment& s : scratch_) {
       if (s.a == v || s.b == v) continue;  // queued above
       const double len2 = (store.point(s.b) - store.point(s.a)).squaredNorm();
-      if (d2 < len2 && is_witness(store, v, s)) push(store, s);
+      if (!closer(d2, len2) || !is_witness(store, v, s)) continue;
+      if (options_.witness_endpoints == WitnessEndpoints::either) {
+        const Encroachment why{Reason::witness, u, v};
+        push(store, s, &why);
+      } else {
+        push(store, s);  // the other endpoint needs a witness too: decided in full
+      }
     }
   }
 }

@@ -3,6 +3,7 @@
 
 #include "stage_test_util.hpp"
 #include "stages/stage0_delaunay.hpp"
+#include "stages/stage1a_groom.hpp"
 
 #include <doctest/doctest.h>
 
@@ -13,6 +14,37 @@ using namespace sharpmesh;
 using namespace sharpmesh::test;
 
 namespace {
+
+// Two disjoint segments: A = (0,0,0)-(4,0,0) and B = (0,y,0)-(0,y,1), run 0 -> 1b (no
+// grooming) with the given level options; returns the points 1b put on A. A's endpoint
+// (0,0,0) is y from B's endpoint (0,y,0) and every other endpoint pair is farther than
+// |A| = 4; B (length 1) is never encroached.
+std::size_t splits_of_a(double y, const SubsegmentLevelOptions& options) {
+  PlcInput in;
+  in.source = "two-segments";
+  in.points = {{0, 0, 0}, {4, 0, 0}, {0, y, 0}, {0, y, 1}};
+  in.segments = {{0, 1, 0, 0}, {2, 3, 0, 0}};
+  Plc::Options po;
+  po.box_margin = 10;
+  PipelineOptions o;
+  o.log_progress = false;
+  o.check_invariants = true;
+  Pipeline p(Plc::build(in, po), o);
+  p.add(make_stage0()).add(make_stage1b(options));
+  p.run();
+  return p.store().num_interior_vertices(0);
+}
+
+// Steps 0, 1a and 1b with a 1b level of these options.
+Pipeline run_1b_variant(const std::string& name, const SubsegmentLevelOptions& options) {
+  PipelineOptions o;
+  o.log_progress = false;
+  o.check_invariants = true;
+  Pipeline p(load_plc(name), o);
+  p.add(make_stage0()).add(make_stage1a()).add(make_stage1b(options));
+  p.run();
+  return p;
+}
 
 std::vector<std::string> small_and_sharp() {
   std::vector<std::string> v = small_corpus();
@@ -107,4 +139,91 @@ TEST_CASE("1b splits at midpoints and records itself as the inserting stage") {
       CHECK(store.vertex(v).owner.dim == FeatureDim::segment);
     }
   CHECK(from_1b == r.inserted);
+}
+
+TEST_CASE("1b variants: |p - q| < |s| against <=, and a witness at either or both endpoints") {
+  const SubsegmentLevelOptions paper = stage1b_level_options();
+  SubsegmentLevelOptions non_strict = paper, both = paper;
+  non_strict.strict_distance = false;
+  both.witness_endpoints = WitnessEndpoints::both;
+  // |(0,0,0) - (0,4,0)| = 4 = |A| exactly: encroached only under <=.
+  CHECK(splits_of_a(4, paper) == 0);
+  CHECK(splits_of_a(4, non_strict) > 0);
+  // y = 3.9: only A's endpoint (0,0,0) has a witness within |A|; the far endpoint
+  // (4,0,0) is sqrt(16 + 15.21) > 4 from B.
+  CHECK(splits_of_a(3.9, paper) > 0);
+  CHECK(splits_of_a(3.9, both) == 0);
+}
+
+TEST_CASE("1b variants that keep Lemma 4: no re-check on pop, descending ties") {
+  SubsegmentLevelOptions eager = stage1b_level_options(), descending = eager;
+  eager.recheck_on_pop = false;
+  descending.ties = TieOrder::descending;
+  for (const std::string name : {"generated/needle.poly", "generated/fan.poly", "generated/wheel12.poly"}) {
+    CAPTURE(name);
+    for (const SubsegmentLevelOptions& o : {eager, descending}) {
+      const Pipeline p = run_1b_variant(name, o);
+      const MeshStore& store = p.store();
+      const std::vector<Feature> features = dim1_features(store.plc());
+      std::size_t violations = 0, encroached = 0;
+      for (const Subsegment& s : all_subsegments(store)) {
+        if (store.length(s) > std::sqrt(2.0) * fs1(store, features, s) * (1 + kLemmaSlack)) ++violations;
+        encroached += brute_1b_encroached(store, s);
+      }
+      CHECK(violations == 0);
+      CHECK(encroached == 0);
+    }
+  }
+}
+
+TEST_CASE("1b variants: the box's subsegments left alone, box points not witnesses") {
+  // The pyramid in its box (margin 0.1): the input points and the box's own points
+  // encroach box subsegments in 1b.
+  SubsegmentLevelOptions paper = stage1b_level_options(), no_box = paper;
+  no_box.box_witnesses = no_box.refine_box_segments = false;
+  auto box_points = [](const MeshStore& store) {
+    std::size_t n = 0;
+    for (Index s = 0; s < store.plc().num_segments(); ++s)
+      if (store.plc().segment(s).box) n += store.num_interior_vertices(s);
+    return n;
+  };
+  const std::string name = "generated/pyramid.poly";
+  const Pipeline with = run_1b_variant(name, paper);
+  const Pipeline without = run_1b_variant(name, no_box);
+  // Step 0 puts the 12 box edge midpoints on the box segments; 1b adds to them only
+  // when the box is refined.
+  CHECK(box_points(with.store()) > 12);
+  CHECK(box_points(without.store()) == 12);
+}
+
+TEST_CASE("1b's split observer sees every split with its reason and witness") {
+  const Plc plc = load_plc("generated/needle.poly");
+  PipelineOptions po;
+  po.log_progress = false;
+  Pipeline p(plc, po);
+  auto level = std::make_unique<SubsegmentLevel>(stage1b_level_options());
+  std::size_t seen = 0, bad = 0;
+  level->set_split_observer([&](const MeshStore& store, const Subsegment& s,
+                                const SubsegmentLevel::Encroachment& why) {
+    ++seen;
+    if (why.reason == SubsegmentLevel::Reason::witness) {
+      // q is an endpoint of s and p a Delaunay neighbour of q within |s| that witnesses s.
+      std::vector<Index> nb;
+      store.neighbors(why.endpoint, nb);
+      const bool neighbour = std::find(nb.begin(), nb.end(), why.witness) != nb.end();
+      const bool close = (store.point(why.witness) - store.point(why.endpoint)).norm() < store.length(s);
+      if ((why.endpoint != s.a && why.endpoint != s.b) || !neighbour || !close ||
+          !brute_fs1_witness(store, why.witness, s))
+        ++bad;
+    } else if (why.reason != SubsegmentLevel::Reason::balance) {
+      ++bad;
+    }
+  });
+  std::vector<std::unique_ptr<RefinementLevel>> levels;
+  levels.push_back(std::move(level));
+  p.add(make_stage0()).add(make_stage1a()).add(std::make_unique<RefinementStage>("1b", std::move(levels)));
+  p.run();
+  CHECK(seen > 0);
+  CHECK(seen == p.reports().back().counter("subsegments splits"));
+  CHECK(bad == 0);
 }

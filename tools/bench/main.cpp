@@ -7,12 +7,14 @@
 
 #include "modules/errors.hpp"
 #include "tools/bench/delaunay_command.hpp"
+#include "tools/bench/stage_variants.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"sharpmesh benchmarks: each subcommand prints one JSON line on stdout"};
   app.require_subcommand(1, 1);
   int exit_code = 0;
   sharpmesh::bench::add_delaunay_command(app, argv[0], exit_code);
+  sharpmesh::bench::add_stage_variants_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
