@@ -1,0 +1,161 @@
+#include "modules/quality_report.hpp"
+
+#include "kernels/constructions.hpp"
+#include "kernels/face_triangulation.hpp"
+#include "modules/collar.hpp"
+#include "modules/spatial_index.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+#include <vector>
+
+namespace sharpmesh {
+
+namespace {
+
+// A collar simplex as the report tests it: a triangle (three store ids) or a subsegment
+// (c == kNoIndex).
+struct Simplex {
+  Index a, b, c;
+};
+
+// The box around a ball of rounded centre o and radius r, widened by a relative margin
+// so that the exact / rounded membership tests are never cut off by the box's rounding.
+Aabb ball_box(const Vec3& o, double r) {
+  const double m = r * (1 + 1e-9) + 1e-300;
+  return {o - Vec3::Constant(m), o + Vec3::Constant(m)};
+}
+
+void number(std::string& out, const char* key, double v) {
+  char buf[64];
+  if (std::isfinite(v)) std::snprintf(buf, sizeof buf, "\"%s\": %.10g", key, v);
+  else std::snprintf(buf, sizeof buf, "\"%s\": null", key);
+  out += buf;
+}
+
+void count(std::string& out, const char* key, std::size_t v) {
+  out += '"';
+  out += key;
+  out += "\": ";
+  out += std::to_string(v);
+}
+
+}  // namespace
+
+std::string QualityReport::to_json() const {
+  std::string j = "{";
+  number(j, "kappa", kappa);
+  j += ", ";
+  count(j, "tets", tets);
+  j += ", ";
+  count(j, "collar_triangles", collar_triangles);
+  j += ", ";
+  count(j, "collar_subsegments", collar_subsegments);
+  j += ", ";
+  number(j, "worst_ratio", worst_ratio);
+  j += ", ";
+  count(j, "bad", bad);
+  j += ", ";
+  count(j, "near_collar", near_collar);
+  j += ", ";
+  number(j, "worst_ratio_not_near_collar", worst_ratio_not_near_collar);
+  j += ", ";
+  number(j, "min_dihedral", min_dihedral);
+  j += ", ";
+  number(j, "max_dihedral", max_dihedral);
+  j += ", \"theorem4\": ";
+  j += theorem4_holds() ? "true" : "false";
+  j += "}";
+  return j;
+}
+
+QualityReport quality_report(const MeshStore& store, double kappa) {
+  if (!std::isfinite(kappa) || !(kappa > 0))
+    throw std::invalid_argument("quality_report: kappa must be positive and finite");
+  QualityReport r;
+  r.kappa = kappa;
+  const Delaunay3& d = store.delaunay();
+  const CollarRecords& collar = store.collar();
+
+  // Every collar simplex and the box of its circumball.
+  std::vector<Simplex> simplices;
+  std::vector<Aabb> boxes;
+  {
+    const FaceMeshes& fm = store.face_meshes();
+    for (Index f = 0; !collar.empty() && f < fm.size(); ++f) {
+      const FaceTriangulation& ft = fm.mesh(f);
+      ft.for_each_inside_triangle([&](FaceTriangulation::TriangleId id) {
+        const std::array<Index, 3> t = fm.corners({f, ft.handle(id)});
+        if (collar.collar_triangle_piece(t[0], t[1], t[2]) == kNoIndex) return;
+        const Vec3 a = store.point(t[0]), b = store.point(t[1]), c = store.point(t[2]);
+        const Vec3 o = circumcenter(a, b, c);
+        if (!o.allFinite()) return;
+        const double r2 =
+            std::min({(a - o).squaredNorm(), (b - o).squaredNorm(), (c - o).squaredNorm()});
+        simplices.push_back({t[0], t[1], t[2]});
+        boxes.push_back(ball_box(o, std::sqrt(r2)));
+        ++r.collar_triangles;
+      });
+    }
+    std::vector<Subsegment> subs;
+    for (Index s = 0; s < store.plc().num_segments(); ++s) {
+      if (!collar.segment_collared(s) || store.segment_start(s) == kNoIndex) continue;
+      store.subsegments(s, subs);
+      for (const Subsegment& sub : subs) {
+        const Vec3 a = store.point(sub.a), b = store.point(sub.b);
+        simplices.push_back({sub.a, sub.b, kNoIndex});
+        boxes.push_back(ball_box(0.5 * (a + b), 0.5 * (b - a).norm()));
+        ++r.collar_subsegments;
+      }
+    }
+  }
+  const AabbTree tree(boxes);
+
+  auto near_collar = [&](const Vec3& p) {
+    bool hit = false;
+    tree.query(Aabb::of_point(p), [&](std::uint32_t i) {
+      if (hit) return;
+      const Simplex& s = simplices[i];
+      if (s.c != kNoIndex)
+        hit = in_triangle_circumball(store.point(s.a), store.point(s.b), store.point(s.c), p);
+      else
+        hit = in_diametral_sphere(d.point_data(s.a), d.point_data(s.b), p.data()) == Sign::positive;
+    });
+    return hit;
+  };
+
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  r.min_dihedral = 180;
+  r.max_dihedral = 0;
+  d.for_each_finite_tet([&](Delaunay3::TetId t) {
+    // Sorted vertex ids, as Step 3 measures (the rounded values then do not depend on the
+    // order a tetrahedron stores its vertices in).
+    std::array<Index, 4> v{d.tet_vertex(t, 0), d.tet_vertex(t, 1), d.tet_vertex(t, 2),
+                           d.tet_vertex(t, 3)};
+    std::sort(v.begin(), v.end());
+    const Vec3 a = d.point(v[0]), b = d.point(v[1]), c = d.point(v[2]), e = d.point(v[3]);
+    ++r.tets;
+    const double ratio = radius_edge_ratio(a, b, c, e);
+    r.worst_ratio = std::max(r.worst_ratio, ratio);
+    for (double x : dihedral_angles(a, b, c, e)) {
+      r.min_dihedral = std::min(r.min_dihedral, x * kDeg);
+      r.max_dihedral = std::max(r.max_dihedral, x * kDeg);
+    }
+    const bool bad = ratio > kappa;
+    if (bad) ++r.bad;
+    // Only tetrahedra that could raise worst_ratio_not_near_collar need the search.
+    if (!bad && ratio <= r.worst_ratio_not_near_collar) return;
+    const Vec3 o = circumcenter(a, b, c, e);
+    const bool near = o.allFinite() && near_collar(o);
+    if (near && bad) ++r.near_collar;
+    if (!near) r.worst_ratio_not_near_collar = std::max(r.worst_ratio_not_near_collar, ratio);
+  });
+  if (r.tets == 0) r.min_dihedral = 0;
+  return r;
+}
+
+}  // namespace sharpmesh

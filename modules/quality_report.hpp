@@ -1,0 +1,42 @@
+// The quality of the 3D mesh and Rand & Walkington's Theorem 4: after Step 3, every
+// tetrahedron with radius-edge ratio > kappa has its circumcenter in the circumball of a
+// collar simplex ("near the collar"). quality_report finds the collar simplices near each
+// tetrahedron completely (a bounding-volume hierarchy over all their circumballs), so
+// near_collar == bad is a real check of the theorem, not of Step 3's own candidate sets.
+#pragma once
+
+#include "modules/mesh_store.hpp"
+
+#include <cstddef>
+#include <string>
+
+namespace sharpmesh {
+
+struct QualityReport {
+  double kappa = 0;
+  std::size_t tets = 0;             // finite tetrahedra
+  std::size_t collar_triangles = 0;    // collar simplices: triangles of collar pieces
+  std::size_t collar_subsegments = 0;  // ... and subsegments of collared segments
+  double worst_ratio = 0;           // largest radius-edge ratio (0 without tets)
+  std::size_t bad = 0;              // tetrahedra with ratio > kappa
+  // Tetrahedra with ratio > kappa whose circumcenter lies strictly inside the circumball
+  // of a collar simplex (collar triangle: the rounded test of in_triangle_circumball;
+  // collared subsegment: the exact diametral-sphere test).
+  std::size_t near_collar = 0;
+  // Largest ratio over the tetrahedra whose circumcenter is not near the collar (0 if
+  // none): <= kappa when Theorem 4 holds.
+  double worst_ratio_not_near_collar = 0;
+  // Extreme dihedral angles over all tetrahedra, degrees (0 and 0 without tets).
+  double min_dihedral = 0, max_dihedral = 0;
+
+  // Theorem 4: every bad tetrahedron is near the collar.
+  bool theorem4_holds() const { return near_collar == bad; }
+  // One JSON object with the fields above (and "theorem4": theorem4_holds()).
+  std::string to_json() const;
+};
+
+// Measures the store's 3D mesh (sequentially over tetrahedra in tet-slot order; the
+// result does not depend on the order). kappa: the radius-edge bound (finite, > 0).
+QualityReport quality_report(const MeshStore& store, double kappa);
+
+}  // namespace sharpmesh

@@ -1,0 +1,489 @@
+// Step 3: the unprotected-subsegment, face-triangle and tetrahedron levels
+// (stages/stage3_quality.hpp; docs/collar.md, "Step 3").
+#include "stages/stage3_quality.hpp"
+
+#include "kernels/constructions.hpp"
+#include "kernels/face_triangulation.hpp"
+#include "kernels/predicates.hpp"
+#include "modules/collar.hpp"
+#include "modules/mesh_store.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sharpmesh {
+
+namespace {
+
+std::shared_ptr<detail::Stage3Shared> or_new(std::shared_ptr<detail::Stage3Shared> s) {
+  return s ? std::move(s) : std::make_shared<detail::Stage3Shared>();
+}
+
+const double* pt(const MeshStore& store, Index v) { return store.delaunay().point_data(v); }
+
+bool in_circumball(const MeshStore& store, const std::array<Index, 3>& t, const Vec3& p) {
+  return in_triangle_circumball(store.point(t[0]), store.point(t[1]), store.point(t[2]), p);
+}
+
+bool strictly_in_box(const Plc& plc, const Vec3& c) {
+  const Vec3& lo = plc.box_lo();
+  const Vec3& hi = plc.box_hi();
+  for (int i = 0; i < 3; ++i)
+    if (!(lo[i] < c[i] && c[i] < hi[i])) return false;
+  return true;
+}
+
+}  // namespace
+
+// --- UnprotectedSubsegmentLevel ------------------------------------------------------
+
+UnprotectedSubsegmentLevel::UnprotectedSubsegmentLevel(std::shared_ptr<detail::Stage3Shared> shared)
+    : shared_(or_new(std::move(shared))) {}
+
+bool UnprotectedSubsegmentLevel::encroached(const MeshStore& store, const Subsegment& s) {
+  if (is_protected_subsegment(store, s)) return false;
+  thread_local std::vector<Index> nb;
+  store.neighbors(s.a, nb);
+  if (!std::binary_search(nb.begin(), nb.end(), s.b)) return true;
+  const double* a = pt(store, s.a);
+  const double* b = pt(store, s.b);
+  for (int k = 0; k < 2; ++k) {
+    if (k == 1) store.neighbors(s.b, nb);
+    for (Index p : nb)
+      if (p != s.a && p != s.b && in_diametral_sphere(a, b, pt(store, p)) == Sign::positive)
+        return true;
+  }
+  return false;
+}
+
+void UnprotectedSubsegmentLevel::push(const MeshStore& store, const Subsegment& s) {
+  queue_.push({store.length(s), s.segment, store.parameter(s.segment, s.a), s.a, s.b});
+}
+
+void UnprotectedSubsegmentLevel::initialize(const MeshStore& store) {
+  queue_ = {};
+  forced_.clear();
+  forced_splits_ = unresolved_ = stale_ = 0;
+  for (Index s = 0; s < store.plc().num_segments(); ++s) {
+    if (store.segment_start(s) == kNoIndex) continue;
+    store.subsegments(s, scratch_);
+    for (const Subsegment& sub : scratch_)
+      if (encroached(store, sub)) push(store, sub);
+  }
+}
+
+std::optional<Refinement> UnprotectedSubsegmentLevel::next(const MeshStore& store) {
+  while (!queue_.empty()) {
+    const Entry e = queue_.top();
+    queue_.pop();
+    const Subsegment s{e.segment, e.a, e.b};
+    const bool forced = forced_.erase({e.segment, e.a, e.b}) > 0;
+    if (!store.is_subsegment(s) || !(forced || encroached(store, s))) {
+      ++stale_;
+      continue;
+    }
+    last_ = e;
+    last_forced_ = forced;
+    if (forced) ++forced_splits_;
+    const double ta = store.parameter(s.segment, s.a), tb = store.parameter(s.segment, s.b);
+    Refinement r;
+    r.points.push_back(PointRequest::on_segment(s.segment, 0.5 * (ta + tb), VertexKind::steiner, s.a));
+    return r;
+  }
+  return std::nullopt;
+}
+
+void UnprotectedSubsegmentLevel::defer() {
+  queue_.push(last_);
+  if (last_forced_) forced_.insert({last_.segment, last_.a, last_.b});
+}
+
+Conflict UnprotectedSubsegmentLevel::veto(const MeshStore& store, const Refinement& r) {
+  const PointRequest& p = r.points.front();
+  if (p.owner.dim != FeatureDim::face && p.owner.dim != FeatureDim::volume) return Conflict::none;
+  const Vec3& c = p.point;
+  const double* cp = c.data();
+  // Candidates: the subsegments at the point's prospective neighbours (a diametral sphere
+  // holding c and no vertex has an endpoint that would become c's neighbour).
+  thread_local std::vector<Subsegment> hits;
+  hits.clear();
+  for (Index u : shared_->prospective(store, c, p.hint)) {
+    scratch_.clear();
+    store.subsegments_at(u, scratch_);
+    for (const Subsegment& s : scratch_)
+      if (in_diametral_sphere(pt(store, s.a), pt(store, s.b), cp) == Sign::positive &&
+          !is_protected_subsegment(store, s))
+        hits.push_back(s);
+  }
+  if (!hits.empty()) {
+    for (const Subsegment& s : hits)
+      if (forced_.insert({s.segment, s.a, s.b}).second) push(store, s);
+    return Conflict::retry;
+  }
+  if (p.owner.dim == FeatureDim::face &&
+      (shared_->duplicate(store, c, p.hint) ||
+       store.face_meshes().position(p.owner.id, c) != FaceMeshes::FacePosition::inside)) {
+    // Proposition 2 says a circumcenter outside its face lies in a protecting disk or
+    // encroaches a boundary subsegment; neither level took it, so it is not inserted.
+    ++unresolved_;
+    shared_->unresolved_face_points.insert({p.owner.id, c.x(), c.y(), c.z()});
+    return Conflict::drop;
+  }
+  return Conflict::none;
+}
+
+void UnprotectedSubsegmentLevel::inserted(const MeshStore& store, const Insertion& insertion) {
+  const Index v = insertion.vertex;
+  const auto& nbs = insertion.new_neighbors;
+  scratch_.clear();
+  store.subsegments_at(v, scratch_);
+  for (const Subsegment& s : scratch_)
+    if (encroached(store, s)) push(store, s);
+  // A subsegment at a new neighbour u became encroached only if v lies in its diametral
+  // sphere (which then was empty, so u's neighbourhood shows it) or if it stopped being
+  // a mesh edge (then both its endpoints were vertices of v's cavity: new neighbours).
+  const double* pv = pt(store, v);
+  for (Index u : nbs) {
+    scratch_.clear();
+    store.subsegments_at(u, scratch_);
+    for (const Subsegment& s : scratch_) {
+      if (s.a == v || s.b == v) continue;
+      const Index other = s.a == u ? s.b : s.a;
+      if (in_diametral_sphere(pt(store, s.a), pt(store, s.b), pv) == Sign::positive ||
+          std::binary_search(nbs.begin(), nbs.end(), other)) {
+        if (encroached(store, s)) push(store, s);
+      }
+    }
+  }
+}
+
+void UnprotectedSubsegmentLevel::report(StageReport& report) const {
+  report.add_counter("subsegment splits forced by proposals", forced_splits_);
+  report.add_counter("face circumcenters outside, unresolved", unresolved_);
+  report.add_counter("subsegment stale pops", stale_);
+}
+
+// --- QualityFaceLevel ----------------------------------------------------------------
+
+QualityFaceLevel::QualityFaceLevel(std::shared_ptr<detail::Stage3Shared> shared)
+    : shared_(or_new(std::move(shared))) {}
+
+bool QualityFaceLevel::is_mesh_face(const MeshStore& store, const std::array<Index, 3>& t,
+                                    std::array<Index, 2>* apex) {
+  const Delaunay3& d = store.delaunay();
+  thread_local std::vector<Delaunay3::TetId> tets;
+  d.incident_tets(t[0], tets, true);
+  for (Delaunay3::TetId k : tets) {
+    if (d.tet_index(k, t[1]) < 0 || d.tet_index(k, t[2]) < 0) continue;
+    if (apex) {
+      int i = 0;
+      while (i < 4 && (d.tet_vertex(k, i) == t[0] || d.tet_vertex(k, i) == t[1] ||
+                       d.tet_vertex(k, i) == t[2]))
+        ++i;
+      const auto finite = [](Delaunay3::VertexId x) {
+        return x == Delaunay3::kInfinite ? kNoIndex : static_cast<Index>(x);
+      };
+      (*apex)[0] = finite(d.tet_vertex(k, i));
+      const Delaunay3::TetId n = d.tet_neighbor(k, i);
+      (*apex)[1] = finite(d.tet_vertex(n, d.tet_neighbor_face(k, i)));
+    }
+    return true;
+  }
+  return false;
+}
+
+bool QualityFaceLevel::encroached(const MeshStore& store, const FaceTriangleRef& t) {
+  const FaceMeshes& fm = store.face_meshes();
+  if (!fm.is_alive(t) || !fm.mesh(t.face).is_inside(t.handle.id)) return false;
+  const std::array<Index, 3> c = fm.corners(t);
+  if (store.collar().collar_triangle_piece(c[0], c[1], c[2]) != kNoIndex) return false;
+  std::array<Index, 2> apex{kNoIndex, kNoIndex};
+  if (!is_mesh_face(store, c, &apex)) return true;
+  // Nested caps (docs/collar.md): the circumball of a mesh face lies in the union of the
+  // circumballs of its two tetrahedra, so it holds a vertex iff it holds one of the apexes.
+  for (Index q : apex)
+    if (q != kNoIndex && in_circumball(store, c, store.point(q))) return true;
+  return false;
+}
+
+void QualityFaceLevel::push(const MeshStore& store, const FaceTriangleRef& t, bool forced) {
+  const Key k = key(t);
+  if (queued_.count(k)) {
+    if (forced) forced_.insert(k);
+    return;
+  }
+  if (!forced && !encroached(store, t)) return;
+  const FaceMeshes& fm = store.face_meshes();
+  Entry e;
+  e.radius = fm.mesh(t.face).circumradius(t.handle.id);
+  e.face = t.face;
+  e.corners = fm.corners(t);
+  std::sort(e.corners.begin(), e.corners.end());
+  e.ref = t;
+  queue_.push(e);
+  queued_.insert(k);
+  if (forced) forced_.insert(k);
+}
+
+void QualityFaceLevel::initialize(const MeshStore& store) {
+  queue_ = {};
+  queued_.clear();
+  forced_.clear();
+  forced_splits_ = outside_box_ = at_unresolved_ = stale_ = 0;
+  const FaceMeshes& fm = store.face_meshes();
+  for (Index f = 0; f < fm.size(); ++f) {
+    const FaceTriangulation& ft = fm.mesh(f);
+    ft.for_each_inside_triangle(
+        [&](FaceTriangulation::TriangleId t) { push(store, {f, ft.handle(t)}, false); });
+  }
+}
+
+std::optional<Refinement> QualityFaceLevel::next(const MeshStore& store) {
+  const FaceMeshes& fm = store.face_meshes();
+  while (!queue_.empty()) {
+    last_ = queue_.top();
+    queue_.pop();
+    const Key k = key(last_.ref);
+    queued_.erase(k);
+    const bool forced = forced_.erase(k) > 0;
+    if (!fm.is_alive(last_.ref) || !(forced || encroached(store, last_.ref))) {
+      ++stale_;
+      continue;
+    }
+    last_forced_ = forced;
+    if (forced) ++forced_splits_;
+    Refinement r;
+    r.points.push_back(PointRequest::on_face(
+        last_.face, fm.mesh(last_.face).circumcenter(last_.ref.handle.id), VertexKind::steiner,
+        last_.corners[0]));
+    return r;
+  }
+  return std::nullopt;
+}
+
+void QualityFaceLevel::defer() {
+  const Key k = key(last_.ref);
+  if (queued_.insert(k).second) queue_.push(last_);
+  if (last_forced_) forced_.insert(k);
+}
+
+Conflict QualityFaceLevel::veto(const MeshStore& store, const Refinement& r) {
+  const PointRequest& p = r.points.front();
+  if (p.owner.dim != FeatureDim::volume) return Conflict::none;
+  const Vec3& c = p.point;
+  const FaceMeshes& fm = store.face_meshes();
+  const CollarRecords& collar = store.collar();
+  // Candidates: the face triangles at c's prospective neighbours (a circumball holding c
+  // and no vertex has a corner that would become c's neighbour: docs/collar.md).
+  thread_local std::vector<FaceTriangleRef> hits;
+  hits.clear();
+  for (Index u : shared_->prospective(store, c, p.hint)) {
+    scratch_.clear();
+    fm.triangles_at(store, u, scratch_);
+    for (const FaceTriangleRef& t : scratch_) {
+      const std::array<Index, 3> k = fm.corners(t);
+      if (!in_circumball(store, k, c)) continue;
+      if (collar.collar_triangle_piece(k[0], k[1], k[2]) != kNoIndex) continue;
+      hits.push_back(t);
+    }
+  }
+  std::sort(hits.begin(), hits.end(), [](const FaceTriangleRef& x, const FaceTriangleRef& y) {
+    return key(x) < key(y);
+  });
+  hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
+  bool pushed = false, unresolved = false;
+  for (const FaceTriangleRef& t : hits) {
+    const Vec3 cc = fm.mesh(t.face).circumcenter(t.handle.id);
+    if (shared_->unresolved_face_points.count({t.face, cc.x(), cc.y(), cc.z()})) {
+      unresolved = true;
+      continue;
+    }
+    push(store, t, true);
+    pushed = true;
+  }
+  if (pushed) return Conflict::retry;
+  if (unresolved) {
+    ++at_unresolved_;
+    return Conflict::drop;
+  }
+  // After the face level is drained no box-face triangle is encroached, so a tetrahedron
+  // circumcenter lies in the closed box (Shewchuk's lemma); one that is not strictly inside
+  // (rounding, or a triangle left unresolved) is not inserted.
+  if (!strictly_in_box(store.plc(), c)) {
+    ++outside_box_;
+    return Conflict::drop;
+  }
+  return Conflict::none;
+}
+
+void QualityFaceLevel::inserted(const MeshStore& store, const Insertion& insertion) {
+  const FaceMeshes& fm = store.face_meshes();
+  for (const FaceTriangleRef& t : fm.last_created())
+    if (fm.is_alive(t)) push(store, t, false);
+  // An older triangle became encroached only if v lies in its circumball (then one of its
+  // corners is a new neighbour of v) or it stopped being a mesh face (then its three
+  // corners were vertices of v's cavity, all new neighbours).
+  const Index v = insertion.vertex;
+  const Vec3 pv = store.point(v);
+  const auto& nbs = insertion.new_neighbors;
+  for (Index u : nbs) {
+    scratch_.clear();
+    fm.triangles_at(store, u, scratch_);
+    for (const FaceTriangleRef& t : scratch_) {
+      if (queued_.count(key(t))) continue;
+      const std::array<Index, 3> k = fm.corners(t);
+      if (std::find(k.begin(), k.end(), v) != k.end()) continue;
+      const bool all_nb = std::binary_search(nbs.begin(), nbs.end(), k[0]) &&
+                          std::binary_search(nbs.begin(), nbs.end(), k[1]) &&
+                          std::binary_search(nbs.begin(), nbs.end(), k[2]);
+      if (all_nb || in_circumball(store, k, pv)) push(store, t, false);
+    }
+  }
+}
+
+void QualityFaceLevel::report(StageReport& report) const {
+  report.add_counter("face splits forced by proposals", forced_splits_);
+  report.add_counter("tet circumcenters outside the box", outside_box_);
+  report.add_counter("tet circumcenters at unresolved face triangles", at_unresolved_);
+  report.add_counter("face triangle stale pops", stale_);
+}
+
+// --- TetLevel ------------------------------------------------------------------------
+
+TetLevel::TetLevel(const QualityOptions& options, std::shared_ptr<detail::Stage3Shared> shared)
+    : options_(options), shared_(or_new(std::move(shared))) {}
+
+void TetLevel::consider(const MeshStore& store, std::uint32_t tet) {
+  const Delaunay3& d = store.delaunay();
+  if (!d.is_alive(tet) || d.is_infinite(tet)) return;
+  Entry e;
+  for (int i = 0; i < 4; ++i) e.v[i] = d.tet_vertex(tet, i);
+  // Sorted vertex order for every rounded quantity, so the values do not depend on the
+  // order in which a tetrahedron stores its vertices (which may depend on its history).
+  std::sort(e.v.begin(), e.v.end());
+  e.ratio = radius_edge_ratio(store.point(e.v[0]), store.point(e.v[1]), store.point(e.v[2]),
+                              store.point(e.v[3]));
+  if (!(e.ratio > options_.kappa)) return;
+  e.tet = tet;
+  queue_.push(e);
+}
+
+bool TetLevel::alive(const MeshStore& store, const Entry& e) const {
+  const Delaunay3& d = store.delaunay();
+  if (!d.is_alive(e.tet) || d.is_infinite(e.tet)) return false;
+  std::array<Index, 4> v;
+  for (int i = 0; i < 4; ++i) v[i] = d.tet_vertex(e.tet, i);
+  std::sort(v.begin(), v.end());
+  return v == e.v;  // a destroyed tetrahedron never comes back (its killer stays inside)
+}
+
+void TetLevel::initialize(const MeshStore& store) {
+  queue_ = {};
+  collar_rejected_ = stale_ = degenerate_ = 0;
+  store.delaunay().for_each_finite_tet([&](Delaunay3::TetId t) { consider(store, t); });
+}
+
+Vec3 TetLevel::split_point(const MeshStore& store, std::uint32_t tet, const std::array<Index, 4>& v) {
+  const Delaunay3& d = store.delaunay();
+  const double* q[4];
+  for (int i = 0; i < 4; ++i) q[i] = d.point_data(d.tet_vertex(tet, i));  // orient3d > 0
+  auto inside = [&](const Vec3& c) {
+    return c.allFinite() && insphere(q[0], q[1], q[2], q[3], c.data()) == Sign::positive;
+  };
+  std::array<Vec3, 4> p;
+  for (int i = 0; i < 4; ++i) p[i] = store.point(v[i]);
+  const Vec3 c = circumcenter(p[0], p[1], p[2], p[3]);
+  if (inside(c)) return c;
+  // A nearly flat tetrahedron (e.g. four nearly cocircular points of a face grid): its
+  // rounded circumcenter may miss its circumsphere, and inserting it would not remove the
+  // tetrahedron. The circumcenter of a face lies near the centre of the circle the four
+  // points nearly share, which every sphere through them contains.
+  std::array<int, 4> order{0, 1, 2, 3};
+  std::array<double, 4> radius;
+  std::array<Vec3, 4> centre;
+  for (int i = 0; i < 4; ++i) {
+    const Vec3& a = p[(i + 1) % 4];
+    const Vec3& b = p[(i + 2) % 4];
+    const Vec3& e = p[(i + 3) % 4];
+    centre[i] = circumcenter(a, b, e);
+    radius[i] = circumradius(a, b, e);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return radius[x] > radius[y]; });
+  for (int i : order)
+    if (inside(centre[i])) return centre[i];
+  return Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+}
+
+std::optional<Refinement> TetLevel::next(const MeshStore& store) {
+  while (!queue_.empty()) {
+    last_ = queue_.top();
+    queue_.pop();
+    if (!alive(store, last_)) {
+      ++stale_;
+      continue;
+    }
+    const Vec3 c = split_point(store, last_.tet, last_.v);
+    if (!c.allFinite()) {
+      ++degenerate_;
+      continue;
+    }
+    Refinement r;
+    r.points.push_back(PointRequest::in_volume(c, VertexKind::steiner, last_.v[0]));
+    return r;
+  }
+  return std::nullopt;
+}
+
+bool TetLevel::in_collar_circumball(const MeshStore& store, const std::vector<Index>& near,
+                                    const Vec3& p) {
+  const CollarRecords& collar = store.collar();
+  const FaceMeshes& fm = store.face_meshes();
+  thread_local std::vector<FaceTriangleRef> tris;
+  thread_local std::vector<Subsegment> subs;
+  for (Index u : near) {
+    if (!collar.empty() && !collar.pieces_of_vertex(u).empty()) {
+      tris.clear();
+      fm.triangles_at(store, u, tris);
+      for (const FaceTriangleRef& t : tris) {
+        const std::array<Index, 3> k = fm.corners(t);
+        if (collar.collar_triangle_piece(k[0], k[1], k[2]) != kNoIndex && in_circumball(store, k, p))
+          return true;
+      }
+    }
+    subs.clear();
+    store.subsegments_at(u, subs);
+    for (const Subsegment& s : subs)
+      if (collar.segment_collared(s.segment) &&
+          in_diametral_sphere(pt(store, s.a), pt(store, s.b), p.data()) == Sign::positive)
+        return true;
+  }
+  return false;
+}
+
+Conflict TetLevel::screen(const MeshStore& store, const Refinement& r) {
+  const PointRequest& p = r.points.front();
+  const auto collared = store.collar().collared_segments();
+  if (store.collar().empty() && std::find(collared.begin(), collared.end(), 1) == collared.end())
+    return Conflict::none;
+  if (in_collar_circumball(store, shared_->prospective(store, p.point, p.hint), p.point)) {
+    ++collar_rejected_;
+    return Conflict::drop;
+  }
+  return Conflict::none;
+}
+
+void TetLevel::defer() { queue_.push(last_); }
+
+void TetLevel::inserted(const MeshStore& store, const Insertion& insertion) {
+  store.delaunay().incident_tets(insertion.vertex, tets_);
+  for (std::uint32_t t : tets_) consider(store, t);
+}
+
+void TetLevel::report(StageReport& report) const {
+  report.add_counter("rejected: in a collar simplex circumball", collar_rejected_);
+  report.add_counter("tets without a usable split point", degenerate_);
+  report.add_counter("tet stale pops", stale_);
+}
+
+}  // namespace sharpmesh

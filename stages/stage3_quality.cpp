@@ -1,0 +1,332 @@
+// Step 3: the shared helpers, the collar level and the stage (the other levels are in
+// stage3_levels.cpp).
+#include "stages/stage3_quality.hpp"
+
+#include "modules/collar.hpp"
+#include "modules/errors.hpp"
+#include "modules/mesh_store.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sharpmesh {
+
+// --- Shared --------------------------------------------------------------------------
+
+namespace detail {
+
+void Stage3Shared::compute(const MeshStore& store, const Vec3& p, Index hint) {
+  if (vertices_ == store.num_vertices() && p == point_) return;
+  Delaunay3::ConflictRegion region;
+  store.delaunay().conflict_region(
+      p, hint == kNoIndex ? Delaunay3::kNoVertex : static_cast<Delaunay3::VertexId>(hint), region);
+  neighbors_.assign(region.vertices.begin(), region.vertices.end());
+  duplicate_ = region.duplicate_of != Delaunay3::kNoVertex;
+  point_ = p;
+  vertices_ = store.num_vertices();
+}
+
+const std::vector<Index>& Stage3Shared::prospective(const MeshStore& store, const Vec3& p,
+                                                    Index hint) {
+  compute(store, p, hint);
+  return neighbors_;
+}
+
+bool Stage3Shared::duplicate(const MeshStore& store, const Vec3& p, Index hint) {
+  compute(store, p, hint);
+  return duplicate_;
+}
+
+}  // namespace detail
+
+Vec3 request_position(const MeshStore& store, const PointRequest& r) {
+  const Plc& plc = store.plc();
+  switch (r.owner.dim) {
+    case FeatureDim::vertex: return plc.point(r.owner.id);
+    case FeatureDim::segment: {
+      const PlcSegment& seg = plc.segment(r.owner.id);
+      const Vec3& a = plc.point(seg.a);
+      const Vec3& b = plc.point(seg.b);
+      return a + r.t * (b - a);
+    }
+    case FeatureDim::face:
+    case FeatureDim::volume: return r.point;
+  }
+  return r.point;
+}
+
+bool is_protected_subsegment(const MeshStore& store, const Subsegment& s) {
+  const CollarRecords& collar = store.collar();
+  if (collar.segment_collared(s.segment)) return true;
+  if (collar.empty()) return false;
+  const auto pa = collar.pieces_of_vertex(s.a);
+  const auto pb = collar.pieces_of_vertex(s.b);
+  // Both sorted: any common piece?
+  auto i = pa.begin();
+  auto j = pb.begin();
+  while (i != pa.end() && j != pb.end()) {
+    if (*i == *j) return true;
+    if (*i < *j) ++i;
+    else ++j;
+  }
+  return false;
+}
+
+namespace {
+
+std::shared_ptr<detail::Stage3Shared> or_new(std::shared_ptr<detail::Stage3Shared> s) {
+  return s ? std::move(s) : std::make_shared<detail::Stage3Shared>();
+}
+
+bool in_circumball(const MeshStore& store, const std::array<Index, 3>& t, const Vec3& p) {
+  return in_triangle_circumball(store.point(t[0]), store.point(t[1]), store.point(t[2]), p);
+}
+
+}  // namespace
+
+// --- CollarLevel ---------------------------------------------------------------------
+
+CollarLevel::CollarLevel(std::shared_ptr<detail::Stage3Shared> shared)
+    : shared_(or_new(std::move(shared))) {}
+
+CollarSegmentRef CollarLevel::find(const MeshStore& store, Index piece, Index a, Index b) {
+  thread_local std::vector<CollarSegmentRef> refs;
+  refs.clear();
+  store.collar().segments_at(piece, a, refs);
+  for (const CollarSegmentRef& r : refs) {
+    const auto e = store.collar().endpoints(r);
+    if (e[0] == a && e[1] == b) return r;
+  }
+  return {piece, kNoIndex};
+}
+
+bool CollarLevel::push(const MeshStore& store, const CollarSegmentRef& s) {
+  const auto e = store.collar().endpoints(s);
+  if (!queued_.insert({s.piece, e[0], e[1]}).second) return false;
+  queue_.push({(store.point(e[1]) - store.point(e[0])).norm(), s.piece, e[0], e[1]});
+  had_work_ = true;
+  return true;
+}
+
+CollarSegmentRef CollarLevel::segment_for_triangle(const MeshStore& store, Index piece,
+                                                   const std::array<Index, 3>& t) {
+  const CollarRecords& collar = store.collar();
+  thread_local std::vector<CollarSegmentRef> refs;
+  refs.clear();
+  for (Index v : t) collar.segments_at(piece, v, refs);
+  auto length = [&](const CollarSegmentRef& r) {
+    const auto e = collar.endpoints(r);
+    return (store.point(e[1]) - store.point(e[0])).norm();
+  };
+  auto better = [&](const CollarSegmentRef& x, const CollarSegmentRef& y) {  // x before y
+    const double lx = length(x), ly = length(y);
+    return lx != ly ? lx > ly : x.edge < y.edge;
+  };
+  CollarSegmentRef own{piece, kNoIndex}, any{piece, kNoIndex};
+  for (const CollarSegmentRef& r : refs) {
+    const auto e = collar.endpoints(r);
+    const bool in_t = std::find(t.begin(), t.end(), e[0]) != t.end() &&
+                      std::find(t.begin(), t.end(), e[1]) != t.end();
+    if (in_t && (own.edge == kNoIndex || better(r, own))) own = r;
+    if (any.edge == kNoIndex || better(r, any)) any = r;
+  }
+  if (own.edge != kNoIndex) return own;
+  if (any.edge != kNoIndex) return any;
+  return {kNoIndex, kNoIndex};
+}
+
+void CollarLevel::initialize(const MeshStore& store) {
+  queue_ = {};
+  queued_.clear();
+  had_work_ = false;
+  vetoed_ = triangle_splits_ = collared_encroached_ = stale_ = 0;
+  const CollarRecords& collar = store.collar();
+  if (collar.empty()) return;
+  // Lemma 7 says every collar simplex's circumball is empty after Step 2c; a collar
+  // triangle that is not a face of the 3D mesh or whose circumball holds an apex of its
+  // tetrahedra (which covers the whole ball: docs/collar.md) has its collar segment split.
+  const FaceMeshes& fm = store.face_meshes();
+  for (Index f = 0; f < fm.size(); ++f) {
+    const FaceTriangulation& ft = fm.mesh(f);
+    ft.for_each_inside_triangle([&](FaceTriangulation::TriangleId id) {
+      const std::array<Index, 3> t = fm.corners({f, ft.handle(id)});
+      const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
+      if (piece == kNoIndex) return;
+      std::array<Index, 2> apex{kNoIndex, kNoIndex};
+      bool bad = !QualityFaceLevel::is_mesh_face(store, t, &apex);
+      for (Index q : apex)
+        if (!bad && q != kNoIndex && in_circumball(store, t, store.point(q))) bad = true;
+      if (!bad) return;
+      const CollarSegmentRef s = segment_for_triangle(store, piece, t);
+      if (s.edge != kNoIndex && push(store, s)) ++triangle_splits_;
+    });
+  }
+}
+
+void CollarLevel::note_if_emptied(const MeshStore& store) {
+  if (!queue_.empty() || !had_work_) return;
+  had_work_ = false;
+  if (observer_) observer_(store);
+}
+
+std::optional<Refinement> CollarLevel::next(const MeshStore& store) {
+  while (!queue_.empty()) {
+    const Entry e = queue_.top();
+    queue_.pop();
+    queued_.erase({e.piece, e.a, e.b});
+    const CollarSegmentRef ref = find(store, e.piece, e.a, e.b);
+    if (ref.edge == kNoIndex) {
+      ++stale_;
+      continue;
+    }
+    last_ = e;
+    last_ref_ = ref;
+    Refinement r;
+    r.points.push_back(PointRequest::on_face(store.collar().piece(e.piece).face,
+                                             store.collar_split_point(ref), VertexKind::collar,
+                                             e.a));
+    return r;
+  }
+  note_if_emptied(store);
+  return std::nullopt;
+}
+
+void CollarLevel::defer() {
+  if (queued_.insert({last_.piece, last_.a, last_.b}).second) queue_.push(last_);
+}
+
+Insertion CollarLevel::apply(MeshStore& store, const PointRequest& /*p*/) {
+  // next() just returned the split of last_ref_, and nothing changed the chain since.
+  return store.split_collar_segment(last_ref_);
+}
+
+Conflict CollarLevel::veto(const MeshStore& store, const Refinement& r) {
+  const CollarRecords& collar = store.collar();
+  const PointRequest& p = r.points.front();
+  if (collar.empty() || p.owner.dim != FeatureDim::face) return Conflict::none;
+  const Index f = p.owner.id;
+  const Vec3& c = p.point;
+  const Vec3& normal = store.plc().face(f).normal;
+  const FaceTriangulation& ft = store.face_meshes().mesh(f);
+
+  // Candidates: the collar segments of face f at the point's prospective neighbours in
+  // the face mesh and in the 3D mesh, and the constraints bounding its face-mesh conflict
+  // region (docs/collar.md: a protecting disk holding c is empty, so an endpoint of its
+  // collar segment would become a neighbour of c).
+  thread_local std::vector<CollarSegmentRef> cand;
+  thread_local FaceTriangulation::ConflictRegion region;
+  cand.clear();
+  auto at_vertex = [&](Index g) {
+    for (Index piece : collar.pieces_of_vertex(g))
+      if (collar.piece(piece).face == f) collar.segments_at(piece, g, cand);
+  };
+  FaceTriangulation::VertexId hint = FaceTriangulation::kNoVertex;
+  if (p.hint != kNoIndex) hint = ft.find_vertex(static_cast<FaceTriangulation::GlobalId>(p.hint));
+  ft.conflict_region(c, hint, region);
+  for (FaceTriangulation::VertexId lv : region.vertices) at_vertex(ft.global_id(lv));
+  for (const auto& e : region.constraints) at_vertex(ft.global_id(e[0]));
+  if (region.status == FaceTriangulation::Status::on_constraint) {
+    at_vertex(ft.global_id(region.a));
+    at_vertex(ft.global_id(region.b));
+  }
+  for (Index g : shared_->prospective(store, c, p.hint)) at_vertex(g);
+
+  std::sort(cand.begin(), cand.end(), [](const CollarSegmentRef& x, const CollarSegmentRef& y) {
+    return x.piece != y.piece ? x.piece < y.piece : x.edge < y.edge;
+  });
+  cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+  bool hit = false;
+  for (const CollarSegmentRef& s : cand) {
+    if (!in_disk(collar.disk(s), normal, c)) continue;
+    push(store, s);
+    hit = true;
+  }
+  if (!hit) return Conflict::none;
+  ++vetoed_;
+  return Conflict::retry;
+}
+
+void CollarLevel::inserted(const MeshStore& store, const Insertion& insertion) {
+  const CollarRecords& collar = store.collar();
+  if (collar.empty()) return;
+  const FaceMeshes& fm = store.face_meshes();
+  const Index v = insertion.vertex;
+  const Vec3 pv = store.point(v);
+  thread_local std::vector<FaceTriangleRef> tris;
+  thread_local std::vector<Subsegment> subs;
+  thread_local std::vector<std::array<Index, 2>> encroached;
+  encroached.clear();
+
+  auto queue_triangle = [&](Index piece, const std::array<Index, 3>& t) {
+    const CollarSegmentRef s = segment_for_triangle(store, piece, t);
+    if (s.edge != kNoIndex && push(store, s)) ++triangle_splits_;
+  };
+
+  // Existing collar triangles whose circumball now holds v: their circumball was empty,
+  // so one of their corners is a new neighbour of v (docs/collar.md).
+  for (Index u : insertion.new_neighbors) {
+    if (collar.pieces_of_vertex(u).empty()) continue;
+    tris.clear();
+    fm.triangles_at(store, u, tris);
+    for (const FaceTriangleRef& tr : tris) {
+      const std::array<Index, 3> t = fm.corners(tr);
+      if (std::find(t.begin(), t.end(), v) != t.end()) continue;
+      const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
+      if (piece == kNoIndex || !in_circumball(store, t, pv)) continue;
+      queue_triangle(piece, t);
+    }
+    subs.clear();
+    store.subsegments_at(u, subs);
+    for (const Subsegment& s : subs) {
+      if (s.a == v || s.b == v || !collar.segment_collared(s.segment)) continue;
+      if (in_diametral_sphere(store.delaunay().point_data(s.a), store.delaunay().point_data(s.b),
+                              store.delaunay().point_data(v)) == Sign::positive)
+        encroached.push_back({std::min(s.a, s.b), std::max(s.a, s.b)});
+    }
+  }
+  std::sort(encroached.begin(), encroached.end());
+  collared_encroached_ += static_cast<std::uint64_t>(
+      std::unique(encroached.begin(), encroached.end()) - encroached.begin());
+
+  // New collar triangles at v (a collar split): their circumballs should be empty
+  // (Proposition 3); one that is not a mesh face or holds an apex is split again.
+  if (!collar.pieces_of_vertex(v).empty()) {
+    tris.clear();
+    fm.triangles_at(store, v, tris);
+    for (const FaceTriangleRef& tr : tris) {
+      const std::array<Index, 3> t = fm.corners(tr);
+      const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
+      if (piece == kNoIndex) continue;
+      std::array<Index, 2> apex{kNoIndex, kNoIndex};
+      bool bad = !QualityFaceLevel::is_mesh_face(store, t, &apex);
+      for (Index q : apex)
+        if (!bad && q != kNoIndex && in_circumball(store, t, store.point(q))) bad = true;
+      if (bad) queue_triangle(piece, t);
+    }
+  }
+  note_if_emptied(store);
+}
+
+void CollarLevel::report(StageReport& report) const {
+  report.add_counter("collar splits vetoed by face points", vetoed_);
+  report.add_counter("collar splits for encroached collar triangles", triangle_splits_);
+  report.add_counter("collared subsegment encroached", collared_encroached_);
+  report.add_counter("collar stale pops", stale_);
+}
+
+// --- The stage -----------------------------------------------------------------------
+
+std::unique_ptr<Stage> make_stage3(const QualityOptions& options) {
+  if (!std::isfinite(options.kappa) || !(options.kappa >= 2))
+    throw InputError("option kappa (radius-edge bound) must be a number >= 2, got " +
+                     std::to_string(options.kappa));
+  auto shared = std::make_shared<detail::Stage3Shared>();
+  std::vector<std::unique_ptr<RefinementLevel>> levels;
+  levels.push_back(std::make_unique<CollarLevel>(shared));
+  levels.push_back(std::make_unique<UnprotectedSubsegmentLevel>(shared));
+  levels.push_back(std::make_unique<QualityFaceLevel>(shared));
+  levels.push_back(std::make_unique<TetLevel>(options, shared));
+  return std::make_unique<RefinementStage>("3", std::move(levels));
+}
+
+}  // namespace sharpmesh

@@ -1,0 +1,293 @@
+// Step 3 (Rand & Walkington, Section 4, Step 3; Lemma 8, Propositions 2 and 3; issue 6):
+// quality refinement away from the collar, as a RefinementStage with the chain
+//   [collar segments, subsegments not protected by a collar, face triangles, tetrahedra]
+// -- lower dimensions first, as in Ruppert's and Shewchuk's algorithms; each level is
+// drained before the next one takes a step (modules/refinement_stage.hpp).
+//  - CollarLevel: collar segments to split (MeshStore::split_collar_segment: midpoint,
+//    arc midpoint for sectors with the child disks of Figure 7). A face circumcenter in
+//    the protecting disk of a collar segment of its face splits that collar segment
+//    instead (veto, retry). After every insertion, a collar triangle whose circumball
+//    now holds the new vertex has its collar segment queued (so collars of adjacent faces
+//    line up again; Lemma 8 holds whenever this queue is empty).
+//  - UnprotectedSubsegmentLevel: Ruppert's rule for subsegments of uncollared segments:
+//    encroached when a vertex lies strictly inside the diametral sphere or the subsegment
+//    is not an edge of the 3D mesh; midpoint split; a later level's point strictly inside
+//    such a diametral sphere splits the subsegment instead.
+//  - QualityFaceLevel: face triangles outside the collar, encroached when they are not a
+//    face of the 3D mesh or a vertex lies strictly inside their circumball; circumcenter
+//    split. A circumcenter that is not strictly inside the face is resolved by the lower
+//    levels (Proposition 2: it lies in a protecting disk or encroaches a subsegment) or,
+//    if neither vetoes it, dropped and counted. A tetrahedron circumcenter strictly inside
+//    such a circumball splits the triangle instead.
+//  - TetLevel: tetrahedra with radius-edge ratio > kappa, worst first; circumcenter split,
+//    rejected when it lies in the circumball of a collar simplex (the paper's rejection
+//    rule), dropped when it is not strictly inside the enclosing box.
+// Establishes Theorem 4: at the end every tetrahedron with ratio > kappa has its
+// circumcenter in the circumball of a collar simplex (modules/quality_report.hpp).
+// docs/collar.md ("Step 3") gives the candidate sets and why they are complete.
+#pragma once
+
+#include "modules/options.hpp"
+#include "modules/refinement_stage.hpp"
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <queue>
+#include <set>
+#include <tuple>
+#include <vector>
+
+namespace sharpmesh {
+
+namespace detail {
+// State shared by the levels of one Step 3 stage: the 3D conflict region of the proposal
+// being screened (computed once per proposal, not once per level), and the face
+// circumcenters dropped as unresolved (so a face triangle whose split cannot be made is
+// not forced again by every tetrahedron that encroaches it).
+struct Stage3Shared {
+  // The vertices that would become Delaunay neighbours of p (sorted) and whether p equals
+  // a vertex. Cached for the last p while the store's vertex count is unchanged.
+  const std::vector<Index>& prospective(const MeshStore& store, const Vec3& p, Index hint);
+  bool duplicate(const MeshStore& store, const Vec3& p, Index hint);
+
+  std::set<std::tuple<Index, double, double, double>> unresolved_face_points;
+
+ private:
+  void compute(const MeshStore& store, const Vec3& p, Index hint);
+  Vec3 point_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  std::size_t vertices_ = 0;
+  std::vector<Index> neighbors_;
+  bool duplicate_ = false;
+};
+}  // namespace detail
+
+// The 3D point a PointRequest denotes (segment points from the Plc endpoints and t, as the
+// store computes them).
+Vec3 request_position(const MeshStore& store, const PointRequest& r);
+
+// Whether subsegment s is protected by the collar (never split by Step 3): its segment is
+// collared, or it is a side of a collar piece (both endpoints are vertices of one piece,
+// e.g. the end subsegment of an uncollared segment at a collared vertex, a side of the
+// sector there).
+bool is_protected_subsegment(const MeshStore& store, const Subsegment& s);
+
+class CollarLevel : public RefinementLevel {
+ public:
+  using QueueEmptyObserver = std::function<void(const MeshStore&)>;
+
+  explicit CollarLevel(std::shared_ptr<detail::Stage3Shared> shared = nullptr);
+  std::string_view name() const override { return "collar segments"; }
+  void initialize(const MeshStore& store) override;
+  std::size_t queue_size() const override { return queue_.size(); }
+  std::optional<Refinement> next(const MeshStore& store) override;
+  void defer() override;
+  // Face proposals (owner a face f) inside the protecting disk of a collar segment of f:
+  // that collar segment is queued, retry.
+  Conflict veto(const MeshStore& store, const Refinement& r) override;
+  // Splits the collar segment of the last next() through MeshStore::split_collar_segment.
+  Insertion apply(MeshStore& store, const PointRequest& p) override;
+  void inserted(const MeshStore& store, const Insertion& insertion) override;
+  // Counters: "collar splits vetoed by face points", "collar splits for encroached collar
+  // triangles", "collared subsegment encroached", "collar stale pops".
+  void report(StageReport& report) const override;
+
+  // Test hook (Lemma 8): called with the store whenever the queue has become empty after
+  // having held something (after the insertion or the stale pops that emptied it).
+  void set_queue_empty_observer(QueueEmptyObserver observer) { observer_ = std::move(observer); }
+
+  // Queues collar segment s (no-op if already queued). Returns whether it was queued now.
+  bool push(const MeshStore& store, const CollarSegmentRef& s);
+  // The collar segment to split for collar triangle t of piece `piece` whose circumball
+  // is encroached: its longest chain edge, else the longest chain edge of the piece at one
+  // of its chain vertices; {kNoIndex, kNoIndex} if none.
+  static CollarSegmentRef segment_for_triangle(const MeshStore& store, Index piece,
+                                               const std::array<Index, 3>& t);
+
+ private:
+  struct Entry {
+    double length;
+    Index piece;
+    Index a, b;  // endpoints (chain order)
+  };
+  struct Before {  // longest first, then piece, then endpoints
+    bool operator()(const Entry& x, const Entry& y) const {
+      if (x.length != y.length) return x.length < y.length;
+      if (x.piece != y.piece) return x.piece > y.piece;
+      if (x.a != y.a) return x.a > y.a;
+      return x.b > y.b;
+    }
+  };
+  // The current ref of the chain edge (a, b) of piece p, or edge kNoIndex when stale.
+  static CollarSegmentRef find(const MeshStore& store, Index piece, Index a, Index b);
+  void note_if_emptied(const MeshStore& store);
+
+  std::shared_ptr<detail::Stage3Shared> shared_;
+  std::priority_queue<Entry, std::vector<Entry>, Before> queue_;
+  std::set<std::tuple<Index, Index, Index>> queued_;
+  Entry last_{};
+  CollarSegmentRef last_ref_{};
+  bool had_work_ = false;
+  QueueEmptyObserver observer_;
+  std::uint64_t vetoed_ = 0, triangle_splits_ = 0, collared_encroached_ = 0, stale_ = 0;
+};
+
+class UnprotectedSubsegmentLevel : public RefinementLevel {
+ public:
+  explicit UnprotectedSubsegmentLevel(std::shared_ptr<detail::Stage3Shared> shared = nullptr);
+  std::string_view name() const override { return "subsegments"; }
+  void initialize(const MeshStore& store) override;
+  std::size_t queue_size() const override { return queue_.size(); }
+  std::optional<Refinement> next(const MeshStore& store) override;
+  void defer() override;
+  // Face and volume proposals strictly inside the diametral sphere of an unprotected
+  // subsegment: the subsegment is queued, retry. Being the last level before the face
+  // level, it also drops a face circumcenter that no lower level resolved and that is not
+  // strictly inside its face (counted "face circumcenters outside, unresolved").
+  Conflict veto(const MeshStore& store, const Refinement& r) override;
+  void inserted(const MeshStore& store, const Insertion& insertion) override;
+  // Counters: "subsegment splits forced by proposals", "face circumcenters outside,
+  // unresolved", "subsegment stale pops".
+  void report(StageReport& report) const override;
+
+  // Ruppert's rule: s is unprotected and is not an edge of the 3D mesh or a Delaunay
+  // neighbour of one of its endpoints lies strictly inside its diametral sphere (exact).
+  static bool encroached(const MeshStore& store, const Subsegment& s);
+
+ private:
+  struct Entry {
+    double length;
+    Index segment;
+    double t;
+    Index a, b;
+  };
+  struct Before {
+    bool operator()(const Entry& x, const Entry& y) const {
+      if (x.length != y.length) return x.length < y.length;
+      if (x.segment != y.segment) return x.segment > y.segment;
+      return x.t > y.t;
+    }
+  };
+  void push(const MeshStore& store, const Subsegment& s);
+
+  std::shared_ptr<detail::Stage3Shared> shared_;
+  std::priority_queue<Entry, std::vector<Entry>, Before> queue_;
+  std::set<std::tuple<Index, Index, Index>> forced_;  // segment, a, b
+  Entry last_{};
+  bool last_forced_ = false;
+  std::vector<Subsegment> scratch_;
+  std::uint64_t forced_splits_ = 0, unresolved_ = 0, stale_ = 0;
+};
+
+class QualityFaceLevel : public RefinementLevel {
+ public:
+  explicit QualityFaceLevel(std::shared_ptr<detail::Stage3Shared> shared = nullptr);
+  std::string_view name() const override { return "face triangles"; }
+  void initialize(const MeshStore& store) override;
+  std::size_t queue_size() const override { return queue_.size(); }
+  std::optional<Refinement> next(const MeshStore& store) override;
+  void defer() override;
+  // Volume proposals strictly inside the circumball of a face triangle outside the collar:
+  // the triangle is queued, retry. Being the last level before the tetrahedra, it also
+  // drops a tetrahedron circumcenter that is not strictly inside the enclosing box, or
+  // that only encroaches face triangles whose own split was dropped as unresolved.
+  Conflict veto(const MeshStore& store, const Refinement& r) override;
+  void inserted(const MeshStore& store, const Insertion& insertion) override;
+  // Counters: "face splits forced by proposals", "tet circumcenters outside the box",
+  // "tet circumcenters at unresolved face triangles", "face triangle stale pops".
+  void report(StageReport& report) const override;
+
+  // A live triangle inside its face, not a collar simplex, that is not a face of the 3D
+  // mesh or whose circumball strictly holds a vertex (the apexes of its two tetrahedra
+  // suffice: docs/collar.md, nested caps).
+  static bool encroached(const MeshStore& store, const FaceTriangleRef& t);
+  // Whether corners (a, b, c) form a face of the 3D mesh; if so its (up to two) finite
+  // apexes are written to apex (kNoIndex for the infinite side).
+  static bool is_mesh_face(const MeshStore& store, const std::array<Index, 3>& t,
+                           std::array<Index, 2>* apex = nullptr);
+
+ private:
+  struct Entry {
+    double radius;
+    Index face;
+    std::array<Index, 3> corners;  // sorted store ids
+    FaceTriangleRef ref;
+  };
+  struct Before {
+    bool operator()(const Entry& x, const Entry& y) const {
+      if (x.radius != y.radius) return x.radius < y.radius;
+      if (x.face != y.face) return x.face > y.face;
+      return x.corners > y.corners;
+    }
+  };
+  using Key = std::tuple<Index, std::uint32_t, std::uint32_t>;  // face, slot, generation
+  static Key key(const FaceTriangleRef& t) { return {t.face, t.handle.id, t.handle.generation}; }
+  // Queues t (if not queued); checks encroachment first unless `forced`.
+  void push(const MeshStore& store, const FaceTriangleRef& t, bool forced);
+
+  std::shared_ptr<detail::Stage3Shared> shared_;
+  std::priority_queue<Entry, std::vector<Entry>, Before> queue_;
+  std::set<Key> queued_, forced_;
+  Entry last_{};
+  bool last_forced_ = false;
+  std::vector<FaceTriangleRef> scratch_;
+  std::uint64_t forced_splits_ = 0, outside_box_ = 0, at_unresolved_ = 0, stale_ = 0;
+};
+
+class TetLevel : public RefinementLevel {
+ public:
+  TetLevel(const QualityOptions& options, std::shared_ptr<detail::Stage3Shared> shared = nullptr);
+  std::string_view name() const override { return "tetrahedra"; }
+  void initialize(const MeshStore& store) override;
+  std::size_t queue_size() const override { return queue_.size(); }
+  std::optional<Refinement> next(const MeshStore& store) override;
+  // The paper's rejection rule: drops a circumcenter strictly inside the circumball of a
+  // collar simplex (collar triangle or collared subsegment).
+  Conflict screen(const MeshStore& store, const Refinement& r) override;
+  void defer() override;
+  void inserted(const MeshStore& store, const Insertion& insertion) override;
+  // Counters: "rejected: in a collar simplex circumball", "tets without a usable split
+  // point", "tet stale pops".
+  void report(StageReport& report) const override;
+
+  // Whether p lies strictly inside the circumball of a collar simplex whose vertices
+  // include one of `near` (collar triangles: rounded test; collared subsegments: exact).
+  static bool in_collar_circumball(const MeshStore& store, const std::vector<Index>& near,
+                                   const Vec3& p);
+  // The point splitting live tetrahedron `tet` (vertices v, sorted): its circumcenter
+  // (computed from the sorted vertices), checked by the exact insphere predicate to lie
+  // strictly inside its circumsphere, so that inserting it destroys the tetrahedron; for a
+  // nearly flat tetrahedron whose rounded circumcenter fails that check, the first face
+  // circumcenter (largest face first) that passes it; NaN when none does.
+  static Vec3 split_point(const MeshStore& store, std::uint32_t tet, const std::array<Index, 4>& v);
+
+ private:
+  struct Entry {
+    double ratio;
+    std::array<Index, 4> v;  // sorted
+    std::uint32_t tet;
+  };
+  struct Before {  // worst ratio first, then by vertices
+    bool operator()(const Entry& x, const Entry& y) const {
+      if (x.ratio != y.ratio) return x.ratio < y.ratio;
+      return x.v > y.v;
+    }
+  };
+  void consider(const MeshStore& store, std::uint32_t tet);
+  bool alive(const MeshStore& store, const Entry& e) const;
+
+  QualityOptions options_;
+  std::shared_ptr<detail::Stage3Shared> shared_;
+  std::priority_queue<Entry, std::vector<Entry>, Before> queue_;
+  Entry last_{};
+  std::vector<std::uint32_t> tets_;
+  std::uint64_t collar_rejected_ = 0, stale_ = 0, degenerate_ = 0;
+};
+
+// RefinementStage "3": [CollarLevel, UnprotectedSubsegmentLevel, QualityFaceLevel,
+// TetLevel(options)], sharing one detail::Stage3Shared.
+std::unique_ptr<Stage> make_stage3(const QualityOptions& options = {});
+
+}  // namespace sharpmesh

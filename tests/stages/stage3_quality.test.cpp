@@ -1,0 +1,204 @@
+// Step 3: quality refinement away from the collar. Without a collar (pipelines 0..2b + 3)
+// Step 3 is Ruppert/Shewchuk refinement: it must terminate on inputs without small angles
+// with every tetrahedron within kappa and a conforming mesh, and on a sharp input it either
+// terminates or stops at the vertex limit with VertexLimitError.
+#include "stages/stage3_quality.hpp"
+
+#include "kernels/constructions.hpp"
+#include "modules/mesh_export.hpp"
+#include "modules/quality_report.hpp"
+#include "stage_test_util.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <sstream>
+#include <set>
+#include "kernels/predicates.hpp"
+#include <string>
+#include <vector>
+
+using namespace sharpmesh;
+using namespace sharpmesh::test;
+
+namespace {
+
+MeshOptions step3_options(double kappa, int split_parts = 4) {
+  MeshOptions o = quiet_options(split_parts);
+  o.quality.kappa = kappa;
+  o.pipeline.check_invariants = false;  // checked once at the end by the tests
+  return o;
+}
+
+// Steps 0..2b of the default pipeline, then Step 3 (no collar).
+Pipeline run_no_collar(const Plc& plc, const MeshOptions& o) {
+  Pipeline p = make_default_pipeline(plc, o, "2b");
+  p.add(make_stage3(o.quality));
+  p.run();
+  return p;
+}
+
+// The conformity the issue asks for, read off the 3D mesh directly: every subsegment is an
+// edge, every triangle inside a face mesh is a face of the 3D mesh.
+struct Conformity {
+  std::size_t subsegments = 0, missing_edges = 0;
+  std::size_t face_triangles = 0, missing_faces = 0;
+};
+Conformity conformity(const MeshStore& store) {
+  Conformity c;
+  std::vector<Index> nb;
+  for (const Subsegment& s : all_subsegments(store)) {
+    ++c.subsegments;
+    store.neighbors(s.a, nb);
+    if (!std::binary_search(nb.begin(), nb.end(), s.b)) ++c.missing_edges;
+  }
+  const FaceMeshes& fm = store.face_meshes();
+  for (Index f = 0; f < fm.size(); ++f) {
+    const FaceTriangulation& ft = fm.mesh(f);
+    ft.for_each_inside_triangle([&](FaceTriangulation::TriangleId id) {
+      ++c.face_triangles;
+      if (!QualityFaceLevel::is_mesh_face(store, fm.corners({f, ft.handle(id)})))
+        ++c.missing_faces;
+    });
+  }
+  return c;
+}
+
+// Over sorted vertex quadruples, as Step 3 and quality_report measure (for a nearly flat
+// tetrahedron the rounded ratio depends on the vertex order).
+double worst_ratio(const MeshStore& store) { return quality_report(store, 2.0).worst_ratio; }
+
+// Inputs whose angles are all >= 90 degrees (faces) and segments meet at right angles.
+std::vector<std::string> non_sharp_inputs() {
+  return {"generated/cube.poly", "generated/nested_cubes.poly"};
+}
+
+}  // namespace
+
+TEST_CASE("Step 3 is the chain [collar segments, subsegments, face triangles, tetrahedra]") {
+  const auto stage = make_stage3({});
+  CHECK(stage->name() == "3");
+  const auto* rs = dynamic_cast<const RefinementStage*>(stage.get());
+  REQUIRE(rs != nullptr);
+  REQUIRE(rs->levels().size() == 4);
+  CHECK(rs->levels()[0]->name() == "collar segments");
+  CHECK(rs->levels()[1]->name() == "subsegments");
+  CHECK(rs->levels()[2]->name() == "face triangles");
+  CHECK(rs->levels()[3]->name() == "tetrahedra");
+}
+
+TEST_CASE("make_stage3 refuses kappa below 2, NaN and infinity") {
+  for (double k : {1.9, 0.0, -1.0, std::nan(""), HUGE_VAL}) {
+    QualityOptions o;
+    o.kappa = k;
+    CHECK_THROWS_AS(make_stage3(o), InputError);
+  }
+  QualityOptions o;
+  o.kappa = 2;
+  CHECK_NOTHROW(make_stage3(o));
+}
+
+TEST_CASE("without a collar Step 3 terminates on non-sharp inputs: quality within kappa, "
+          "conforming mesh") {
+  for (const std::string& name : non_sharp_inputs()) {
+    for (double kappa : {2.0, 4.0}) {
+      CAPTURE(name);
+      CAPTURE(kappa);
+      const Pipeline p = run_no_collar(load_plc(name), step3_options(kappa));
+      const MeshStore& store = p.store();
+      CHECK_NOTHROW(store.check_invariants());
+      CHECK(worst_ratio(store) <= kappa);
+      const Conformity c = conformity(store);
+      CHECK(c.subsegments > 0);
+      CHECK(c.missing_edges == 0);
+      CHECK(c.face_triangles > 0);
+      CHECK(c.missing_faces == 0);
+      // Nothing left for any level.
+      CHECK(UnprotectedSubsegmentLevel::encroached(store, all_subsegments(store).front()) == false);
+      std::size_t encroached_subsegments = 0, encroached_faces = 0;
+      for (const Subsegment& s : all_subsegments(store))
+        if (UnprotectedSubsegmentLevel::encroached(store, s)) ++encroached_subsegments;
+      const FaceMeshes& fm = store.face_meshes();
+      for (Index f = 0; f < fm.size(); ++f)
+        fm.mesh(f).for_each_inside_triangle([&](FaceTriangulation::TriangleId id) {
+          if (QualityFaceLevel::encroached(store, {f, fm.mesh(f).handle(id)})) ++encroached_faces;
+        });
+      CHECK(encroached_subsegments == 0);
+      CHECK(encroached_faces == 0);
+      const QualityReport q = quality_report(store, kappa);
+      CHECK(q.bad == 0);
+      CHECK(q.near_collar == 0);
+      CHECK(q.theorem4_holds());
+      const StageReport& r = p.reports().back();
+      CHECK(r.stage == "3");
+      CHECK(r.completed);
+      CHECK(r.inserted > 0);
+      CHECK(r.counter("face circumcenters outside, unresolved") == 0);
+      CHECK(r.counter("tet circumcenters outside the box") == 0);
+      CHECK(r.counter("tet circumcenters at unresolved face triangles") == 0);
+    }
+  }
+}
+
+TEST_CASE("Step 3's vertex count decreases with kappa 2, 4, 8") {
+  const Plc plc = load_plc("generated/cube.poly");
+  std::vector<std::size_t> counts;
+  for (double kappa : {2.0, 4.0, 8.0}) {
+    const Pipeline p = run_no_collar(plc, step3_options(kappa));
+    counts.push_back(p.store().num_vertices());
+    CHECK(worst_ratio(p.store()) <= kappa);
+  }
+  MESSAGE("cube vertices after Step 3 at kappa 2, 4, 8: " << counts[0] << ", " << counts[1]
+                                                          << ", " << counts[2]);
+  CHECK(counts[0] > counts[1]);
+  CHECK(counts[1] >= counts[2]);
+}
+
+TEST_CASE("Step 3's result does not depend on the thread count") {
+  const Plc plc = load_plc("generated/nested_cubes.poly");
+  MeshOptions o1 = step3_options(2.0), o2 = step3_options(2.0);
+  o1.pipeline.threads = 1;
+  o2.pipeline.threads = 2;
+  const Pipeline p1 = run_no_collar(plc, o1);
+  const Pipeline p2 = run_no_collar(plc, o2);
+  const MeshStore& s1 = p1.store();
+  const MeshStore& s2 = p2.store();
+  REQUIRE(s1.num_vertices() == s2.num_vertices());
+  std::size_t different = 0;
+  for (Index v = 0; v < s1.num_vertices(); ++v)
+    if (s1.point(v) != s2.point(v) || s1.vertex(v).owner.dim != s2.vertex(v).owner.dim) ++different;
+  CHECK(different == 0);
+  CHECK(s1.delaunay().num_finite_tets() == s2.delaunay().num_finite_tets());
+}
+
+TEST_CASE("without a collar a sharp input terminates or stops at the vertex limit with "
+          "VertexLimitError") {
+  // The pyramid's base dihedral angles are below 90 degrees: plain Ruppert refinement is not
+  // known to terminate there. Either outcome is allowed; a crash, a hang or another error
+  // is not.
+  const Plc plc = load_plc("generated/pyramid.poly");
+  const std::size_t after_2b = cached_run("generated/pyramid.poly", "2b").store().num_vertices();
+  MeshOptions o = step3_options(2.0);
+  o.pipeline.max_vertices = after_2b + 20000;
+  Pipeline q = make_default_pipeline(plc, o, "2b");
+  q.add(make_stage3(o.quality));
+  bool limit = false;
+  try {
+    q.run();
+  } catch (const VertexLimitError& e) {
+    limit = true;
+    CHECK(e.stage() == "3");
+    CHECK(e.limit() == after_2b + 20000);
+  }
+  const MeshStore& store = q.store();
+  CHECK_NOTHROW(store.check_invariants());
+  MESSAGE("pyramid without a collar: " << std::string(limit ? "vertex limit reached" : "terminated") << " at "
+                                       << store.num_vertices() << " vertices");
+  if (!limit) {
+    const QualityReport r = quality_report(store, 2.0);
+    CHECK(r.bad == 0);
+  } else {
+    CHECK(store.num_vertices() <= after_2b + 20000);
+    CHECK_FALSE(q.reports().back().completed);
+  }
+}
