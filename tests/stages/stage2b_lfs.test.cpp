@@ -13,11 +13,16 @@ using namespace sharpmesh::test;
 
 namespace {
 
-// Inputs small enough for the brute-force lfs in Release.
+// Inputs small enough for 2b and the brute-force lfs in Release (2b in about a second
+// each on the shared 2-core machine; the heavier corpus inputs -- fan, comb,
+// cube_slit2deg, coplanar squares, the wheels -- take 10 to 90 s and are left to the
+// benchmarks). Each is run once per test executable (cached_run) and checked by several
+// test cases.
 std::vector<std::string> corpus_2b() {
-  return {"generated/pyramid.poly", "generated/tjunction.poly"};
+  return {"generated/pyramid.poly", "generated/tjunction.poly", "generated/cube.poly",
+          "generated/lshape_hole.poly", "generated/nested_cubes.poly"};
 }
-constexpr double kMargin = 0.1;
+constexpr double kMargin = 0.1;  // cached_run's (load_plc's default)
 
 // The Face Encroachment rule, re-derived from owners and Plc incidence.
 bool brute_triangle_encroached(const MeshStore& store, const FaceTriangleRef& t) {
@@ -61,38 +66,45 @@ bool brute_rejected(const MeshStore& store, const FaceTriangleRef& t) {
 
 }  // namespace
 
+// Lemma 6 over every subsegment, feature sizes by brute force over all input features.
+struct Lemma6 {
+  std::size_t lfs_violations = 0, fs1_violations = 0;
+  double worst_lfs = 0, worst_fs1 = 0;
+};
+Lemma6 check_lemma6(const MeshStore& store) {
+  const Plc& plc = store.plc();
+  const std::vector<Feature> features1 = dim1_features(plc);
+  const std::vector<AnyFeature> features = all_features(plc);
+  Lemma6 out;
+  for (const Subsegment& s : all_subsegments(store)) {
+    const double len = store.length(s);
+    const double rl = len / lfs(plc, features, s.segment, store.point(s.a), store.point(s.b));
+    const double rf = len / fs1(store, features1, s);
+    out.worst_lfs = std::max(out.worst_lfs, rl);
+    out.worst_fs1 = std::max(out.worst_fs1, rf);
+    if (rl > 5.0 / 3.0 * (1 + kLemmaSlack)) ++out.lfs_violations;
+    if (rf > std::sqrt(2.0) * (1 + kLemmaSlack)) ++out.fs1_violations;
+  }
+  return out;
+}
+
 TEST_CASE("after 2b every subsegment satisfies Lemma 6") {
   for (const std::string& name : corpus_2b()) {
     CAPTURE(name);
-    const Plc plc = load_plc(name, kMargin);
-    Pipeline p = run_until(plc, "2b");
-    const MeshStore& store = p.store();
-    const std::vector<Feature> features1 = dim1_features(plc);
-    const std::vector<AnyFeature> features = all_features(plc);
-    std::size_t lfs_violations = 0, fs1_violations = 0;
-    double worst_lfs = 0, worst_fs1 = 0;
-    for (const Subsegment& s : all_subsegments(store)) {
-      const double len = store.length(s);
-      const double rl = len / lfs(plc, features, s.segment, store.point(s.a), store.point(s.b));
-      const double rf = len / fs1(store, features1, s);
-      worst_lfs = std::max(worst_lfs, rl);
-      worst_fs1 = std::max(worst_fs1, rf);
-      if (rl > 5.0 / 3.0 * (1 + kLemmaSlack)) ++lfs_violations;
-      if (rf > std::sqrt(2.0) * (1 + kLemmaSlack)) ++fs1_violations;
-    }
-    CAPTURE(worst_lfs);
-    CAPTURE(worst_fs1);
-    CHECK(lfs_violations == 0);
-    CHECK(fs1_violations == 0);
+    const Lemma6 l = check_lemma6(cached_run(name, "2b").store());
+    CAPTURE(l.worst_lfs);
+    CAPTURE(l.worst_fs1);
+    CHECK(l.lfs_violations == 0);
+    CHECK(l.fs1_violations == 0);
   }
 }
 
 TEST_CASE("after 2b nothing is still encroached, end segments share one length") {
   for (const std::string& name : corpus_2b()) {
     CAPTURE(name);
-    const Plc plc = load_plc(name, kMargin);
-    Pipeline p = run_until(plc, "2b");
+    const Pipeline& p = cached_run(name, "2b");
     const MeshStore& store = p.store();
+    const Plc& plc = store.plc();
     const std::vector<AnyFeature> features = all_features(plc);
     std::size_t encroached = 0;
     for (const Subsegment& s : all_subsegments(store))
@@ -143,6 +155,13 @@ TEST_CASE("2b splits faces and records face points; the wheel with its near base
           p.store().vertex(v).owner.dim == FeatureDim::face)
         ++face_points;
     CHECK(face_points == r.counter("face triangles splits"));
+    // Lemma 6 where it is least slack: 30 degree spokes on a hub and a base face 0.01
+    // below the hub's end (lfs witnesses for the hub's and the spokes' subsegments).
+    const Lemma6 l = check_lemma6(p.store());
+    CAPTURE(l.worst_lfs);
+    CAPTURE(l.worst_fs1);
+    CHECK(l.lfs_violations == 0);
+    CHECK(l.fs1_violations == 0);
   }
 }
 
