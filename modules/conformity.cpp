@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <sstream>
+#include <utility>
 
 namespace sharpmesh {
 
@@ -157,6 +158,33 @@ ConformityReport check_conformity(const MeshStore& store,
     }
   }
 
+  // Tets lying flat in a face: two of their triangles on the same face.
+  {
+    std::vector<std::pair<std::array<Index, 3>, Index>> on_face;
+    on_face.reserve(tris.size());
+    for (const MeshTriangleOnFace& t : tris) on_face.push_back({t.v, t.face});  // v sorted
+    std::sort(on_face.begin(), on_face.end());
+    const Delaunay3& dt = store.delaunay();
+    dt.for_each_finite_tet([&](Delaunay3::TetId t) {
+      std::array<Index, 4> faces{kNoIndex, kNoIndex, kNoIndex, kNoIndex};
+      for (int i = 0; i < 4; ++i) {
+        std::array<Index, 3> v{};
+        int k = 0;
+        for (int j = 0; j < 4; ++j)
+          if (j != i) v[k++] = dt.tet_vertex(t, j);
+        std::sort(v.begin(), v.end());
+        const auto it = std::lower_bound(on_face.begin(), on_face.end(), std::make_pair(v, Index(0)));
+        if (it != on_face.end() && it->first == v) faces[i] = it->second;
+      }
+      std::sort(faces.begin(), faces.end());
+      for (int i = 0; i + 1 < 4; ++i)
+        if (faces[i] != kNoIndex && faces[i] == faces[i + 1]) {
+          ++r.flat_tets_on_faces;
+          break;
+        }
+    });
+  }
+
   if (options.check_mesh_validity) {
     r.mesh_checked = true;
     r.mesh_valid = store.delaunay().is_valid(&r.mesh_invalid_reason);
@@ -175,7 +203,7 @@ std::string ConformityReport::summary() const {
   if (conforms()) {
     os << "conformity: ok (" << num_subsegments << " subsegments are mesh edges, " << num_faces
        << " faces are unions of " << num_face_triangles << " mesh triangles"
-       << (mesh_checked ? ", the 3D mesh is valid" : "") << ")";
+       << (mesh_checked ? ", the 3D mesh is valid" : ", validity of the 3D mesh not checked") << ")";
     return os.str();
   }
   os << "conformity: FAILED";
@@ -198,6 +226,8 @@ std::string ConformityReport::summary() const {
       os << ", area off by " << d.area_deviation << " (relative)";
     }
   }
+  if (flat_tets_on_faces)
+    os << "\n  " << flat_tets_on_faces << " tets lie flat in an input face (all four vertices on it)";
   if (!mesh_valid) os << "\n  the 3D mesh is not valid: " << mesh_invalid_reason;
   return os.str();
 }

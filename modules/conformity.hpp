@@ -16,7 +16,11 @@
 //    catches a covering that wraps twice). The triangles are compared with the face mesh
 //    too, for information only: a face mesh and the 3D mesh may legitimately choose
 //    different diagonals of cocircular points (each breaks ties by its own perturbation).
-//  - The 3D mesh passes Delaunay3::is_valid() (exact; the cost of a stage's invariants).
+//    A tet whose four vertices all lie on one face (a sliver of rounding height lying
+//    flat in it, two or more of its triangles on the face) is counted apart: the face
+//    then is covered twice, so it is reported uncovered too.
+//  - The 3D mesh passes Delaunay3::is_valid() (exact; the cost of a stage's invariants,
+//    dominated by exact insphere tests on cospherical points, so it is optional).
 #pragma once
 
 #include "modules/mesh_export.hpp"
@@ -63,6 +67,8 @@ struct ConformityReport {
   std::size_t uncovered_faces = 0;
   std::vector<FaceDefect> uncovered_examples;  // the first few
   std::size_t num_face_triangles = 0;          // mesh triangles on input faces
+  // Tets with two or more of their triangles on the same input face (flat in it).
+  std::size_t flat_tets_on_faces = 0;
   double max_area_deviation = 0;
   // Information: inside face-mesh triangles that are not triangles of the 3D mesh (0
   // when both break cocircular ties alike; never a failure by itself).
@@ -73,7 +79,9 @@ struct ConformityReport {
   bool mesh_valid = true;
   std::string mesh_invalid_reason;
 
-  bool conforms() const { return missing_subsegments == 0 && uncovered_faces == 0 && mesh_valid; }
+  bool conforms() const {
+    return missing_subsegments == 0 && uncovered_faces == 0 && flat_tets_on_faces == 0 && mesh_valid;
+  }
   // One line when it conforms ("conformity: ok, ..."), else several, each ending '\n'
   // except the last.
   std::string summary() const;

@@ -61,6 +61,7 @@ TEST_CASE("conforming stores pass") {
     CHECK(r.conforms());
     CHECK(r.missing_subsegments == 0);
     CHECK(r.uncovered_faces == 0);
+    CHECK(r.flat_tets_on_faces == 0);
     CHECK(r.mesh_checked);
     CHECK(r.mesh_valid);
     CHECK(r.num_faces == p.store().plc().num_faces());
@@ -86,6 +87,7 @@ TEST_CASE("a face crossed by a mesh edge is reported") {
   CHECK(d.triangles == 0);
   CHECK(d.uncovered_boundary == 3);
   CHECK(d.area_deviation == doctest::Approx(1.0));
+  CHECK(r.flat_tets_on_faces == 0);
   CHECK(r.mesh_valid);
   const std::string s = r.summary();
   CHECK(s.rfind("conformity: FAILED", 0) == 0);
@@ -111,6 +113,16 @@ std::size_t direct_missing(const MeshStore& store) {
 }
 
 }  // namespace
+
+TEST_CASE("without the validity check the report says so") {
+  Pipeline p = run(cube(), "0");
+  ConformityOptions o;
+  o.check_mesh_validity = false;
+  const ConformityReport r = check_conformity(p.store(), o);
+  CHECK_FALSE(r.mesh_checked);
+  CHECK(r.conforms());
+  CHECK(r.summary().find("validity of the 3D mesh not checked") != std::string::npos);
+}
 
 TEST_CASE("missing subsegments are counted as a direct look at the mesh finds them") {
   // With the default box margin (0.1) box points lie in the tall bipyramid's circumspheres;

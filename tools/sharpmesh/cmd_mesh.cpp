@@ -275,7 +275,8 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
        << ", \"conforms\": " << json_bool(c.conforms()) << ", \"subsegments\": " << c.num_subsegments
        << ", \"missing_subsegments\": " << c.missing_subsegments << ", \"faces\": " << c.num_faces
        << ", \"uncovered_faces\": " << c.uncovered_faces << ", \"face_triangles\": " << c.num_face_triangles
-       << ", \"max_area_deviation\": " << c.max_area_deviation << ", \"mesh_valid\": " << json_bool(c.mesh_valid)
+       << ", \"flat_tets_on_faces\": " << c.flat_tets_on_faces << ", \"max_area_deviation\": "
+       << c.max_area_deviation << ", \"mesh_valid\": " << (c.mesh_checked ? json_bool(c.mesh_valid) : "null")
        << "},\n";
   }
   // INTEGRATION POINT (Step 3's Theorem 4 report, modules/quality_report.hpp): once it
@@ -368,7 +369,10 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
     const std::span<const StageReport> reports = pipeline.reports();
     const bool after_step3 = error.empty() && !reports.empty() && reports.back().stage == "3";
     if (after_step3 || !o.stats.empty()) {
-      sum.conformity = check_conformity(store, face_triangles);
+      // Delaunay3::is_valid costs about as much as a stage: required after Step 3 only.
+      ConformityOptions co;
+      co.check_mesh_validity = after_step3;
+      sum.conformity = check_conformity(store, face_triangles, co);
       sum.conformity_after = reports.empty() ? std::string() : reports.back().stage;
       print_result(context, sum.conformity->summary());
     }
