@@ -26,23 +26,57 @@ bool FaceTriangleLevel::encroached(const MeshStore& store, const FaceTriangleRef
 }
 
 int FaceTriangleLevel::rejection(const MeshStore& store, Index face, const Vec3& c) {
+  Rejected why;
+  return rejection(store, face, c, kNoIndex, why);
+}
+
+int FaceTriangleLevel::rejection(const MeshStore& store, Index face, const Vec3& c, Index hint,
+                                 Rejected& why) {
   const FaceMeshes& fm = store.face_meshes();
-  if (fm.position(face, c) != FaceMeshes::FacePosition::inside) return 1;
-  thread_local std::vector<Index> nb;
+  why = Rejected{};
+  if (fm.position(face, c) != FaceMeshes::FacePosition::inside) return why.reason = 1;
   thread_local std::vector<Subsegment> subs;
-  store.prospective_neighbors(c, nb);
+  thread_local Delaunay3::ConflictRegion region;
+  const Delaunay3& dt = store.delaunay();
+  dt.conflict_region(c, hint == kNoIndex ? Delaunay3::kNoVertex : static_cast<Delaunay3::VertexId>(hint),
+                     region);
   const Plc& plc = store.plc();
-  for (Index p : nb) {
+  for (Index p : region.vertices) {  // = store.prospective_neighbors(c)
     subs.clear();
     store.subsegments_at(p, subs);
     const double d2 = (store.point(p) - c).squaredNorm();
     for (const Subsegment& s : subs) {
       if (!plc.face_has_segment(face, s.segment)) continue;
       const double l = store.length(s);
-      if (d2 < l * l) return 2;
+      if (d2 < l * l) {
+        why.witness = p;
+        why.subsegment = s;
+        for (const Delaunay3::TetId t : region.tets) {
+          std::array<std::uint32_t, 4> v{};
+          for (int i = 0; i < 4; ++i) v[i] = dt.tet_vertex(t, i);
+          if (std::find(v.begin(), v.end(), p) == v.end()) continue;
+          std::sort(v.begin(), v.end());
+          why.tets.emplace_back(t, v);
+        }
+        return why.reason = 2;
+      }
     }
   }
   return 0;
+}
+
+bool FaceTriangleLevel::still_rejected(const MeshStore& store, const Rejected& r) {
+  if (r.reason == 1) return true;
+  if (!store.is_subsegment(r.subsegment)) return false;
+  const Delaunay3& dt = store.delaunay();
+  for (const auto& [t, quad] : r.tets) {
+    if (!dt.is_alive(t)) continue;
+    std::array<std::uint32_t, 4> v{};
+    for (int i = 0; i < 4; ++i) v[i] = dt.tet_vertex(t, i);
+    std::sort(v.begin(), v.end());
+    if (v == quad) return true;
+  }
+  return false;
 }
 
 void FaceTriangleLevel::push(const MeshStore& store, const FaceTriangleRef& t, bool known_bad) {
@@ -61,6 +95,8 @@ void FaceTriangleLevel::push(const MeshStore& store, const FaceTriangleRef& t, b
 void FaceTriangleLevel::initialize(const MeshStore& store) {
   queue_ = {};
   queued_.clear();
+  rejected_.clear();
+  outside_ = near_endpoint_ = stale_ = distinct_rejected_ = memo_rejections_ = 0;
   const FaceMeshes& fm = store.face_meshes();
   for (Index f = 0; f < fm.size(); ++f) {
     const FaceTriangulation& ft = fm.mesh(f);
@@ -74,9 +110,11 @@ std::optional<Refinement> FaceTriangleLevel::next(const MeshStore& store) {
   while (!queue_.empty()) {
     last_ = queue_.top();
     queue_.pop();
-    queued_.erase(Key{last_.face, last_.ref.handle.id, last_.ref.handle.generation});
+    const Key key{last_.face, last_.ref.handle.id, last_.ref.handle.generation};
+    queued_.erase(key);
     if (!encroached(store, last_.ref)) {
       ++stale_;
+      if (!store.face_meshes().is_alive(last_.ref)) rejected_.erase(key);
       continue;
     }
     const FaceTriangulation& ft = store.face_meshes().mesh(last_.face);
@@ -90,7 +128,27 @@ std::optional<Refinement> FaceTriangleLevel::next(const MeshStore& store) {
 
 Conflict FaceTriangleLevel::screen(const MeshStore& store, const Refinement& r) {
   const PointRequest& p = r.points.front();
-  switch (rejection(store, p.owner.id, p.point)) {
+  const Key key{last_.face, last_.ref.handle.id, last_.ref.handle.generation};
+  auto it = rejected_.find(key);
+  int reason = 0;
+  if (remember_rejections_ && it != rejected_.end() && still_rejected(store, it->second)) {
+    reason = it->second.reason;
+    ++memo_rejections_;
+  } else {
+    Rejected why;
+    reason = rejection(store, p.owner.id, p.point, last_.corners[0], why);
+    if (reason != 0) {
+      if (it == rejected_.end()) {
+        ++distinct_rejected_;
+        rejected_.emplace(key, std::move(why));
+      } else {
+        it->second = std::move(why);
+      }
+    } else if (it != rejected_.end()) {
+      rejected_.erase(it);
+    }
+  }
+  switch (reason) {
     case 1: ++outside_; return Conflict::drop;
     case 2: ++near_endpoint_; return Conflict::drop;
     default: return Conflict::none;
@@ -124,6 +182,8 @@ void FaceTriangleLevel::inserted(const MeshStore& store, const Insertion& insert
 void FaceTriangleLevel::report(StageReport& report) const {
   report.add_counter("circumcenters outside the face", outside_);
   report.add_counter("circumcenters near a segment endpoint", near_endpoint_);
+  report.add_counter("distinct triangles rejected", distinct_rejected_);
+  report.add_counter("rejections known without a conflict region", memo_rejections_);
   report.add_counter("face triangle stale pops", stale_);
 }
 

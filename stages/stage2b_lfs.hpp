@@ -20,10 +20,13 @@
 #include "modules/refinement_stage.hpp"
 #include "modules/subsegment_level.hpp"
 
+#include <array>
+#include <map>
 #include <memory>
 #include <queue>
 #include <set>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace sharpmesh {
@@ -32,16 +35,26 @@ class FaceTriangleLevel : public RefinementLevel {
  public:
   enum class Verdict : std::uint8_t { none, encroached };
 
+  // remember_rejections = false decides every rejection with a new conflict region (the
+  // reference the memo is tested against; same insertions, same counts, slower).
+  explicit FaceTriangleLevel(bool remember_rejections = true)
+      : remember_rejections_(remember_rejections) {}
+
   std::string_view name() const override { return "face triangles"; }
   void initialize(const MeshStore& store) override;
   std::size_t queue_size() const override { return queue_.size(); }
   std::optional<Refinement> next(const MeshStore& store) override;
-  // Drops a circumcenter outside its face or near a subsegment endpoint of its face.
+  // Drops a circumcenter outside its face or near a subsegment endpoint of its face. A
+  // triangle whose circumcenter was dropped comes back whenever a new vertex encroaches
+  // it; its verdict is then known without a new conflict region while nothing it
+  // depended on changed (see Rejected): same vertices inserted, same decisions.
   Conflict screen(const MeshStore& store, const Refinement& r) override;
   void defer() override;
   void inserted(const MeshStore& store, const Insertion& insertion) override;
-  // Counters: "circumcenters outside the face", "circumcenters near a segment endpoint",
-  // "face triangle stale pops".
+  // Counters: "circumcenters outside the face", "circumcenters near a segment endpoint"
+  // (every rejection, repeats included), "distinct triangles rejected" (triangles rejected
+  // at least once), "rejections known without a conflict region" (repeats decided by the
+  // memo), "face triangle stale pops".
   void report(StageReport& report) const override;
 
   // Whether live face triangle t is encroached (Face Encroachment rule).
@@ -50,6 +63,21 @@ class FaceTriangleLevel : public RefinementLevel {
   // 2 a prospective neighbour is an endpoint p of a subsegment s on the face with
   // |c - p| < |s|.
   static int rejection(const MeshStore& store, Index face, const Vec3& c);
+
+  // What a rejection depended on. The outside-the-face verdict lasts as long as the
+  // triangle (its circumcenter and face are fixed). The segment-endpoint verdict -- p, a
+  // prospective neighbour of c, ends subsegment s of the face with |c - p| < |s| -- lasts
+  // while s is a subsegment and p is still a prospective neighbour of c, which it is as
+  // long as one of the tets of c's conflict region incident to p is still alive: the
+  // same four vertices, so the same perturbed circumsphere containing c.
+  struct Rejected {
+    int reason = 0;             // as rejection()
+    Index witness = kNoIndex;   // p
+    Subsegment subsegment;      // s
+    std::vector<std::pair<std::uint32_t, std::array<std::uint32_t, 4>>> tets;  // at p: id, sorted vertices
+  };
+  static int rejection(const MeshStore& store, Index face, const Vec3& c, Index hint,
+                       Rejected& why);
 
  private:
   struct Entry {
@@ -73,7 +101,11 @@ class FaceTriangleLevel : public RefinementLevel {
   using Key = std::tuple<Index, std::uint32_t, std::uint32_t>;  // face, slot, generation
   std::set<Key> queued_;  // the triangles in the queue (each queued once)
   std::vector<FaceTriangleRef> scratch_;
-  std::uint64_t outside_ = 0, near_endpoint_ = 0, stale_ = 0;
+  bool remember_rejections_ = true;
+  std::map<Key, Rejected> rejected_;  // live triangles rejected at least once
+  static bool still_rejected(const MeshStore& store, const Rejected& r);
+  std::uint64_t outside_ = 0, near_endpoint_ = 0, stale_ = 0, distinct_rejected_ = 0,
+                memo_rejections_ = 0;
 };
 
 // The subsegment level options of Step 2b: both witness kinds, balance, common length.

@@ -209,3 +209,36 @@ TEST_CASE("2b on a hand-made PLC: a square above a near disjoint segment") {
   }
   CHECK(p.reports().back().inserted > 0);
 }
+
+TEST_CASE("2b's remembered rejections decide as a new conflict region would") {
+  // A triangle rejected before comes back whenever a new vertex encroaches it; the level
+  // reuses its verdict while the rejecting endpoint is still a prospective neighbour.
+  // Against the level that recomputes every time: the same points and the same counts.
+  for (const std::string name : {"generated/pyramid.poly", "generated/lshape_hole.poly"}) {
+    CAPTURE(name);
+    auto run = [&](bool remember) {
+      MeshOptions o = quiet_options();
+      o.pipeline.check_invariants = false;
+      Pipeline p = make_default_pipeline(load_plc(name, kMargin), o, "2a");
+      std::vector<std::unique_ptr<RefinementLevel>> levels;
+      levels.push_back(std::make_unique<FaceTriangleLevel>(remember));
+      levels.push_back(std::make_unique<SubsegmentLevel>(stage2b_level_options()));
+      p.add(std::make_unique<RefinementStage>("2b", std::move(levels)));
+      p.run();
+      return p;
+    };
+    const Pipeline with = run(true), without = run(false);
+    const StageReport &a = with.reports().back(), &b = without.reports().back();
+    CHECK(a.vertices == b.vertices);
+    CHECK(a.rejected == b.rejected);
+    CHECK(a.counter("face triangles splits") == b.counter("face triangles splits"));
+    CHECK(a.counter("face triangle stale pops") == b.counter("face triangle stale pops"));
+    CHECK(b.counter("rejections known without a conflict region") == 0);
+    CHECK(a.counter("rejections known without a conflict region") > 0);
+    CHECK(a.counter("distinct triangles rejected") <= a.rejected);
+    bool same_points = with.store().num_vertices() == without.store().num_vertices();
+    for (Index v = 0; same_points && v < with.store().num_vertices(); ++v)
+      same_points = with.store().point(v) == without.store().point(v);
+    CHECK(same_points);
+  }
+}
