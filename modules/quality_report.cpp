@@ -2,6 +2,7 @@
 
 #include "kernels/constructions.hpp"
 #include "kernels/face_triangulation.hpp"
+#include "kernels/predicates.hpp"
 #include "modules/collar.hpp"
 #include "modules/spatial_index.hpp"
 
@@ -9,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
@@ -44,7 +46,48 @@ void count(std::string& out, const char* key, std::size_t v) {
   out += std::to_string(v);
 }
 
+std::array<Index, 4> sorted_vertices(const Delaunay3& d, Delaunay3::TetId t) {
+  std::array<Index, 4> v{d.tet_vertex(t, 0), d.tet_vertex(t, 1), d.tet_vertex(t, 2),
+                         d.tet_vertex(t, 3)};
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
 }  // namespace
+
+double tet_radius_edge_ratio(const MeshStore& store, Delaunay3::TetId t) {
+  const auto v = sorted_vertices(store.delaunay(), t);
+  return radius_edge_ratio(store.point(v[0]), store.point(v[1]), store.point(v[2]),
+                           store.point(v[3]));
+}
+
+Vec3 tet_circumcenter(const MeshStore& store, Delaunay3::TetId t) {
+  const Delaunay3& d = store.delaunay();
+  const double* q[4];
+  for (int i = 0; i < 4; ++i) q[i] = d.point_data(d.tet_vertex(t, i));  // orient3d > 0
+  auto inside = [&](const Vec3& c) {
+    return c.allFinite() && insphere(q[0], q[1], q[2], q[3], c.data()) == Sign::positive;
+  };
+  const auto v = sorted_vertices(d, t);
+  std::array<Vec3, 4> p;
+  for (int i = 0; i < 4; ++i) p[i] = store.point(v[i]);
+  const Vec3 c = circumcenter(p[0], p[1], p[2], p[3]);
+  if (inside(c)) return c;
+  std::array<int, 4> order{0, 1, 2, 3};
+  std::array<double, 4> radius;
+  std::array<Vec3, 4> centre;
+  for (int i = 0; i < 4; ++i) {
+    const Vec3& a = p[(i + 1) % 4];
+    const Vec3& b = p[(i + 2) % 4];
+    const Vec3& e = p[(i + 3) % 4];
+    centre[i] = circumcenter(a, b, e);
+    radius[i] = circumradius(a, b, e);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return radius[x] > radius[y]; });
+  for (int i : order)
+    if (inside(centre[i])) return centre[i];
+  return Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+}
 
 std::string QualityReport::to_json() const {
   std::string j = "{";
@@ -102,10 +145,17 @@ QualityReport quality_report(const MeshStore& store, double kappa) {
       });
     }
     std::vector<Subsegment> subs;
+    // Collar subsegments: those of collared segments, and the end subsegments of other
+    // segments at a collared vertex (they bound its sectors; modules/collar_check.hpp).
+    auto at_collared_vertex = [&](Index v) {
+      return store.is_plc_vertex(v) && collar.vertex_collared(store.vertex(v).owner.id);
+    };
     for (Index s = 0; s < store.plc().num_segments(); ++s) {
-      if (!collar.segment_collared(s) || store.segment_start(s) == kNoIndex) continue;
+      if (store.segment_start(s) == kNoIndex) continue;
       store.subsegments(s, subs);
       for (const Subsegment& sub : subs) {
+        if (!collar.segment_collared(s) && !at_collared_vertex(sub.a) && !at_collared_vertex(sub.b))
+          continue;
         const Vec3 a = store.point(sub.a), b = store.point(sub.b);
         simplices.push_back({sub.a, sub.b, kNoIndex});
         boxes.push_back(ball_box(0.5 * (a + b), 0.5 * (b - a).norm()));
@@ -134,9 +184,7 @@ QualityReport quality_report(const MeshStore& store, double kappa) {
   d.for_each_finite_tet([&](Delaunay3::TetId t) {
     // Sorted vertex ids, as Step 3 measures (the rounded values then do not depend on the
     // order a tetrahedron stores its vertices in).
-    std::array<Index, 4> v{d.tet_vertex(t, 0), d.tet_vertex(t, 1), d.tet_vertex(t, 2),
-                           d.tet_vertex(t, 3)};
-    std::sort(v.begin(), v.end());
+    const auto v = sorted_vertices(d, t);
     const Vec3 a = d.point(v[0]), b = d.point(v[1]), c = d.point(v[2]), e = d.point(v[3]);
     ++r.tets;
     const double ratio = radius_edge_ratio(a, b, c, e);
@@ -149,7 +197,7 @@ QualityReport quality_report(const MeshStore& store, double kappa) {
     if (bad) ++r.bad;
     // Only tetrahedra that could raise worst_ratio_not_near_collar need the search.
     if (!bad && ratio <= r.worst_ratio_not_near_collar) return;
-    const Vec3 o = circumcenter(a, b, c, e);
+    const Vec3 o = tet_circumcenter(store, t);
     const bool near = o.allFinite() && near_collar(o);
     if (near && bad) ++r.near_collar;
     if (!near) r.worst_ratio_not_near_collar = std::max(r.worst_ratio_not_near_collar, ratio);

@@ -16,7 +16,9 @@ struct QualityReport {
   double kappa = 0;
   std::size_t tets = 0;             // finite tetrahedra
   std::size_t collar_triangles = 0;    // collar simplices: triangles of collar pieces
-  std::size_t collar_subsegments = 0;  // ... and subsegments of collared segments
+  // ... and collar subsegments: those of collared segments and the end subsegments of
+  // other segments at collared vertices (modules/collar_check.hpp's definition)
+  std::size_t collar_subsegments = 0;
   double worst_ratio = 0;           // largest radius-edge ratio (0 without tets)
   std::size_t bad = 0;              // tetrahedra with ratio > kappa
   // Tetrahedra with ratio > kappa whose circumcenter lies strictly inside the circumball
@@ -34,6 +36,17 @@ struct QualityReport {
   // One JSON object with the fields above (and "theorem4": theorem4_holds()).
   std::string to_json() const;
 };
+
+// The radius-edge ratio of live finite tetrahedron t, computed from its vertices in sorted
+// id order (so the rounded value does not depend on the order the tetrahedron stores them).
+double tet_radius_edge_ratio(const MeshStore& store, Delaunay3::TetId t);
+// The circumcenter of live finite tetrahedron t as Step 3 inserts it and the report tests
+// it: computed from the sorted vertices and accepted when the exact insphere predicate puts
+// it strictly inside t's circumsphere; for a nearly flat tetrahedron whose rounded
+// circumcenter fails that (or is not finite), the first face circumcenter that passes it
+// (largest face first: for four nearly cocircular points it is near the centre of their
+// circle, inside every sphere through them); NaN when none does.
+Vec3 tet_circumcenter(const MeshStore& store, Delaunay3::TetId t);
 
 // Measures the store's 3D mesh (sequentially over tetrahedra in tet-slot order; the
 // result does not depend on the order). kappa: the radius-edge bound (finite, > 0).

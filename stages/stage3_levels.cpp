@@ -7,6 +7,7 @@
 #include "kernels/predicates.hpp"
 #include "modules/collar.hpp"
 #include "modules/mesh_store.hpp"
+#include "modules/quality_report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -362,8 +363,7 @@ void TetLevel::consider(const MeshStore& store, std::uint32_t tet) {
   // Sorted vertex order for every rounded quantity, so the values do not depend on the
   // order in which a tetrahedron stores its vertices (which may depend on its history).
   std::sort(e.v.begin(), e.v.end());
-  e.ratio = radius_edge_ratio(store.point(e.v[0]), store.point(e.v[1]), store.point(e.v[2]),
-                              store.point(e.v[3]));
+  e.ratio = tet_radius_edge_ratio(store, tet);
   if (!(e.ratio > options_.kappa)) return;
   e.tet = tet;
   queue_.push(e);
@@ -384,37 +384,6 @@ void TetLevel::initialize(const MeshStore& store) {
   store.delaunay().for_each_finite_tet([&](Delaunay3::TetId t) { consider(store, t); });
 }
 
-Vec3 TetLevel::split_point(const MeshStore& store, std::uint32_t tet, const std::array<Index, 4>& v) {
-  const Delaunay3& d = store.delaunay();
-  const double* q[4];
-  for (int i = 0; i < 4; ++i) q[i] = d.point_data(d.tet_vertex(tet, i));  // orient3d > 0
-  auto inside = [&](const Vec3& c) {
-    return c.allFinite() && insphere(q[0], q[1], q[2], q[3], c.data()) == Sign::positive;
-  };
-  std::array<Vec3, 4> p;
-  for (int i = 0; i < 4; ++i) p[i] = store.point(v[i]);
-  const Vec3 c = circumcenter(p[0], p[1], p[2], p[3]);
-  if (inside(c)) return c;
-  // A nearly flat tetrahedron (e.g. four nearly cocircular points of a face grid): its
-  // rounded circumcenter may miss its circumsphere, and inserting it would not remove the
-  // tetrahedron. The circumcenter of a face lies near the centre of the circle the four
-  // points nearly share, which every sphere through them contains.
-  std::array<int, 4> order{0, 1, 2, 3};
-  std::array<double, 4> radius;
-  std::array<Vec3, 4> centre;
-  for (int i = 0; i < 4; ++i) {
-    const Vec3& a = p[(i + 1) % 4];
-    const Vec3& b = p[(i + 2) % 4];
-    const Vec3& e = p[(i + 3) % 4];
-    centre[i] = circumcenter(a, b, e);
-    radius[i] = circumradius(a, b, e);
-  }
-  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return radius[x] > radius[y]; });
-  for (int i : order)
-    if (inside(centre[i])) return centre[i];
-  return Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
-}
-
 std::optional<Refinement> TetLevel::next(const MeshStore& store) {
   while (!queue_.empty()) {
     last_ = queue_.top();
@@ -423,7 +392,7 @@ std::optional<Refinement> TetLevel::next(const MeshStore& store) {
       ++stale_;
       continue;
     }
-    const Vec3 c = split_point(store, last_.tet, last_.v);
+    const Vec3 c = tet_circumcenter(store, last_.tet);
     if (!c.allFinite()) {
       ++degenerate_;
       continue;
@@ -454,7 +423,7 @@ bool TetLevel::in_collar_circumball(const MeshStore& store, const std::vector<In
     subs.clear();
     store.subsegments_at(u, subs);
     for (const Subsegment& s : subs)
-      if (collar.segment_collared(s.segment) &&
+      if (is_protected_subsegment(store, s) &&
           in_diametral_sphere(pt(store, s.a), pt(store, s.b), p.data()) == Sign::positive)
         return true;
   }
@@ -463,7 +432,7 @@ bool TetLevel::in_collar_circumball(const MeshStore& store, const std::vector<In
 
 Conflict TetLevel::screen(const MeshStore& store, const Refinement& r) {
   const PointRequest& p = r.points.front();
-  const auto collared = store.collar().collared_segments();
+  const auto collared = store.collar().collared_vertices();
   if (store.collar().empty() && std::find(collared.begin(), collared.end(), 1) == collared.end())
     return Conflict::none;
   if (in_collar_circumball(store, shared_->prospective(store, p.point, p.hint), p.point)) {

@@ -2,6 +2,7 @@
 // stage3_levels.cpp).
 #include "stages/stage3_quality.hpp"
 
+#include "kernels/constructions.hpp"
 #include "modules/collar.hpp"
 #include "modules/errors.hpp"
 #include "modules/mesh_store.hpp"
@@ -58,17 +59,10 @@ Vec3 request_position(const MeshStore& store, const PointRequest& r) {
 bool is_protected_subsegment(const MeshStore& store, const Subsegment& s) {
   const CollarRecords& collar = store.collar();
   if (collar.segment_collared(s.segment)) return true;
-  if (collar.empty()) return false;
-  const auto pa = collar.pieces_of_vertex(s.a);
-  const auto pb = collar.pieces_of_vertex(s.b);
-  // Both sorted: any common piece?
-  auto i = pa.begin();
-  auto j = pb.begin();
-  while (i != pa.end() && j != pb.end()) {
-    if (*i == *j) return true;
-    if (*i < *j) ++i;
-    else ++j;
-  }
+  // The end subsegment of an uncollared segment at a collared vertex bounds the sectors
+  // there (modules/collar_check.hpp counts it among the collar simplices too).
+  for (Index v : {s.a, s.b})
+    if (store.is_plc_vertex(v) && collar.vertex_collared(store.vertex(v).owner.id)) return true;
   return false;
 }
 
@@ -78,8 +72,35 @@ std::shared_ptr<detail::Stage3Shared> or_new(std::shared_ptr<detail::Stage3Share
   return s ? std::move(s) : std::make_shared<detail::Stage3Shared>();
 }
 
+// Relative slack of the collar level's circumball test: collar triangles are rounded
+// constructions and many are exactly cocircular with a neighbouring vertex in exact
+// arithmetic (a uniform strip's four corners lie on one circle), so a vertex counts as
+// inside only when it is inside by more than this fraction of the radius (as in
+// modules/collar_check.hpp). Far above the rounding (~1e-15), far below a real violation.
+constexpr double kCollarSlack = 1e-9;
+
 bool in_circumball(const MeshStore& store, const std::array<Index, 3>& t, const Vec3& p) {
-  return in_triangle_circumball(store.point(t[0]), store.point(t[1]), store.point(t[2]), p);
+  const Vec3 a = store.point(t[0]), b = store.point(t[1]), c = store.point(t[2]);
+  const Vec3 o = circumcenter(a, b, c);
+  if (!o.allFinite()) return false;
+  const double r2 = std::min({(a - o).squaredNorm(), (b - o).squaredNorm(), (c - o).squaredNorm()});
+  const double r = std::sqrt(r2) * (1 - kCollarSlack);
+  return (p - o).squaredNorm() < r * r;
+}
+
+// Whether collar triangle t needs its collar segment split: it is not a face of the 3D
+// mesh, or a vertex lies strictly inside its circumball (beyond the slack; for a mesh face
+// the apexes of its two tetrahedra decide: nested caps, docs/collar.md). A collar triangle
+// with no vertex inside can still miss the 3D mesh when its corners are cospherical with
+// other points (a uniform strip's corners and those of the strip across the segment in the
+// next face lie on one sphere about the subsegment's midpoint), and then the 3D mesh may
+// cross the face; splitting the collar segment breaks the tie.
+bool collar_triangle_bad(const MeshStore& store, const std::array<Index, 3>& t) {
+  std::array<Index, 2> apex{kNoIndex, kNoIndex};
+  if (!QualityFaceLevel::is_mesh_face(store, t, &apex)) return true;
+  for (Index q : apex)
+    if (q != kNoIndex && in_circumball(store, t, store.point(q))) return true;
+  return false;
 }
 
 }  // namespace
@@ -152,11 +173,7 @@ void CollarLevel::initialize(const MeshStore& store) {
       const std::array<Index, 3> t = fm.corners({f, ft.handle(id)});
       const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
       if (piece == kNoIndex) return;
-      std::array<Index, 2> apex{kNoIndex, kNoIndex};
-      bool bad = !QualityFaceLevel::is_mesh_face(store, t, &apex);
-      for (Index q : apex)
-        if (!bad && q != kNoIndex && in_circumball(store, t, store.point(q))) bad = true;
-      if (!bad) return;
+      if (!collar_triangle_bad(store, t)) return;
       const CollarSegmentRef s = segment_for_triangle(store, piece, t);
       if (s.edge != kNoIndex && push(store, s)) ++triangle_splits_;
     });
@@ -272,15 +289,25 @@ void CollarLevel::inserted(const MeshStore& store, const Insertion& insertion) {
       const std::array<Index, 3> t = fm.corners(tr);
       if (std::find(t.begin(), t.end(), v) != t.end()) continue;
       const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
-      if (piece == kNoIndex || !in_circumball(store, t, pv)) continue;
-      queue_triangle(piece, t);
+      if (piece == kNoIndex) continue;
+      // v inside its circumball, or the triangle may have left the 3D mesh (then its three
+      // corners were vertices of v's cavity).
+      const auto& nbs = insertion.new_neighbors;
+      const bool all_nb = std::binary_search(nbs.begin(), nbs.end(), t[0]) &&
+                          std::binary_search(nbs.begin(), nbs.end(), t[1]) &&
+                          std::binary_search(nbs.begin(), nbs.end(), t[2]);
+      if (in_circumball(store, t, pv) || (all_nb && !QualityFaceLevel::is_mesh_face(store, t)))
+        queue_triangle(piece, t);
     }
     subs.clear();
     store.subsegments_at(u, subs);
     for (const Subsegment& s : subs) {
-      if (s.a == v || s.b == v || !collar.segment_collared(s.segment)) continue;
-      if (in_diametral_sphere(store.delaunay().point_data(s.a), store.delaunay().point_data(s.b),
-                              store.delaunay().point_data(v)) == Sign::positive)
+      if (s.a == v || s.b == v || !is_protected_subsegment(store, s)) continue;
+      // Counted beyond the slack: collar split points of uniform strips lie on these
+      // spheres in exact arithmetic.
+      const Vec3 m = 0.5 * (store.point(s.a) + store.point(s.b));
+      const double r = 0.5 * store.length(s) * (1 - kCollarSlack);
+      if ((pv - m).squaredNorm() < r * r)
         encroached.push_back({std::min(s.a, s.b), std::max(s.a, s.b)});
     }
   }
@@ -297,11 +324,7 @@ void CollarLevel::inserted(const MeshStore& store, const Insertion& insertion) {
       const std::array<Index, 3> t = fm.corners(tr);
       const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
       if (piece == kNoIndex) continue;
-      std::array<Index, 2> apex{kNoIndex, kNoIndex};
-      bool bad = !QualityFaceLevel::is_mesh_face(store, t, &apex);
-      for (Index q : apex)
-        if (!bad && q != kNoIndex && in_circumball(store, t, store.point(q))) bad = true;
-      if (bad) queue_triangle(piece, t);
+      if (collar_triangle_bad(store, t)) queue_triangle(piece, t);
     }
   }
   note_if_emptied(store);

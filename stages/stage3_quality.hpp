@@ -68,10 +68,9 @@ struct Stage3Shared {
 // store computes them).
 Vec3 request_position(const MeshStore& store, const PointRequest& r);
 
-// Whether subsegment s is protected by the collar (never split by Step 3): its segment is
-// collared, or it is a side of a collar piece (both endpoints are vertices of one piece,
-// e.g. the end subsegment of an uncollared segment at a collared vertex, a side of the
-// sector there).
+// Whether subsegment s is protected by the collar (never split by Step 3; a collar simplex):
+// its segment is collared, or it is the end subsegment of a segment at a collared vertex
+// (a side of the sectors there; modules/collar_check.hpp uses the same definition).
 bool is_protected_subsegment(const MeshStore& store, const Subsegment& s);
 
 class CollarLevel : public RefinementLevel {
@@ -256,12 +255,6 @@ class TetLevel : public RefinementLevel {
   // include one of `near` (collar triangles: rounded test; collared subsegments: exact).
   static bool in_collar_circumball(const MeshStore& store, const std::vector<Index>& near,
                                    const Vec3& p);
-  // The point splitting live tetrahedron `tet` (vertices v, sorted): its circumcenter
-  // (computed from the sorted vertices), checked by the exact insphere predicate to lie
-  // strictly inside its circumsphere, so that inserting it destroys the tetrahedron; for a
-  // nearly flat tetrahedron whose rounded circumcenter fails that check, the first face
-  // circumcenter (largest face first) that passes it; NaN when none does.
-  static Vec3 split_point(const MeshStore& store, std::uint32_t tet, const std::array<Index, 4>& v);
 
  private:
   struct Entry {

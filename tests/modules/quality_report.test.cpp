@@ -52,10 +52,14 @@ Brute brute(const MeshStore& store, double kappa) {
     });
   std::vector<std::array<Index, 2>> subsegments;
   std::vector<Subsegment> subs;
+  auto collared_vertex = [&](Index v) {
+    return store.is_plc_vertex(v) && collar.vertex_collared(store.vertex(v).owner.id);
+  };
   for (Index s = 0; s < store.plc().num_segments(); ++s) {
-    if (!collar.segment_collared(s)) continue;
     store.subsegments(s, subs);
-    for (const Subsegment& x : subs) subsegments.push_back({x.a, x.b});
+    for (const Subsegment& x : subs)
+      if (collar.segment_collared(s) || collared_vertex(x.a) || collared_vertex(x.b))
+        subsegments.push_back({x.a, x.b});
   }
   Brute b;
   d.for_each_finite_tet([&](Delaunay3::TetId t) {
@@ -69,7 +73,7 @@ Brute brute(const MeshStore& store, double kappa) {
       b.min_dihedral = std::min(b.min_dihedral, a * 180 / std::numbers::pi);
       b.max_dihedral = std::max(b.max_dihedral, a * 180 / std::numbers::pi);
     }
-    const Vec3 o = circumcenter(p0, p1, p2, p3);
+    const Vec3 o = tet_circumcenter(store, t);
     bool near = false;
     for (const auto& x : triangles)
       near = near || in_triangle_circumball(store.point(x[0]), store.point(x[1]), store.point(x[2]), o);

@@ -12,9 +12,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
-#include <sstream>
-#include <set>
-#include "kernels/predicates.hpp"
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -38,11 +36,16 @@ Pipeline run_no_collar(const Plc& plc, const MeshOptions& o) {
   return p;
 }
 
-// The conformity the issue asks for, read off the 3D mesh directly: every subsegment is an
-// edge, every triangle inside a face mesh is a face of the 3D mesh.
+// The conformity the issue asks for, read off the 3D mesh: every subsegment is an edge;
+// every face is a union of triangles of the 3D mesh (per face, the 3D triangles on it cover
+// the area of its face mesh); a face-mesh triangle that is not a 3D face is a cocircular
+// tie (four cocircular points of the face, the 3D mesh took the other diagonal): no vertex
+// lies inside its circumball by more than rounding.
 struct Conformity {
   std::size_t subsegments = 0, missing_edges = 0;
-  std::size_t face_triangles = 0, missing_faces = 0;
+  std::size_t face_triangles = 0, ties = 0, missing_faces = 0;  // missing: not a tie
+  // min over faces of (area of the 3D triangles on it - its area) / its area
+  double area_excess = 0;
 };
 Conformity conformity(const MeshStore& store) {
   Conformity c;
@@ -52,16 +55,46 @@ Conformity conformity(const MeshStore& store) {
     store.neighbors(s.a, nb);
     if (!std::binary_search(nb.begin(), nb.end(), s.b)) ++c.missing_edges;
   }
+  auto area = [&](const std::array<Index, 3>& t) {
+    return 0.5 * (store.point(t[1]) - store.point(t[0])).cross(store.point(t[2]) - store.point(t[0])).norm();
+  };
   const FaceMeshes& fm = store.face_meshes();
+  std::vector<double> face_area(fm.size(), 0), mesh_area(fm.size(), 0);
   for (Index f = 0; f < fm.size(); ++f) {
     const FaceTriangulation& ft = fm.mesh(f);
     ft.for_each_inside_triangle([&](FaceTriangulation::TriangleId id) {
       ++c.face_triangles;
-      if (!QualityFaceLevel::is_mesh_face(store, fm.corners({f, ft.handle(id)})))
-        ++c.missing_faces;
+      const auto t = fm.corners({f, ft.handle(id)});
+      face_area[f] += area(t);
+      if (QualityFaceLevel::is_mesh_face(store, t)) return;
+      const Vec3 o = circumcenter(store.point(t[0]), store.point(t[1]), store.point(t[2]));
+      const double r = circumradius(store.point(t[0]), store.point(t[1]), store.point(t[2]));
+      bool inside = false;
+      for (Index k : t) {
+        store.neighbors(k, nb);
+        for (Index q : nb)
+          if ((store.point(q) - o).norm() < r * (1 - 1e-9) && q != t[0] && q != t[1] && q != t[2]) inside = true;
+      }
+      ++(inside ? c.missing_faces : c.ties);
     });
   }
+  for (const MeshTriangleOnFace& t : mesh_face_triangles(store)) mesh_area[t.face] += area(t.v);
+  for (Index f = 0; f < fm.size(); ++f)
+    c.area_excess = std::min(c.area_excess, (mesh_area[f] - face_area[f]) / face_area[f]);
   return c;
+}
+
+void check_conforms(const MeshStore& store) {
+  const Conformity c = conformity(store);
+  CAPTURE(c.ties);
+  CHECK(c.subsegments > 0);
+  CHECK(c.missing_edges == 0);
+  CHECK(c.face_triangles > 0);
+  CHECK(c.missing_faces == 0);
+  CHECK(c.ties == 0);
+  // At least covered (nearly flat tetrahedra of four "coplanar" face points -- coplanar
+  // before rounding -- add triangles of their own on the face).
+  CHECK(c.area_excess > -1e-9);
 }
 
 // Over sorted vertex quadruples, as Step 3 and quality_report measure (for a nearly flat
@@ -108,11 +141,7 @@ TEST_CASE("without a collar Step 3 terminates on non-sharp inputs: quality withi
       const MeshStore& store = p.store();
       CHECK_NOTHROW(store.check_invariants());
       CHECK(worst_ratio(store) <= kappa);
-      const Conformity c = conformity(store);
-      CHECK(c.subsegments > 0);
-      CHECK(c.missing_edges == 0);
-      CHECK(c.face_triangles > 0);
-      CHECK(c.missing_faces == 0);
+      check_conforms(store);
       // Nothing left for any level.
       CHECK(UnprotectedSubsegmentLevel::encroached(store, all_subsegments(store).front()) == false);
       std::size_t encroached_subsegments = 0, encroached_faces = 0;
@@ -202,3 +231,4 @@ TEST_CASE("without a collar a sharp input terminates or stops at the vertex limi
     CHECK_FALSE(q.reports().back().completed);
   }
 }
+
