@@ -27,6 +27,7 @@
 #include "modules/errors.hpp"
 #include "modules/log.hpp"
 #include "modules/mesh_export.hpp"
+#include "modules/quality_report.hpp"
 #include "modules/regions.hpp"
 #include "stages/default_pipeline.hpp"
 #include "tools/sharpmesh/mesh_figures.hpp"
@@ -216,6 +217,7 @@ struct RunSummary {
   std::optional<ConformityReport> conformity;  // after the last stage that ran
   std::string conformity_after;                // its name
   std::string check_json;                      // --check: io's report (empty: not run)
+  std::optional<QualityReport> quality;        // after Step 3: Theorem 4
 };
 
 const char* json_bool(bool b) { return b ? "true" : "false"; }
@@ -279,10 +281,8 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
        << c.max_area_deviation << ", \"mesh_valid\": " << (c.mesh_checked ? json_bool(c.mesh_valid) : "null")
        << "},\n";
   }
-  // INTEGRATION POINT (Step 3's Theorem 4 report, modules/quality_report.hpp): once it
-  // exists, write its block here, e.g. `os << "  \"theorem4\": " << ... << ",\n";`, from
-  // a report computed in run_mesh() after the pipeline ran (see the matching comment
-  // there).
+  // Theorem 4 over every tet of the box (the exterior included, also with --drop-exterior).
+  if (sum.quality) os << "  \"theorem4\": " << sum.quality->to_json() << ",\n";
   if (!sum.check_json.empty()) os << "  \"check\": " << sum.check_json << ",\n";
   os << "  \"completed\": " << (error.empty() ? "true" : "false");
   if (!error.empty()) os << ",\n  \"error\": " << json_string(error);
@@ -376,8 +376,21 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
       sum.conformity_after = reports.empty() ? std::string() : reports.back().stage;
       print_result(context, sum.conformity->summary());
     }
-    // INTEGRATION POINT (Step 3's Theorem 4 report): compute it here from `store` when
-    // after_step3, print its one-line summary and pass it to stats_json through RunSummary.
+    if (after_step3) {
+      // Rand & Walkington's Theorem 4: every tet with ratio > kappa has its circumcenter in
+      // the circumball of a collar simplex.
+      sum.quality = quality_report(store, o.kappa);
+      const QualityReport& q = *sum.quality;
+      std::ostringstream line;
+      line.precision(4);
+      line << "theorem 4: " << (q.theorem4_holds() ? "holds" : "FAILS") << " (" << q.bad
+           << " tets above kappa " << o.kappa << ", " << q.near_collar << " of them near the collar; worst ratio "
+           << q.worst_ratio << ", " << q.worst_ratio_not_near_collar << " away from the collar)";
+      print_result(context, line.str());
+      if (!q.theorem4_holds())
+        logger()->warn("Theorem 4 does not hold: {} tets above kappa are not near the collar",
+                       q.bad - q.near_collar);
+    }
 
     const TetMesh full = to_tet_mesh(store, regions, face_triangles);
     const TetMesh kept = drop ? drop_regions(full, regions, store.delaunay()) : TetMesh{};
