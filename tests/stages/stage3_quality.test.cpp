@@ -3,6 +3,10 @@
 // with every tetrahedron within kappa and a conforming mesh, and on a sharp input it either
 // terminates or stops at the vertex limit with VertexLimitError.
 #include "stages/stage3_quality.hpp"
+#include "modules/collar_check.hpp"
+#include "stages/stage2c_collar.hpp"
+
+#include <chrono>
 
 #include "kernels/constructions.hpp"
 #include "modules/mesh_export.hpp"
@@ -232,3 +236,148 @@ TEST_CASE("without a collar a sharp input terminates or stops at the vertex limi
   }
 }
 
+// --- With the collar (Step 2c) ----------------------------------------------------------
+
+namespace {
+
+// Steps 0..2b, 2c and 3.
+Pipeline run_with_collar(const Plc& plc, const MeshOptions& o) {
+  Pipeline p = make_default_pipeline(plc, o, "2b");
+  p.add(make_stage2c(o.collar));
+  p.add(make_stage3(o.quality));
+  p.run();
+  return p;
+}
+
+}  // namespace
+
+// Lemma 8 by modules/collar_check.hpp: (i) and (ii) with the protecting disks as it checks
+// them; (iii) over its list of collar simplices with the same relative slack for the
+// subsegments as for the triangles. (check_lemma8 tests subsegment balls exactly; a collar
+// split point of a uniform strip -- the midpoint of a collar segment at height |s|/2 over
+// a subsegment of length |s| -- lies exactly on the subsegment's diametral sphere, and the
+// exact test on its rounded coordinates puts it inside about half the time.)
+std::vector<CollarViolation> lemma8_violations(const MeshStore& store) {
+  std::vector<CollarViolation> out = check_collar_angles(store);
+  for (auto& v : check_collar_disks(store, true)) out.push_back(std::move(v));
+  constexpr double kSlack = 1e-9;
+  for (const CollarSimplex& s : collar_simplices(store)) {
+    const double r = s.radius * (1 - kSlack);
+    for (Index q = 0; q < store.num_vertices(); ++q) {
+      if (std::find(s.vertices.begin(), s.vertices.begin() + s.dim + 1, q) != s.vertices.begin() + s.dim + 1)
+        continue;
+      if ((store.point(q) - s.center).squaredNorm() < r * r) {
+        CollarViolation v;
+        v.what = "(iii) vertex " + std::to_string(q) + " inside the circumball of a collar simplex of dim " +
+                 std::to_string(s.dim) + " at " +
+                 std::to_string((store.point(q) - s.center).norm() / s.radius) + " of its radius";
+        out.push_back(std::move(v));
+      }
+    }
+  }
+  return out;
+}
+
+struct CollarCase {
+  std::string input;
+  CollarPolicy policy;
+  int split_parts;
+};
+
+// Inputs that run in seconds. The pyramid's base edges and apex edges are all collared by
+// the where-needed policy (it equals `everywhere` there); the cube has no small angle, so
+// only `everywhere` puts a collar on it.
+std::vector<CollarCase> theorem4_cases() {
+  return {{"generated/pyramid.poly", CollarPolicy::where_needed, 4},
+          {"generated/pyramid.poly", CollarPolicy::where_needed, 2},
+          {"generated/cube.poly", CollarPolicy::everywhere, 4},
+          {"generated/cube.poly", CollarPolicy::everywhere, 2}};
+}
+
+const char* policy_name(CollarPolicy p) {
+  return p == CollarPolicy::everywhere ? "everywhere" : p == CollarPolicy::where_needed ? "where-needed" : "none";
+}
+
+TEST_CASE("Theorem 4: after Step 3 every tetrahedron with ratio > kappa is near the collar") {
+  for (const CollarCase& cc : theorem4_cases()) {
+    for (double kappa : {2.0, 4.0, 8.0}) {
+      CAPTURE(cc.input);
+      CAPTURE(policy_name(cc.policy));
+      CAPTURE(cc.split_parts);
+      CAPTURE(kappa);
+      MeshOptions o = step3_options(kappa, cc.split_parts);
+      o.collar.policy = cc.policy;
+      const auto t0 = std::chrono::steady_clock::now();
+      const Pipeline p = run_with_collar(load_plc(cc.input), o);
+      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const MeshStore& store = p.store();
+      const QualityReport q = quality_report(store, kappa);
+      MESSAGE(cc.input << " " << policy_name(cc.policy) << " parts " << cc.split_parts << " kappa " << kappa
+                       << ": " << store.num_vertices() << " vertices, " << sec << " s, " << q.to_json());
+      CHECK(q.collar_subsegments > 0);
+      CHECK(q.collar_triangles > 0);
+      CHECK(q.theorem4_holds());
+      CHECK(q.worst_ratio_not_near_collar <= kappa);
+      CHECK_NOTHROW(store.check_invariants());
+      check_conforms(store);
+      const StageReport& r = p.reports().back();
+      CHECK(r.completed);
+      CHECK(r.counter("collared subsegment encroached") == 0);
+      CHECK(r.counter("face circumcenters outside, unresolved") == 0);
+      CHECK(r.counter("tet circumcenters outside the box") == 0);
+      CHECK(r.counter("tets without a usable split point") == 0);
+    }
+  }
+}
+
+TEST_CASE("Lemma 8 holds whenever Step 3's collar queue is empty") {
+  for (const CollarCase& cc : {CollarCase{"generated/pyramid.poly", CollarPolicy::where_needed, 4},
+                               CollarCase{"generated/cube.poly", CollarPolicy::everywhere, 2}}) {
+  CAPTURE(cc.input);
+  MeshOptions o = step3_options(2.0, cc.split_parts);
+  o.collar.policy = cc.policy;
+  Pipeline p = make_default_pipeline(load_plc(cc.input), o, "2b");
+  p.add(make_stage2c(o.collar));
+  auto stage = make_stage3(o.quality);
+  auto* collar_level = dynamic_cast<CollarLevel*>(dynamic_cast<RefinementStage&>(*stage).levels()[0].get());
+  REQUIRE(collar_level != nullptr);
+  std::size_t calls = 0, checked = 0, violations = 0;
+  std::string first;
+  collar_level->set_queue_empty_observer([&](const MeshStore& store) {
+    ++calls;
+    // The brute-force checks are slow: every call early on, then every 16th.
+    if (calls > 8 && calls % 16 != 0) return;
+    ++checked;
+    const auto v = lemma8_violations(store);
+    violations += v.size();
+    if (!v.empty() && first.empty()) first = to_string(v);
+  });
+  p.add(std::move(stage));
+  p.run();
+  CAPTURE(first);
+  MESSAGE("collar queue emptied " << calls << " times, Lemma 8 checked " << checked << " times");
+  CHECK(calls > 0);
+  CHECK(violations == 0);
+  const auto v = lemma8_violations(p.store());
+  CAPTURE(to_string(v));
+  CHECK(v.empty());
+  }
+}
+
+TEST_CASE("Step 3 with the collar does not depend on the thread count") {
+  MeshOptions o1 = step3_options(2.0), o2 = step3_options(2.0);
+  o1.pipeline.threads = 1;
+  o2.pipeline.threads = 2;
+  const Plc plc = load_plc("generated/pyramid.poly");
+  const Pipeline p1 = run_with_collar(plc, o1);
+  const Pipeline p2 = run_with_collar(plc, o2);
+  const MeshStore& s1 = p1.store();
+  const MeshStore& s2 = p2.store();
+  REQUIRE(s1.num_vertices() == s2.num_vertices());
+  std::size_t different = 0;
+  for (Index v = 0; v < s1.num_vertices(); ++v)
+    if (s1.point(v) != s2.point(v) || s1.vertex(v).kind != s2.vertex(v).kind) ++different;
+  CHECK(different == 0);
+  CHECK(s1.delaunay().num_finite_tets() == s2.delaunay().num_finite_tets());
+  CHECK(s1.collar().num_collar_segments() == s2.collar().num_collar_segments());
+}
