@@ -56,7 +56,8 @@ int FaceTriangleLevel::rejection(const MeshStore& store, Index face, const Vec3&
           for (int i = 0; i < 4; ++i) v[i] = dt.tet_vertex(t, i);
           if (std::find(v.begin(), v.end(), p) == v.end()) continue;
           std::sort(v.begin(), v.end());
-          why.tets.emplace_back(t, v);
+          why.tets[why.num_tets++] = {t, v};
+          if (why.num_tets == Rejected::kKeptTets) break;
         }
         return why.reason = 2;
       }
@@ -65,11 +66,26 @@ int FaceTriangleLevel::rejection(const MeshStore& store, Index face, const Vec3&
   return 0;
 }
 
+void FaceTriangleLevel::purge_dead(const MeshStore& store) {
+  // Rejected triangles destroyed by later insertions are not always popped again; drop
+  // their entries once the map has doubled since the last purge (amortised O(1)).
+  const FaceMeshes& fm = store.face_meshes();
+  for (auto it = rejected_.begin(); it != rejected_.end();) {
+    const auto& [face, slot, generation] = it->first;
+    FaceTriangleRef t{face, {}};
+    t.handle.id = slot;
+    t.handle.generation = generation;
+    it = fm.is_alive(t) ? std::next(it) : rejected_.erase(it);
+  }
+  purge_at_ = std::max<std::size_t>(4096, 2 * rejected_.size());
+}
+
 bool FaceTriangleLevel::still_rejected(const MeshStore& store, const Rejected& r) {
   if (r.reason == 1) return true;
   if (!store.is_subsegment(r.subsegment)) return false;
   const Delaunay3& dt = store.delaunay();
-  for (const auto& [t, quad] : r.tets) {
+  for (int k = 0; k < r.num_tets; ++k) {
+    const auto& [t, quad] = r.tets[k];
     if (!dt.is_alive(t)) continue;
     std::array<std::uint32_t, 4> v{};
     for (int i = 0; i < 4; ++i) v[i] = dt.tet_vertex(t, i);
@@ -96,6 +112,7 @@ void FaceTriangleLevel::initialize(const MeshStore& store) {
   queue_ = {};
   queued_.clear();
   rejected_.clear();
+  purge_at_ = 4096;
   outside_ = near_endpoint_ = stale_ = distinct_rejected_ = memo_rejections_ = 0;
   const FaceMeshes& fm = store.face_meshes();
   for (Index f = 0; f < fm.size(); ++f) {
@@ -140,6 +157,7 @@ Conflict FaceTriangleLevel::screen(const MeshStore& store, const Refinement& r) 
     if (reason != 0) {
       if (it == rejected_.end()) {
         ++distinct_rejected_;
+        if (rejected_.size() >= purge_at_) purge_dead(store);
         rejected_.emplace(key, std::move(why));
       } else {
         it->second = std::move(why);

@@ -74,7 +74,11 @@ class FaceTriangleLevel : public RefinementLevel {
     int reason = 0;             // as rejection()
     Index witness = kNoIndex;   // p
     Subsegment subsegment;      // s
-    std::vector<std::pair<std::uint32_t, std::array<std::uint32_t, 4>>> tets;  // at p: id, sorted vertices
+    // Up to kKeptTets of those tets at p (id, sorted vertices): fewer kept means the
+    // verdict is recomputed sooner, never a different verdict.
+    static constexpr int kKeptTets = 2;
+    int num_tets = 0;
+    std::array<std::pair<std::uint32_t, std::array<std::uint32_t, 4>>, kKeptTets> tets{};
   };
   static int rejection(const MeshStore& store, Index face, const Vec3& c, Index hint,
                        Rejected& why);
@@ -102,7 +106,9 @@ class FaceTriangleLevel : public RefinementLevel {
   std::set<Key> queued_;  // the triangles in the queue (each queued once)
   std::vector<FaceTriangleRef> scratch_;
   bool remember_rejections_ = true;
-  std::map<Key, Rejected> rejected_;  // live triangles rejected at least once
+  std::map<Key, Rejected> rejected_;  // triangles rejected at least once (dead ones purged
+  std::size_t purge_at_ = 4096;       // when the map doubles)
+  void purge_dead(const MeshStore& store);
   static bool still_rejected(const MeshStore& store, const Rejected& r);
   std::uint64_t outside_ = 0, near_endpoint_ = 0, stale_ = 0, distinct_rejected_ = 0,
                 memo_rejections_ = 0;
