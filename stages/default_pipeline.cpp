@@ -6,12 +6,14 @@
 #include "stages/stage1b_fs1.hpp"
 #include "stages/stage2a_split.hpp"
 #include "stages/stage2b_lfs.hpp"
+#include "stages/stage2c_collar.hpp"
+#include "stages/stage3_quality.hpp"
 
 #include <algorithm>
 
 namespace sharpmesh {
 
-std::vector<std::string> default_stage_names() { return {"0", "1a", "1b", "2a", "2b"}; }
+std::vector<std::string> default_stage_names() { return {"0", "1a", "1b", "2a", "2b", "2c", "3"}; }
 
 void add_default_stages(Pipeline& pipeline, const MeshOptions& options, std::string_view until) {
   validate(options);
@@ -33,6 +35,8 @@ void add_default_stages(Pipeline& pipeline, const MeshOptions& options, std::str
     else if (n == "1b") pipeline.add(make_stage1b());
     else if (n == "2a") pipeline.add(make_stage2a(options.split_parts));
     else if (n == "2b") pipeline.add(make_stage2b());
+    else if (n == "2c") pipeline.add(make_stage2c(options.collar));
+    else if (n == "3") pipeline.add(make_stage3(options.quality));
   }
 }
 

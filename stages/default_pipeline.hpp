@@ -1,6 +1,7 @@
-// The paper's pipeline (Rand & Walkington, Section 4) as far as it is built: Steps 0,
-// 1a, 1b, 2a and 2b. Users build other pipelines from the same stages (skip 1b, halves in
-// 2a, their own stage) with Pipeline::add.
+// The paper's pipeline (Rand & Walkington, Section 4): Steps 0, 1a, 1b, 2a, 2b, 2c (the
+// collar, MeshOptions::collar) and 3 (quality refinement, MeshOptions::quality). Users
+// build other pipelines from the same stages (skip 1b, halves in 2a, no collar, their own
+// stage) with Pipeline::add.
 #pragma once
 
 #include "modules/options.hpp"
@@ -12,7 +13,7 @@
 
 namespace sharpmesh {
 
-// Names of the default stages, in order: "0", "1a", "1b", "2a", "2b".
+// Names of the default stages, in order: "0", "1a", "1b", "2a", "2b", "2c", "3".
 std::vector<std::string> default_stage_names();
 
 // Appends the default stages up to and including `until` (all when empty). Throws

@@ -127,8 +127,11 @@ TEST_CASE("a pipeline without 1b runs: 0, 1a, 2a") {
 
 TEST_CASE("--until names a default stage") {
   const Plc plc = load_plc("generated/cube.poly");
-  CHECK(default_stage_names() == std::vector<std::string>{"0", "1a", "1b", "2a", "2b"});
-  CHECK_THROWS_AS(make_default_pipeline(plc, quiet_options(), "3"), InputError);
+  CHECK(default_stage_names() == std::vector<std::string>{"0", "1a", "1b", "2a", "2b", "2c", "3"});
+  CHECK_THROWS_AS(make_default_pipeline(plc, quiet_options(), "4"), InputError);
+  CHECK_THROWS_AS(make_default_pipeline(plc, quiet_options(), "2"), InputError);
   Pipeline p = make_default_pipeline(plc, quiet_options(), "1a");
   CHECK(p.num_stages() == 2);
+  CHECK(make_default_pipeline(plc, quiet_options()).num_stages() == 7);
+  CHECK(make_default_pipeline(plc, quiet_options(), "2c").num_stages() == 6);
 }
