@@ -72,9 +72,10 @@ bool well_formed_svg(const std::string& svg) {
 }  // namespace
 
 TEST_CASE("mesh writes the TetGen files (and the formats asked for) up to the last stage") {
+  // Up to 2b: this case is about the outputs, the complete pipeline has its own below.
   const fs::path prefix = scratch() / "pyr";
   const fs::path stats = scratch() / "pyr.json";
-  const Result r = run("mesh " + quote(corpus("generated/pyramid.poly")) + " -o " +
+  const Result r = run("mesh " + quote(corpus("generated/pyramid.poly")) + " --until 2b -o " +
                        quote(prefix.string()) + " --format vtu,msh --stats " + quote(stats.string()) +
                        " --threads 2");
   CAPTURE(r.err);
