@@ -88,18 +88,25 @@ bool in_circumball(const MeshStore& store, const std::array<Index, 3>& t, const 
   return (p - o).squaredNorm() < r * r;
 }
 
-// Whether collar triangle t needs its collar segment split: it is not a face of the 3D
-// mesh, or a vertex lies strictly inside its circumball (beyond the slack; for a mesh face
-// the apexes of its two tetrahedra decide: nested caps, docs/collar.md). A collar triangle
-// with no vertex inside can still miss the 3D mesh when its corners are cospherical with
-// other points (a uniform strip's corners and those of the strip across the segment in the
-// next face lie on one sphere about the subsegment's midpoint), and then the 3D mesh may
-// cross the face; splitting the collar segment breaks the tie.
+// Whether collar triangle t needs its collar segment split: a vertex lies strictly inside
+// its circumball (beyond the slack). For a face of the 3D mesh the apexes of its two
+// tetrahedra decide (nested caps); otherwise the Delaunay neighbours of its corners (a ball
+// holding vertices holds one adjacent to a corner: docs/collar.md). A collar triangle that
+// is not a mesh face but holds no vertex is a cospherical tie (docs/collar.md, "Cospherical
+// collars"): splitting its collar segment would not break the tie, so it is left alone.
 bool collar_triangle_bad(const MeshStore& store, const std::array<Index, 3>& t) {
   std::array<Index, 2> apex{kNoIndex, kNoIndex};
-  if (!QualityFaceLevel::is_mesh_face(store, t, &apex)) return true;
-  for (Index q : apex)
-    if (q != kNoIndex && in_circumball(store, t, store.point(q))) return true;
+  if (QualityFaceLevel::is_mesh_face(store, t, &apex)) {
+    for (Index q : apex)
+      if (q != kNoIndex && in_circumball(store, t, store.point(q))) return true;
+    return false;
+  }
+  thread_local std::vector<Index> nb;
+  for (Index c : t) {
+    store.neighbors(c, nb);
+    for (Index q : nb)
+      if (q != t[0] && q != t[1] && q != t[2] && in_circumball(store, t, store.point(q))) return true;
+  }
   return false;
 }
 
@@ -164,8 +171,7 @@ void CollarLevel::initialize(const MeshStore& store) {
   const CollarRecords& collar = store.collar();
   if (collar.empty()) return;
   // Lemma 7 says every collar simplex's circumball is empty after Step 2c; a collar
-  // triangle that is not a face of the 3D mesh or whose circumball holds an apex of its
-  // tetrahedra (which covers the whole ball: docs/collar.md) has its collar segment split.
+  // triangle whose circumball holds a vertex all the same has its collar segment split.
   const FaceMeshes& fm = store.face_meshes();
   for (Index f = 0; f < fm.size(); ++f) {
     const FaceTriangulation& ft = fm.mesh(f);
@@ -290,8 +296,10 @@ void CollarLevel::inserted(const MeshStore& store, const Insertion& insertion) {
       if (std::find(t.begin(), t.end(), v) != t.end()) continue;
       const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
       if (piece == kNoIndex) continue;
-      // v inside its circumball, or the triangle may have left the 3D mesh (then its three
-      // corners were vertices of v's cavity).
+      // v inside its circumball; or v's cavity removed it from the 3D mesh (then its three
+      // corners were vertices of the cavity) although no vertex is inside: a cospherical
+      // tie that this insertion resolved against the face mesh, which a split of its collar
+      // segment repairs (the new triangles are checked again).
       const auto& nbs = insertion.new_neighbors;
       const bool all_nb = std::binary_search(nbs.begin(), nbs.end(), t[0]) &&
                           std::binary_search(nbs.begin(), nbs.end(), t[1]) &&
@@ -315,17 +323,14 @@ void CollarLevel::inserted(const MeshStore& store, const Insertion& insertion) {
   collared_encroached_ += static_cast<std::uint64_t>(
       std::unique(encroached.begin(), encroached.end()) - encroached.begin());
 
-  // New collar triangles at v (a collar split): their circumballs should be empty
-  // (Proposition 3); one that is not a mesh face or holds an apex is split again.
-  if (!collar.pieces_of_vertex(v).empty()) {
-    tris.clear();
-    fm.triangles_at(store, v, tris);
-    for (const FaceTriangleRef& tr : tris) {
-      const std::array<Index, 3> t = fm.corners(tr);
-      const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
-      if (piece == kNoIndex) continue;
-      if (collar_triangle_bad(store, t)) queue_triangle(piece, t);
-    }
+  // Collar triangles the insertion created (a collar split re-triangulates its piece, and
+  // flips can reach the neighbouring pieces across their non-constraint end sides): their
+  // circumballs should be empty (Proposition 3); one that holds a vertex is split again.
+  for (const FaceTriangleRef& tr : fm.last_created()) {
+    if (!fm.is_alive(tr)) continue;
+    const std::array<Index, 3> t = fm.corners(tr);
+    const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
+    if (piece != kNoIndex && collar_triangle_bad(store, t)) queue_triangle(piece, t);
   }
   note_if_emptied(store);
 }
