@@ -203,8 +203,14 @@ bool QualityFaceLevel::encroached(const MeshStore& store, const FaceTriangleRef&
   if (!is_mesh_face(store, c, &apex)) return true;
   // Nested caps (docs/collar.md): the circumball of a mesh face lies in the union of the
   // circumballs of its two tetrahedra, so it holds a vertex iff it holds one of the apexes.
-  for (Index q : apex)
-    if (q != kNoIndex && in_circumball(store, c, store.point(q))) return true;
+  for (Index q : apex) {
+    if (q == kNoIndex) continue;
+    if (in_circumball(store, c, store.point(q))) return true;
+    // A tetrahedron lying flat in the face (its fourth vertex is a point of the face,
+    // coplanar before rounding): the circumcenter lies inside every ball of the pencil
+    // through t's corners, so inserting it removes that tetrahedron.
+    if (fm.on_face(store, q, t.face)) return true;
+  }
   return false;
 }
 
@@ -338,7 +344,7 @@ void QualityFaceLevel::inserted(const MeshStore& store, const Insertion& inserti
       const bool all_nb = std::binary_search(nbs.begin(), nbs.end(), k[0]) &&
                           std::binary_search(nbs.begin(), nbs.end(), k[1]) &&
                           std::binary_search(nbs.begin(), nbs.end(), k[2]);
-      if (all_nb || in_circumball(store, k, pv)) push(store, t, false);
+      if (all_nb || in_circumball(store, k, pv) || fm.on_face(store, v, t.face)) push(store, t, false);
     }
   }
 }

@@ -88,17 +88,24 @@ bool in_circumball(const MeshStore& store, const std::array<Index, 3>& t, const 
   return (p - o).squaredNorm() < r * r;
 }
 
-// Whether collar triangle t needs its collar segment split: a vertex lies strictly inside
-// its circumball (beyond the slack). For a face of the 3D mesh the apexes of its two
+// Whether collar triangle t (of face `face`) needs its collar segment split: a vertex lies
+// strictly inside its circumball (beyond the slack), or it is a face of a tetrahedron lying
+// flat in the face (its apex is a point of the face). For a face of the 3D mesh the apexes of its two
 // tetrahedra decide (nested caps); otherwise the Delaunay neighbours of its corners (a ball
 // holding vertices holds one adjacent to a corner: docs/collar.md). A collar triangle that
 // is not a mesh face but holds no vertex is a cospherical tie (docs/collar.md, "Cospherical
 // collars"): splitting its collar segment would not break the tie, so it is left alone.
-bool collar_triangle_bad(const MeshStore& store, const std::array<Index, 3>& t) {
+bool collar_triangle_bad(const MeshStore& store, Index face, const std::array<Index, 3>& t) {
   std::array<Index, 2> apex{kNoIndex, kNoIndex};
   if (QualityFaceLevel::is_mesh_face(store, t, &apex)) {
-    for (Index q : apex)
-      if (q != kNoIndex && in_circumball(store, t, store.point(q))) return true;
+    for (Index q : apex) {
+      if (q == kNoIndex) continue;
+      if (in_circumball(store, t, store.point(q))) return true;
+      // A tetrahedron lying flat in the face (four face points, e.g. a uniform strip's
+      // cocircular corners, kept by rounding off the plane): the split point (the collar
+      // segment's midpoint, strictly inside the strip's circle) removes it.
+      if (store.face_meshes().on_face(store, q, face)) return true;
+    }
     return false;
   }
   thread_local std::vector<Index> nb;
@@ -179,7 +186,7 @@ void CollarLevel::initialize(const MeshStore& store) {
       const std::array<Index, 3> t = fm.corners({f, ft.handle(id)});
       const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
       if (piece == kNoIndex) return;
-      if (!collar_triangle_bad(store, t)) return;
+      if (!collar_triangle_bad(store, f, t)) return;
       const CollarSegmentRef s = segment_for_triangle(store, piece, t);
       if (s.edge != kNoIndex && push(store, s)) ++triangle_splits_;
     });
@@ -304,7 +311,8 @@ void CollarLevel::inserted(const MeshStore& store, const Insertion& insertion) {
       const bool all_nb = std::binary_search(nbs.begin(), nbs.end(), t[0]) &&
                           std::binary_search(nbs.begin(), nbs.end(), t[1]) &&
                           std::binary_search(nbs.begin(), nbs.end(), t[2]);
-      if (in_circumball(store, t, pv) || (all_nb && !QualityFaceLevel::is_mesh_face(store, t)))
+      if (in_circumball(store, t, pv) || (all_nb && !QualityFaceLevel::is_mesh_face(store, t)) ||
+          (fm.on_face(store, v, tr.face) && collar_triangle_bad(store, tr.face, t)))
         queue_triangle(piece, t);
     }
     subs.clear();
@@ -330,7 +338,7 @@ void CollarLevel::inserted(const MeshStore& store, const Insertion& insertion) {
     if (!fm.is_alive(tr)) continue;
     const std::array<Index, 3> t = fm.corners(tr);
     const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
-    if (piece != kNoIndex && collar_triangle_bad(store, t)) queue_triangle(piece, t);
+    if (piece != kNoIndex && collar_triangle_bad(store, tr.face, t)) queue_triangle(piece, t);
   }
   note_if_emptied(store);
 }

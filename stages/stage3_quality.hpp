@@ -199,8 +199,9 @@ class QualityFaceLevel : public RefinementLevel {
   void report(StageReport& report) const override;
 
   // A live triangle inside its face, not a collar simplex, that is not a face of the 3D
-  // mesh or whose circumball strictly holds a vertex (the apexes of its two tetrahedra
-  // suffice: docs/collar.md, nested caps).
+  // mesh, or whose circumball strictly holds a vertex (the apexes of its two tetrahedra
+  // suffice: docs/collar.md, nested caps), or that is a face of a tetrahedron lying flat in
+  // the face (an apex on the face).
   static bool encroached(const MeshStore& store, const FaceTriangleRef& t);
   // Whether corners (a, b, c) form a face of the 3D mesh; if so its (up to two) finite
   // apexes are written to apex (kNoIndex for the infinite side).

@@ -50,6 +50,7 @@ struct Conformity {
   std::size_t face_triangles = 0, ties = 0, missing_faces = 0;  // missing: not a tie
   // min over faces of (area of the 3D triangles on it - its area) / its area
   double area_excess = 0;
+  std::size_t flat_in_face = 0;  // tetrahedra whose four vertices lie on one input face
 };
 Conformity conformity(const MeshStore& store) {
   Conformity c;
@@ -83,6 +84,17 @@ Conformity conformity(const MeshStore& store) {
     });
   }
   for (const MeshTriangleOnFace& t : mesh_face_triangles(store)) mesh_area[t.face] += area(t.v);
+  const Delaunay3& d = store.delaunay();
+  std::vector<Index> faces;
+  d.for_each_finite_tet([&](Delaunay3::TetId t) {
+    fm.faces_of_vertex(store, d.tet_vertex(t, 0), faces);
+    for (Index f : faces)
+      if (fm.on_face(store, d.tet_vertex(t, 1), f) && fm.on_face(store, d.tet_vertex(t, 2), f) &&
+          fm.on_face(store, d.tet_vertex(t, 3), f)) {
+        ++c.flat_in_face;
+        break;
+      }
+  });
   for (Index f = 0; f < fm.size(); ++f)
     c.area_excess = std::min(c.area_excess, (mesh_area[f] - face_area[f]) / face_area[f]);
   return c;
@@ -96,6 +108,7 @@ void check_conforms(const MeshStore& store) {
   CHECK(c.face_triangles > 0);
   CHECK(c.missing_faces == 0);
   CHECK(c.ties == 0);
+  CHECK(c.flat_in_face == 0);
   // At least covered (nearly flat tetrahedra of four "coplanar" face points -- coplanar
   // before rounding -- add triangles of their own on the face).
   CHECK(c.area_excess > -1e-9);
