@@ -398,6 +398,10 @@ std::uint64_t refine_sectors(const MeshStore& store, std::vector<FacePlan>& plan
   const Index nf = static_cast<Index>(plans.size());
   std::uint64_t added = 0;
   rounds = 0;
+  bool sectors = false;
+  for (const FacePlan& p : plans)
+    for (const PlannedPiece& piece : p.pieces) sectors |= piece.kind == CollarPieceKind::sector;
+  if (!sectors) return 0;
   for (;;) {
     std::vector<Vec3> pts;
     for (Index v = 0; v < store.num_vertices(); ++v)

@@ -20,7 +20,10 @@
 //    rule 3: around a collared input vertex q0, in every wedge of the face at q0 (between
 //            consecutive segments of the face at q0, counterclockwise about the normal),
 //            points of that circle so that every arc between consecutive circle points is
-//            strictly below 90 degrees.
+//            strictly below 90 degrees; then (our addition, for Lemma 7 (iii) in 3D) every
+//            arc whose collar triangle (q0, c, c') has a vertex strictly inside its
+//            circumball -- a vertex on another face or segment through q0, or a collar
+//            point planned there -- is halved, round after round until none has.
 // 5. The pieces (modules/collar.hpp): a strip per non-end subsegment of a collared segment,
 //    per side of it in each face containing it, chain [p(base_a), p(base_b)]; a sector per
 //    wedge at a collared vertex, chain [q1, (rule-2 point of the first segment if it is
@@ -79,12 +82,15 @@ class Stage2cCollar : public Stage {
   const CollarOptions& options() const { return options_; }
   // Counters: "2b points discarded", "halving points on input segments", "halving points
   // on box segments", "collared segments", "collared vertices", "faces with a collar",
-  // "collar points", "rule 1 points", "rule 2 points", "arc points", "strips", "sectors",
-  // "collar segments", "vertices with unequal end lengths".
+  // "collar points" (= rule 1 + rule 2 + arc points), "rule 1 points", "rule 2 points",
+  // "arc points", "arc points for empty circumballs" (those of the halving rounds, included
+  // in "arc points"), "arc refinement rounds", "strips", "sectors", "collar segments",
+  // "vertices with unequal end lengths".
   // Throws MeshingError naming the segment when a segment has fewer than 3 subsegments
   // (Step 1a gives every segment at least 3), and naming the face and vertex when a collar
   // point would not lie strictly inside its face or two rule-2 points cross in a wedge (by
-  // Lemma 6 neither happens after Step 2b); std::logic_error when the store already has a
+  // Lemma 6 neither happens after Step 2b) or the arc halving does not empty a collar
+  // triangle's ball within 60 rounds; std::logic_error when the store already has a
   // collar.
   StageReport run(MeshStore& store, const RunContext& context) override;
 

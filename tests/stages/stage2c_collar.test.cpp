@@ -52,6 +52,12 @@ std::string policy_name(CollarPolicy p) {
   return p == CollarPolicy::everywhere ? "everywhere" : p == CollarPolicy::where_needed ? "where_needed" : "none";
 }
 
+std::size_t store_collar_points(const MeshStore& store) {
+  std::size_t n = 0;
+  for (Index v = 0; v < store.num_vertices(); ++v) n += store.vertex(v).kind == VertexKind::collar;
+  return n;
+}
+
 // A face or volume point of Step 2b (kept when rebuild is false).
 bool is_2b_point(const MeshStore& store, Index v) {
   const VertexRecord& r = store.vertex(v);
@@ -76,8 +82,11 @@ void check_collar_result(const MeshStore& store, bool rebuild = true) {
     MESSAGE("Lemma 7 (ii)/(iii) violations by kept 2b points: " << by_2b.size());
   }
   CHECK_MESSAGE(lemma7.empty(), to_string(lemma7));
-  const std::vector<CollarViolation> pieces = check_collar_pieces(store);
-  CHECK_MESSAGE(pieces.empty(), to_string(pieces));
+  // Pieces tiled by their collar triangles; with the 2b mesh kept a 2b point may even lie
+  // inside a piece (then it also shows in the disks and balls above).
+  const std::vector<CollarViolation> pieces = check_collar_pieces(store, all);
+  if (rebuild || by_2b.empty()) CHECK_MESSAGE(pieces.empty(), to_string(pieces));
+  else MESSAGE("pieces holding a kept 2b point: " << pieces.size());
   // Every collar point lies strictly inside its face (exact position in the face mesh).
   std::size_t outside = 0, collar_points = 0;
   for (Index v = 0; v < store.num_vertices(); ++v) {
@@ -272,6 +281,23 @@ TEST_CASE("after 2c Lemma 7 holds (both policies, split parts 4 and 2, rebuild o
           CHECK(r.counter("collar segments") == store.collar().num_collar_segments());
           CHECK(r.counter("vertices with unequal end lengths") == 0);
           if (placement.num_segments() > 0) CHECK(r.counter("collar points") > 0);
+          CHECK(r.counter("collar points") == store_collar_points(store));
+          if (policy == CollarPolicy::everywhere) {  // every input face has a segment here
+            std::size_t faces = 0;
+            for (Index f = 0; f < plc.num_faces(); ++f) faces += plc.face(f).box ? 0 : 1;
+            CHECK(r.counter("faces with a collar") == faces);
+          }
+          if (parts == 4 && rebuild)  // the measured sizes of docs/collar.md
+            MESSAGE(name << " " << policy_name(policy) << ": vertices after 2b "
+                         << p.reports()[p.reports().size() - 2].vertices << ", after 2c " << r.vertices
+                         << "; collared segments " << r.counter("collared segments") << ", vertices "
+                         << r.counter("collared vertices") << "; collar points " << r.counter("collar points")
+                         << " (rule 1 " << r.counter("rule 1 points") << ", rule 2 " << r.counter("rule 2 points")
+                         << ", arc " << r.counter("arc points") << ", of which for empty circumballs "
+                         << r.counter("arc points for empty circumballs") << "); strips " << r.counter("strips")
+                         << ", sectors " << r.counter("sectors") << ", collar segments "
+                         << r.counter("collar segments") << "; 2b points discarded "
+                         << r.counter("2b points discarded"));
           // Rebuild: no face or volume point of 2b is left, apart from the box's.
           std::size_t steiner_on_faces = 0;
           for (Index v = 0; v < store.num_vertices(); ++v) {
@@ -419,4 +445,52 @@ TEST_CASE("2c refuses segments without a non-end subsegment, naming the segment"
   p.add(make_stage2c(collar_options(CollarPolicy::everywhere)));
   CHECK_THROWS_WITH_AS(p.run(), doctest::Contains("has 1 subsegments; the collar needs a non-end subsegment"),
                        MeshingError);
+}
+
+TEST_CASE("2c on a hand-made face with a lone interior segment and an isolated point") {
+  // The unit square with an interior segment whose ends are both inside the face (a
+  // 360-degree wedge at each end) and an isolated point of the face where a standalone
+  // segment rises (a full circle around it in the square).
+  PlcInput in;
+  in.source = "square-with-inside-features";
+  in.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+               {0.3, 0.6, 0}, {0.7, 0.6, 0}, {0.5, 0.25, 0}, {0.5, 0.25, 0.5}};
+  in.facets.push_back({{{0, 1, 2, 3}, {4, 5}, {6}}, {}, 0, 0});
+  in.segments.push_back({6, 7, 0, 0});
+  const Plc plc = Plc::build(in, {});
+  Index square = kNoIndex;
+  for (Index f = 0; f < plc.num_faces(); ++f)
+    if (!plc.face(f).box) square = f;
+  REQUIRE(plc.face(square).interior_segments.size() == 1);
+  REQUIRE(plc.face(square).isolated_points.size() == 1);
+  for (const bool rebuild : {true, false}) {
+    CAPTURE(rebuild);
+    const Pipeline p = run_2c(plc, collar_options(CollarPolicy::everywhere, rebuild));
+    const MeshStore& store = p.store();
+    check_collar_result(store, rebuild);
+    std::size_t closed = 0, strips_on_interior = 0;
+    for (const CollarPiece& piece : store.collar().pieces()) {
+      if (piece.face != square) continue;
+      if (piece.kind == CollarPieceKind::sector && piece.chain.front() == piece.chain.back()) {
+        ++closed;
+        // Around the isolated point: collar points only; at an end of the lone segment: q1
+        // on the segment at both ends of the chain.
+        const bool isolated = store.vertex(piece.base_a).owner.id == 6;
+        CHECK(store.vertex(piece.chain.front()).kind ==
+              (isolated ? VertexKind::collar : VertexKind::steiner));
+        CHECK(piece.chain.size() >= (isolated ? 6u : 5u));
+      }
+      if (piece.kind == CollarPieceKind::strip && piece.segment == plc.face(square).interior_segments[0])
+        ++strips_on_interior;
+    }
+    CHECK(closed == 3);
+    // Both sides of the interior segment.
+    std::vector<Subsegment> subs;
+    store.subsegments(plc.face(square).interior_segments[0], subs);
+    CHECK(strips_on_interior == 2 * (subs.size() - 2));
+  }
+  // where_needed: every angle here is 90 degrees or more, so no collar at all.
+  const Pipeline none = run_2c(plc, collar_options(CollarPolicy::where_needed));
+  CHECK(none.store().collar().empty());
+  CHECK(none.reports().back().counter("collar points") == 0);
 }
