@@ -26,6 +26,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <numeric>
 #include <stdexcept>
 
@@ -118,7 +119,7 @@ double minimize(F&& f) {
 }
 
 struct Lemma4 {
-  std::size_t subsegments = 0, violations = 0;
+  std::size_t subsegments = 0, violations = 0, box_violations = 0;  // box: on box edges
   double worst = 0;
 };
 
@@ -183,7 +184,10 @@ Lemma4 check_lemma4(const MeshStore& store) {
       const double ratio = store.length(s) / best;
       ++out.subsegments;
       out.worst = std::max(out.worst, ratio);
-      if (ratio > std::sqrt(2.0) * (1 + 1e-9)) ++out.violations;
+      if (ratio > std::sqrt(2.0) * (1 + 1e-9)) {
+        ++out.violations;
+        if (plc.segment(seg).box) ++out.box_violations;
+      }
     }
   }
   return out;
@@ -281,10 +285,32 @@ std::string run_variant(const Plc& plc_in, const std::string& name, const StageV
   if (opt.lemma4) {
     const Lemma4 l = check_lemma4(pipeline.store());
     JsonObject lj;
-    lj.add("subsegments", l.subsegments).add("violations", l.violations).add("worst_ratio", l.worst);
+    lj.add("subsegments", l.subsegments)
+        .add("violations", l.violations)
+        .add("on_box_edges", l.box_violations)
+        .add("worst_ratio", l.worst);
     j.add("lemma4", lj);
   }
   return j.str();
+}
+
+// A wheel without base: `spokes` unit-radius rectangular spokes, 360/spokes degrees
+// apart, on the hub segment (0,0,0)-(0,0,hub) (the paper's wheel, with the hub length
+// free: the multiwheel's wheels have hub / radius between 0.5 and 1.1).
+PlcInput wheel(int spokes, double hub) {
+  PlcInput in;
+  in.source = "wheel(" + std::to_string(spokes) + " spokes, hub " + json_double(hub) + ")";
+  in.points = {{0, 0, 0}, {0, 0, hub}};
+  for (int i = 0; i < spokes; ++i) {
+    const double a = 2 * std::numbers::pi * i / spokes;
+    in.points.push_back({std::cos(a), std::sin(a), 0});
+    in.points.push_back({std::cos(a), std::sin(a), hub});
+  }
+  for (int i = 0; i < spokes; ++i) {
+    const std::uint32_t o0 = 2 + 2 * static_cast<std::uint32_t>(i), o1 = o0 + 1;
+    in.facets.push_back({{{0, o0, o1, 1}}, {}, i + 1, 0});
+  }
+  return in;
 }
 
 }  // namespace
@@ -292,7 +318,8 @@ std::string run_variant(const Plc& plc_in, const std::string& name, const StageV
 int run_stage_variants(const StageVariantsOptions& options) {
   Plc::Options po;
   po.box_margin = options.box_margin;
-  const Plc plc = Plc::build(read_input(options.input), po);
+  const Plc plc = Plc::build(
+      options.input.empty() ? wheel(options.wheel, options.hub) : read_input(options.input), po);
   std::vector<std::string> names = options.variants;
   if (names.empty())
     for (const auto& [n, d] : variant_list()) names.push_back(n);
@@ -309,9 +336,16 @@ void add_stage_variants_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "stage-variants",
       "Step 1b under the readings of the paper's text (one JSON line per variant)");
-  cmd->add_option("input", opts->input, "input PLC (any format sharpmesh reads)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  auto* input = cmd->add_option("input", opts->input, "input PLC (any format sharpmesh reads)")
+                    ->check(CLI::ExistingFile);
+  auto* wheel = cmd->add_option("--wheel", opts->wheel,
+                                "instead of an input: a wheel of K unit-radius spokes, no base")
+                    ->check(CLI::Range(1, 1000));
+  cmd->add_option("--hub", opts->hub, "--wheel: hub length (spoke radius 1)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  input->excludes(wheel);
+  wheel->excludes(input);
   std::vector<std::string> names;
   for (const auto& [n, d] : variant_list()) names.push_back(n);
   cmd->add_option("--variant", opts->variants, "variants to run (default: all)")
@@ -322,9 +356,13 @@ void add_stage_variants_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-vertices", opts->max_vertices, "vertex limit")->capture_default_str();
   cmd->add_flag("--lemma4", opts->lemma4, "check Lemma 4 by brute force after 1b");
   cmd->add_flag("--components", opts->components,
-                "per connected component of the input: [segments, shortest, longest, points on "
-                "its segments after 1b]");
-  cmd->callback([opts, &exit_code] { exit_code = run_stage_variants(*opts); });
+                "per connected component of the input: [segments, shortest, longest segment, points "
+                "inside its segments after 1b (1a's two per segment included)]");
+  cmd->callback([opts, &exit_code] {
+    if (opts->input.empty() && opts->wheel == 0)
+      throw CLI::RequiredError("input or --wheel");
+    exit_code = run_stage_variants(*opts);
+  });
 }
 
 }  // namespace sharpmesh::bench

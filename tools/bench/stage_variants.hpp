@@ -1,4 +1,5 @@
-// `sharpmesh-bench stage-variants INPUT [--variant NAME ...] [--lemma4]`: Steps 0, 1a and
+// `sharpmesh-bench stage-variants (INPUT | --wheel K [--hub H]) [--variant NAME ...] [--lemma4]
+// [--components]`: Steps 0, 1a and
 // then 1b under each reading of the paper's Step 1b that SubsegmentLevelOptions can
 // express (witness at either or both endpoints, < or <=, re-check on pop or not, tie
 // order, the box as a feature or not, the common end length rule, ...), one JSON line per
@@ -14,7 +15,9 @@
 namespace sharpmesh::bench {
 
 struct StageVariantsOptions {
-  std::string input;                  // the PLC
+  std::string input;                  // the PLC, or
+  int wheel = 0;                      // a wheel of this many unit spokes (no base) ...
+  double hub = 1;                     // ... on a hub of this length
   std::vector<std::string> variants;  // empty: all
   double box_margin = 0.1;
   int threads = 0;
