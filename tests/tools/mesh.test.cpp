@@ -1,6 +1,7 @@
 // `sharpmesh mesh`, run as a child process: outputs, --until, --stats, --snapshots, the
 // vertex limit (exit 1 with the partial mesh written), bad input or usage (exit 2), the
-// Step 2c/3 options, region ids and --drop-exterior, --check and --figures.
+// Step 2c/3 options, region ids and --drop-exterior, --check and --figures, and the
+// complete pipeline (conformity after Step 3, Theorem 4 in --stats).
 #include "tests/tools/tool_runner.hpp"
 
 #include <doctest/doctest.h>
@@ -286,4 +287,74 @@ TEST_CASE("--figures writes the face series, the histograms and the stage chart 
   REQUIRE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 0 -o " + quote(prefix.string()) +
               " --figures " + quote(dir2.string())).code == 0);
   CHECK(fs::exists(dir2 / "face0.svg"));
+}
+
+// The complete pipeline (Steps 2c and 3 in the default pipeline).
+
+TEST_CASE("the complete pipeline: a conforming mesh, Theorem 4 in --stats, --check valid") {
+  const fs::path prefix = scratch() / "full-cube";
+  const fs::path stats = scratch() / "full-cube.json";
+  const Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " -o " + quote(prefix.string()) +
+                       " --check --threads 2 --stats " + quote(stats.string()));
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(contains(r.out, "stage 3:"));
+  CHECK(contains(r.out, "conformity: ok ("));
+  CHECK(contains(r.out, "theorem 4: holds"));
+  CHECK(contains(r.out, "result: valid"));
+  const std::string json = slurp(stats);
+  CHECK(contains(json, "\"conformity\": {\"after\": \"3\", \"conforms\": true"));
+  CHECK(contains(json, "\"mesh_valid\": true"));
+  CHECK(contains(json, "\"theorem4\": {\"kappa\": 2,"));
+  CHECK(contains(json, "\"theorem4\": true}"));
+  CHECK(contains(json, "\"check\": {\"valid\":true,"));
+}
+
+TEST_CASE("the complete pipeline with --drop-exterior keeps the two nested cubes' regions") {
+  const fs::path kept = scratch() / "nested-kept";
+  const fs::path stats = scratch() / "nested.json";
+  const Result r = run("mesh " + quote(corpus("generated/nested_cubes.poly")) + " -o " + quote(kept.string()) +
+                       " --threads 2 --drop-exterior --check --stats " + quote(stats.string()));
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(contains(r.out, "result: valid"));
+  // The exterior, the shell between the cubes, the inner cube; the last two written.
+  CHECK(contains(slurp(stats), "\"regions\": {\"count\": 3, \"exterior\": 1, \"holes\": 0"));
+  const std::map<long, long> inside = ele_regions(kept.string() + ".ele");
+  CHECK(inside.size() == 2);
+  CHECK(inside.count(0) == 0);
+}
+
+TEST_CASE("--kappa, --collar and --keep-2b-mesh change the result") {
+  auto vertices = [](const std::string& args) {
+    const fs::path prefix = scratch() / "variant";
+    const Result r = run("mesh " + args + " -o " + quote(prefix.string()) + " --threads 2");
+    CAPTURE(args);
+    CAPTURE(r.err);
+    REQUIRE(r.code == 0);
+    return node_count(prefix.string() + ".node");
+  };
+  const std::string cube = quote(corpus("generated/cube.poly"));
+  CHECK(vertices(cube + " --kappa 8") < vertices(cube + " --kappa 4"));
+  const std::string pyramid = quote(corpus("generated/pyramid.poly"));
+  CHECK(vertices(pyramid + " --until 2c --collar none") < vertices(pyramid + " --until 2c --collar everywhere"));
+  CHECK(vertices(pyramid + " --until 2c --keep-2b-mesh") > vertices(pyramid + " --until 2c"));
+}
+
+TEST_CASE("--figures shades the collar simplices from Step 2c on") {
+  const fs::path dir = scratch() / "collar-figures";
+  const Result r = run("mesh " + quote(corpus("generated/pyramid.poly")) + " --until 2c --collar everywhere -o " +
+                       quote((scratch() / "collar-fig").string()) + " --figures " + quote(dir.string()));
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  // The default face: the one with the smallest angle (a side face: 48.19 degrees at the apex).
+  fs::path face;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().rfind("face", 0) == 0) face = e.path();
+  REQUIRE_FALSE(face.empty());
+  const std::string svg = slurp(face);
+  const std::vector<long> collar = svg_attribute(svg, "panel", "data-collar-triangles");
+  REQUIRE(collar.size() == 6);
+  for (std::size_t i = 0; i < 5; ++i) CHECK(collar[i] == 0);
+  CHECK(collar[5] > 0);
 }

@@ -472,7 +472,9 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
 void add_mesh_command(CLI::App& app, Context& context) {
   auto o = std::make_shared<MeshCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "mesh", "Mesh a PLC with Rand & Walkington's algorithm (the steps built so far; see --until)");
+      "mesh",
+      "Mesh a PLC with Rand & Walkington's algorithm: a conforming Delaunay tetrahedralization "
+      "of its enclosing box, radius-edge ratio <= kappa away from the collar");
   cmd->add_option("INPUT", o->input, "Input PLC (.poly .smesh .node .off .stl .obj .mesh)")
       ->required();
   cmd->add_option("-o,--output", o->prefix,
