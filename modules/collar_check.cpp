@@ -29,18 +29,26 @@ std::string name(const MeshStore& store, Index v) {
   const VertexRecord& r = store.vertex(v);
   std::string s = std::to_string(v) + " (" + std::string(to_string(r.kind));
   switch (r.owner.dim) {
-    case FeatureDim::vertex: s += ", input point " + std::to_string(r.owner.id); break;
-    case FeatureDim::segment: s += ", on segment " + std::to_string(r.owner.id); break;
-    case FeatureDim::face: s += ", in face " + std::to_string(r.owner.id); break;
-    case FeatureDim::volume: s += ", in the volume"; break;
+    case FeatureDim::vertex:
+      s += ", input point " + std::to_string(r.owner.id);
+      break;
+    case FeatureDim::segment:
+      s += ", on segment " + std::to_string(r.owner.id);
+      break;
+    case FeatureDim::face:
+      s += ", in face " + std::to_string(r.owner.id);
+      break;
+    case FeatureDim::volume:
+      s += ", in the volume";
+      break;
   }
   return s + ")";
 }
 
 std::string simplex_name(const MeshStore& store, const CollarSimplex& x) {
   std::string s = x.dim == 1 ? "collar subsegment of segment " + std::to_string(x.segment)
-                             : "collar triangle of piece " + std::to_string(x.piece) +
-                                   " (face " + std::to_string(x.face) + ")";
+                             : "collar triangle of piece " + std::to_string(x.piece) + " (face " +
+                                   std::to_string(x.face) + ")";
   s += " [";
   for (int i = 0; i <= x.dim; ++i) s += (i ? ", " : "") + name(store, x.vertices[i]);
   return s + "]";
@@ -88,27 +96,34 @@ bool is_collar_subsegment(const MeshStore& store, const Subsegment& s) {
 
 double feature_distance(const Plc& plc, const FeatureRef& f, const Vec3& x) {
   switch (f.dim) {
-    case FeatureDim::vertex: return (x - plc.point(f.id)).norm();
+    case FeatureDim::vertex:
+      return (x - plc.point(f.id)).norm();
     case FeatureDim::segment:
-      return distance_point_segment(x, plc.point(plc.segment(f.id).a), plc.point(plc.segment(f.id).b));
+      return distance_point_segment(x, plc.point(plc.segment(f.id).a),
+                                    plc.point(plc.segment(f.id).b));
     case FeatureDim::face: {
       double best = std::numeric_limits<double>::infinity();
       for (const auto& t : plc.face_triangles(f.id))
-        best = std::min(best, distance_point_triangle(x, plc.point(t[0]), plc.point(t[1]),
-                                                      plc.point(t[2])));
+        best = std::min(
+            best, distance_point_triangle(x, plc.point(t[0]), plc.point(t[1]), plc.point(t[2])));
       return best;
     }
-    case FeatureDim::volume: break;
+    case FeatureDim::volume:
+      break;
   }
   return std::numeric_limits<double>::infinity();
 }
 
 std::string feature_name(const FeatureRef& f) {
   switch (f.dim) {
-    case FeatureDim::vertex: return "input point " + std::to_string(f.id);
-    case FeatureDim::segment: return "segment " + std::to_string(f.id);
-    case FeatureDim::face: return "face " + std::to_string(f.id);
-    case FeatureDim::volume: break;
+    case FeatureDim::vertex:
+      return "input point " + std::to_string(f.id);
+    case FeatureDim::segment:
+      return "segment " + std::to_string(f.id);
+    case FeatureDim::face:
+      return "face " + std::to_string(f.id);
+    case FeatureDim::volume:
+      break;
   }
   return "the volume";
 }
@@ -187,9 +202,11 @@ std::vector<CollarViolation> check_collar_angles(const MeshStore& store,
     const Vec3 u = store.point(prev) - store.point(at), w = store.point(next) - store.point(at);
     const double c = u.dot(w) / (u.norm() * w.norm());
     if (!(c <= options.slack))
-      sink.add(1, kNoIndex, "(i) collar segments meet at an acute angle of " + num(std::acos(std::clamp(c, -1.0, 1.0)) * 180 / std::numbers::pi) +
-               " degrees at " + name(store, at) + ": " + what + ", towards " + name(store, prev) +
-               " and " + name(store, next));
+      sink.add(1, kNoIndex,
+               "(i) collar segments meet at an acute angle of " +
+                   num(std::acos(std::clamp(c, -1.0, 1.0)) * 180 / std::numbers::pi) +
+                   " degrees at " + name(store, at) + ": " + what + ", towards " +
+                   name(store, prev) + " and " + name(store, next));
   };
   for (const auto& [f, pieces] : pieces_by_face(collar)) {
     // Within a piece.
@@ -256,18 +273,20 @@ std::vector<CollarViolation> check_collar_disks(const MeshStore& store, bool pro
       const CollarPiece& piece = collar.piece(p);
       for (std::size_t e = 0; e + 1 < piece.chain.size(); ++e) {
         const Index x = piece.chain[e], y = piece.chain[e + 1];
-        const CollarDisk d = protecting ? piece.disks[e] : diametral_disk(store.point(x), store.point(y));
+        const CollarDisk d =
+            protecting ? piece.disks[e] : diametral_disk(store.point(x), store.point(y));
         tree.query(ball_box(d.center, d.radius), [&](std::size_t i) {
           const Index v = verts[i];
           if (v == x || v == y) return;
           const Vec3 q = store.point(v) - d.center;
           const double dist = (q - q.dot(n) * n).norm();
           if (dist < d.radius * (1 - options.slack))
-            sink.add(2, v, std::string("(ii) the ") + (protecting ? "protecting" : "diametral") +
-                     " disk of collar segment " + std::to_string(e) + " of piece " +
-                     std::to_string(p) + " (face " + std::to_string(f) + ", " + name(store, x) +
-                     " - " + name(store, y) + ") contains " + name(store, v) + " at " +
-                     num(dist / d.radius) + " of its radius");
+            sink.add(2, v,
+                     std::string("(ii) the ") + (protecting ? "protecting" : "diametral") +
+                         " disk of collar segment " + std::to_string(e) + " of piece " +
+                         std::to_string(p) + " (face " + std::to_string(f) + ", " + name(store, x) +
+                         " - " + name(store, y) + ") contains " + name(store, v) + " at " +
+                         num(dist / d.radius) + " of its radius");
         });
       }
     }
@@ -295,9 +314,10 @@ std::vector<CollarViolation> check_collar_circumballs(const MeshStore& store,
       else
         inside = (p - x.center).norm() < x.radius * (1 - options.slack);
       if (inside)
-        sink.add(3, v, "(iii) the circumball of the " + simplex_name(store, x) + " contains " +
-                 name(store, v) + " at " + num((p - x.center).norm() / x.radius) +
-                 " of its radius");
+        sink.add(3, v,
+                 "(iii) the circumball of the " + simplex_name(store, x) + " contains " +
+                     name(store, v) + " at " + num((p - x.center).norm() / x.radius) +
+                     " of its radius");
     });
   }
   return out;
@@ -338,9 +358,10 @@ std::vector<CollarViolation> check_collar_disjoint_features(const MeshStore& sto
         if (!plc.disjoint(g, owners[k])) return;
       const double d = feature_distance(plc, g, x.center);
       if (d < x.radius * (1 - options.slack))
-        sink.add(4, kNoIndex, "(iv) the circumball of the " + simplex_name(store, x) + " meets " +
-                 feature_name(g) + ", disjoint from it, at " + num(d / x.radius) +
-                 " of its radius from the centre");
+        sink.add(4, kNoIndex,
+                 "(iv) the circumball of the " + simplex_name(store, x) + " meets " +
+                     feature_name(g) + ", disjoint from it, at " + num(d / x.radius) +
+                     " of its radius from the centre");
     });
   }
   return out;
@@ -372,23 +393,27 @@ std::vector<CollarViolation> check_collar_pieces(const MeshStore& store,
     }
     const double area = polygon_area(store, poly, store.plc().face(piece.face).normal);
     if (triangles[p] == 0 || std::abs(covered[p] - area) > 1e3 * options.slack * area)
-      sink.add(0, kNoIndex, "the collar triangles of piece " + std::to_string(p) + " (face " +
-               std::to_string(piece.face) + ", " + std::to_string(triangles[p]) +
-               " triangles) cover " + num(covered[p]) + " of its area " + num(area) +
-               ": the piece is not a union of face triangles without a vertex inside");
+      sink.add(0, kNoIndex,
+               "the collar triangles of piece " + std::to_string(p) + " (face " +
+                   std::to_string(piece.face) + ", " + std::to_string(triangles[p]) +
+                   " triangles) cover " + num(covered[p]) + " of its area " + num(area) +
+                   ": the piece is not a union of face triangles without a vertex inside");
   }
   return out;
 }
 
-std::vector<CollarViolation> check_lemma7(const MeshStore& store, const CollarCheckOptions& options) {
+std::vector<CollarViolation> check_lemma7(const MeshStore& store,
+                                          const CollarCheckOptions& options) {
   std::vector<CollarViolation> out = check_collar_angles(store, options);
-  for (auto part : {check_collar_disks(store, false, options), check_collar_circumballs(store, options),
-                    check_collar_disjoint_features(store, options)})
+  for (auto part :
+       {check_collar_disks(store, false, options), check_collar_circumballs(store, options),
+        check_collar_disjoint_features(store, options)})
     out.insert(out.end(), part.begin(), part.end());
   return out;
 }
 
-std::vector<CollarViolation> check_lemma8(const MeshStore& store, const CollarCheckOptions& options) {
+std::vector<CollarViolation> check_lemma8(const MeshStore& store,
+                                          const CollarCheckOptions& options) {
   std::vector<CollarViolation> out = check_collar_circumballs(store, options);
   for (auto part : {check_collar_angles(store, options), check_collar_disks(store, true, options)})
     out.insert(out.end(), part.begin(), part.end());

@@ -63,7 +63,7 @@ struct CollarCheckOptions {
 struct CollarSimplex {
   int dim = 1;  // 1: collar subsegment, 2: collar triangle
   std::array<Index, 3> vertices{kNoIndex, kNoIndex, kNoIndex};  // store ids (dim + 1 used)
-  Index face = kNoIndex;   // triangles: their face
+  Index face = kNoIndex;  // triangles: their face
   Index piece = kNoIndex;  // triangles: their piece; subsegments: kNoIndex
   Index segment = kNoIndex;  // subsegments: their segment
   Vec3 center = Vec3::Zero();
@@ -83,8 +83,8 @@ std::vector<CollarViolation> check_collar_disks(const MeshStore& store, bool pro
 std::vector<CollarViolation> check_collar_circumballs(const MeshStore& store,
                                                       const CollarCheckOptions& options = {});
 // (iv)
-std::vector<CollarViolation> check_collar_disjoint_features(
-    const MeshStore& store, const CollarCheckOptions& options = {});
+std::vector<CollarViolation> check_collar_disjoint_features(const MeshStore& store,
+                                                            const CollarCheckOptions& options = {});
 // Every piece is a union of face triangles with no vertex inside: its collar triangles
 // cover its polygon (base, ends, chain), area for area, and every piece has some.
 std::vector<CollarViolation> check_collar_pieces(const MeshStore& store,

@@ -91,8 +91,13 @@ class FacePlanner {
  public:
   FacePlanner(const MeshStore& store, const CollarPlacement& placement,
               const std::vector<double>& radius, Index f, FacePlan& plan)
-      : store_(store), plc_(store.plc()), placement_(placement), radius_(radius), f_(f),
-        face_(store.plc().face(f)), plan_(plan) {}
+      : store_(store),
+        plc_(store.plc()),
+        placement_(placement),
+        radius_(radius),
+        f_(f),
+        face_(store.plc().face(f)),
+        plan_(plan) {}
 
   void run() {
     collect_sides();
@@ -171,9 +176,9 @@ class FacePlanner {
     const double r = radius_[q0];
     if (!(h < r))
       throw MeshingError(where() + ": rule 2 at " + vertex_name(q1v) + " of segment " +
-                         std::to_string(s) + ": half the non-end subsegment (" +
-                         std::to_string(h) + ") is not below the end length " +
-                         std::to_string(r) + " at input point " + std::to_string(q0));
+                         std::to_string(s) + ": half the non-end subsegment (" + std::to_string(h) +
+                         ") is not below the end length " + std::to_string(r) + " at input point " +
+                         std::to_string(q0));
     const Vec3 p = store_.point(q0v) + std::sqrt(r * r - h * h) * d + h * n;
     ++plan_.rule2;
     return plan_point(p, q1v, "rule-2", vertex_name(q1v) + " of segment " + std::to_string(s));
@@ -194,7 +199,8 @@ class FacePlanner {
     for (std::size_t i = 2; i + 1 < m; ++i) {
       const Vec3 p = store_.point(v[i]) + 0.5 * std::max(len(i - 1), len(i)) * n;
       ++plan_.rule1;
-      idx[i] = plan_point(p, v[i], "rule-1", vertex_name(v[i]) + " of segment " + std::to_string(s));
+      idx[i] =
+          plan_point(p, v[i], "rule-1", vertex_name(v[i]) + " of segment " + std::to_string(s));
     }
     idx[m - 1] = rule2(v[m], v[m - 1], -d, 0.5 * len(m - 2), n, s);
     const PlcSegment& seg = plc_.segment(s);
@@ -223,8 +229,8 @@ class FacePlanner {
 
   // Rule 3 around collared input vertex q0: one sector per wedge of the face at q0.
   void sectors(Index q0) {
-    const auto lo = std::lower_bound(corners_.begin(), corners_.end(),
-                                     std::array<Index, 3>{q0, 0, 0});
+    const auto lo =
+        std::lower_bound(corners_.begin(), corners_.end(), std::array<Index, 3>{q0, 0, 0});
     auto hi = lo;
     while (hi != corners_.end() && (*hi)[0] == q0) ++hi;
     const double r = radius_[q0];
@@ -301,9 +307,8 @@ class FacePlanner {
     if (!(span > 0))
       throw MeshingError(where() + ": around input point " + std::to_string(q0) +
                          ", the rule-2 points of segments " + std::to_string(s1) + " and " +
-                         std::to_string(s2) + " cross (wedge of " +
-                         std::to_string(theta * kDeg) + " degrees, end length " +
-                         std::to_string(r) + ")");
+                         std::to_string(s2) + " cross (wedge of " + std::to_string(theta * kDeg) +
+                         " degrees, end length " + std::to_string(r) + ")");
     const std::size_t k = arcs_for(span);
     for (std::size_t j = 1; j < k; ++j) {
       const double a = a0 + span * static_cast<double>(j) / static_cast<double>(k);
@@ -355,7 +360,7 @@ class FacePlanner {
   const PlcFace& face_;
   FacePlan& plan_;
   std::vector<std::pair<Index, std::uint8_t>> sides_;  // sorted by segment
-  std::vector<std::array<Index, 3>> corners_;          // sorted
+  std::vector<std::array<Index, 3>> corners_;  // sorted
   // Rule-2 point of (segment, side, Plc endpoint) in plan_.points.
   std::map<std::tuple<Index, int, Index>, Index> ends_;
 };
@@ -413,30 +418,33 @@ std::uint64_t refine_sectors(const MeshStore& store, std::vector<FacePlan>& plan
     const AabbTree tree(boxes);
 
     std::vector<std::vector<std::pair<std::size_t, std::size_t>>> splits(nf);
-    tbb::parallel_for(tbb::blocked_range<Index>(0, nf), [&](const tbb::blocked_range<Index>& range) {
-      for (Index f = range.begin(); f != range.end(); ++f) {
-        const FacePlan& plan = plans[f];
-        auto pos = [&](const ChainRef& c) { return c.planned ? plan.points[c.id].point : store.point(c.id); };
-        for (std::size_t pi = 0; pi < plan.pieces.size(); ++pi) {
-          const PlannedPiece& piece = plan.pieces[pi];
-          if (piece.kind != CollarPieceKind::sector) continue;
-          const Vec3 q0 = store.point(piece.base_a);
-          for (std::size_t e = 0; e + 1 < piece.chain.size(); ++e) {
-            const Vec3 a = pos(piece.chain[e]), b = pos(piece.chain[e + 1]);
-            const Vec3 o = circumcenter(q0, a, b);
-            if (!o.allFinite()) continue;
-            const double R = std::max({(q0 - o).norm(), (a - o).norm(), (b - o).norm()});
-            bool hit = false;
-            tree.query(ball_box(o, R), [&](std::size_t i) {
-              const Vec3& x = pts[i];
-              if (hit || x == q0 || x == a || x == b) return;
-              hit = (x - o).norm() < R * (1 - kBallMargin);
-            });
-            if (hit) splits[f].emplace_back(pi, e);
+    tbb::parallel_for(
+        tbb::blocked_range<Index>(0, nf), [&](const tbb::blocked_range<Index>& range) {
+          for (Index f = range.begin(); f != range.end(); ++f) {
+            const FacePlan& plan = plans[f];
+            auto pos = [&](const ChainRef& c) {
+              return c.planned ? plan.points[c.id].point : store.point(c.id);
+            };
+            for (std::size_t pi = 0; pi < plan.pieces.size(); ++pi) {
+              const PlannedPiece& piece = plan.pieces[pi];
+              if (piece.kind != CollarPieceKind::sector) continue;
+              const Vec3 q0 = store.point(piece.base_a);
+              for (std::size_t e = 0; e + 1 < piece.chain.size(); ++e) {
+                const Vec3 a = pos(piece.chain[e]), b = pos(piece.chain[e + 1]);
+                const Vec3 o = circumcenter(q0, a, b);
+                if (!o.allFinite()) continue;
+                const double R = std::max({(q0 - o).norm(), (a - o).norm(), (b - o).norm()});
+                bool hit = false;
+                tree.query(ball_box(o, R), [&](std::size_t i) {
+                  const Vec3& x = pts[i];
+                  if (hit || x == q0 || x == a || x == b) return;
+                  hit = (x - o).norm() < R * (1 - kBallMargin);
+                });
+                if (hit) splits[f].emplace_back(pi, e);
+              }
+            }
           }
-        }
-      }
-    });
+        });
     bool any = false;
     for (const auto& s : splits) any |= !s.empty();
     if (!any) return added;
@@ -448,16 +456,19 @@ std::uint64_t refine_sectors(const MeshStore& store, std::vector<FacePlan>& plan
         const Index q0 = store.vertex(piece.base_a).owner.id;
         const double arc = piece.angles[e + 1] - piece.angles[e];
         if (rounds > kMaxSectorRounds || !(arc > 2 * kMinArc))
-          throw MeshingError("stage 2c: face " + std::to_string(f) + ", around input point " +
-                             std::to_string(q0) + ": a collar triangle's circumball still holds "
-                             "a vertex after splitting its arc to " +
-                             std::to_string(arc * kDeg) + " degrees (" + std::to_string(rounds) +
-                             " rounds)");
+          throw MeshingError(
+              "stage 2c: face " + std::to_string(f) + ", around input point " + std::to_string(q0) +
+              ": a collar triangle's circumball still holds "
+              "a vertex after splitting its arc to " +
+              std::to_string(arc * kDeg) + " degrees (" + std::to_string(rounds) + " rounds)");
         const double a = 0.5 * (piece.angles[e] + piece.angles[e + 1]);
-        const Vec3 p = piece.center + piece.radius * (std::cos(a) * piece.e1 + std::sin(a) * piece.e2);
+        const Vec3 p =
+            piece.center + piece.radius * (std::cos(a) * piece.e1 + std::sin(a) * piece.e2);
         if (store.face_meshes().position(f, p) != FaceMeshes::FacePosition::inside)
-          throw MeshingError("stage 2c: face " + std::to_string(f) + ": an arc point around input "
-                             "point " + std::to_string(q0) + " does not lie strictly inside the face");
+          throw MeshingError("stage 2c: face " + std::to_string(f) +
+                             ": an arc point around input "
+                             "point " +
+                             std::to_string(q0) + " does not lie strictly inside the face");
         plans[f].points.push_back(PointRequest::on_face(f, p, VertexKind::collar, piece.base_a));
         piece.chain.insert(piece.chain.begin() + static_cast<std::ptrdiff_t>(e + 1),
                            ChainRef{static_cast<Index>(plans[f].points.size() - 1), true});
@@ -559,7 +570,8 @@ CollarPlacement collar_placement(const Plc& plc, const CollarOptions& options) {
   p.segments.assign(plc.num_segments(), 0);
   p.vertices.assign(plc.num_points(), 0);
   switch (options.policy) {
-    case CollarPolicy::none: return p;
+    case CollarPolicy::none:
+      return p;
     case CollarPolicy::everywhere:
       for (Index s = 0; s < plc.num_segments(); ++s) p.segments[s] = plc.segment(s).box ? 0 : 1;
       break;
@@ -628,9 +640,10 @@ StageReport Stage2cCollar::run(MeshStore& store, const RunContext& context) {
     radius[v] = lo;
     if (hi - lo > kEndLengthSlack * hi) {
       ++unequal;
-      logger()->warn("stage 2c: the end lengths at input point {} differ ({} to {}); the "
-                     "collar circle takes the smallest",
-                     v, lo, hi);
+      logger()->warn(
+          "stage 2c: the end lengths at input point {} differ ({} to {}); the "
+          "collar circle takes the smallest",
+          v, lo, hi);
     }
   }
 
@@ -679,7 +692,8 @@ StageReport Stage2cCollar::run(MeshStore& store, const RunContext& context) {
       piece.segment = pp.segment;
       piece.radius = pp.radius;
       piece.chain.reserve(pp.chain.size());
-      for (const ChainRef& c : pp.chain) piece.chain.push_back(c.planned ? ids[offset[f] + c.id] : c.id);
+      for (const ChainRef& c : pp.chain)
+        piece.chain.push_back(c.planned ? ids[offset[f] + c.id] : c.id);
       (pp.kind == CollarPieceKind::strip ? strips : sectors) += 1;
       collar_segments += piece.chain.size() - 1;
       store.add_collar_piece(std::move(piece));

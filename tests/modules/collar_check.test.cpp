@@ -27,7 +27,8 @@ MeshOptions quiet() {
 
 // The pyramid through Step 2c (collar everywhere).
 Pipeline pyramid_2c() {
-  const Plc plc = Plc::build(read_input(std::string(SHARPMESH_CORPUS_DIR) + "/generated/pyramid.poly"));
+  const Plc plc =
+      Plc::build(read_input(std::string(SHARPMESH_CORPUS_DIR) + "/generated/pyramid.poly"));
   const MeshOptions o = quiet();
   Pipeline p = make_default_pipeline(plc, o, "2b");
   p.add(make_stage2c(o.collar));
@@ -36,8 +37,8 @@ Pipeline pyramid_2c() {
 }
 
 std::size_t count(const std::vector<CollarViolation>& v, int property) {
-  return static_cast<std::size_t>(
-      std::count_if(v.begin(), v.end(), [&](const CollarViolation& x) { return x.property == property; }));
+  return static_cast<std::size_t>(std::count_if(
+      v.begin(), v.end(), [&](const CollarViolation& x) { return x.property == property; }));
 }
 
 // The first strip piece and its subsegment's geometry.
@@ -70,12 +71,15 @@ TEST_CASE("collar check: Lemma 7 and 8 hold on the pyramid's collar, its simplic
   for (const CollarSimplex& x : simplices) {
     if (x.dim == 1) {
       ++edges;
-      CHECK(x.radius == doctest::Approx(0.5 * (store.point(x.vertices[0]) - store.point(x.vertices[1])).norm()));
+      CHECK(
+          x.radius ==
+          doctest::Approx(0.5 * (store.point(x.vertices[0]) - store.point(x.vertices[1])).norm()));
     } else {
       ++triangles;
       ++per_piece[x.piece];
       for (int k = 0; k < 3; ++k)
-        CHECK((store.point(x.vertices[k]) - x.center).norm() == doctest::Approx(x.radius).epsilon(1e-9));
+        CHECK((store.point(x.vertices[k]) - x.center).norm() ==
+              doctest::Approx(x.radius).epsilon(1e-9));
     }
   }
   // Every subsegment of the 8 input segments is a collar subsegment; a strip is two
@@ -95,7 +99,8 @@ TEST_CASE("collar check: Lemma 7 and 8 hold on the pyramid's collar, its simplic
   CHECK(triangles > 0);
 }
 
-TEST_CASE("collar check: a face point near a collared subsegment breaks (ii), (iii) and the tiling") {
+TEST_CASE(
+    "collar check: a face point near a collared subsegment breaks (ii), (iii) and the tiling") {
   Pipeline p = pyramid_2c();
   MeshStore& store = p.store();
   const StripInfo s = first_strip(store);
@@ -126,7 +131,9 @@ TEST_CASE("collar check: a volume point next to a collar triangle breaks (iii) o
            store.plc().face(x.face).normal.cross(Vec3::UnitZ()).norm() < 1e-12;
   });
   REQUIRE(it != simplices.end());
-  const Vec3 c = (store.point(it->vertices[0]) + store.point(it->vertices[1]) + store.point(it->vertices[2])) / 3;
+  const Vec3 c =
+      (store.point(it->vertices[0]) + store.point(it->vertices[1]) + store.point(it->vertices[2])) /
+      3;
   const Index v = store.insert_in_volume(c + Vec3(0, 0, 0.01 * it->radius)).vertex;
   const std::vector<CollarViolation> lemma7 = check_lemma7(store);
   CHECK(count(lemma7, 3) >= 1);
@@ -139,7 +146,7 @@ TEST_CASE("collar check: an acute chain and a ball reaching a disjoint face brea
   // whose chain turns back at an acute angle and whose triangles' balls reach the top one.
   PlcInput in;
   in.source = "two-squares";
-  in.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+  in.points = {{0, 0, 0},         {1, 0, 0},         {1, 1, 0},         {0, 1, 0},
                {0.25, 0.25, 0.1}, {1.25, 0.25, 0.1}, {1.25, 1.25, 0.1}, {0.25, 1.25, 0.1}};
   in.facets.push_back({{{0, 1, 2, 3}}, {}, 0, 0});
   in.facets.push_back({{{4, 5, 6, 7}}, {}, 0, 0});

@@ -49,7 +49,9 @@ Pipeline run_2c(const Plc& plc, const CollarOptions& collar, int parts = 4, int 
 }
 
 std::string policy_name(CollarPolicy p) {
-  return p == CollarPolicy::everywhere ? "everywhere" : p == CollarPolicy::where_needed ? "where_needed" : "none";
+  return p == CollarPolicy::everywhere     ? "everywhere"
+         : p == CollarPolicy::where_needed ? "where_needed"
+                                           : "none";
 }
 
 std::size_t store_collar_points(const MeshStore& store) {
@@ -74,9 +76,9 @@ void check_collar_result(const MeshStore& store, bool rebuild = true) {
   all.max_violations = 0;
   std::vector<CollarViolation> lemma7 = check_lemma7(store, all), by_2b;
   if (!rebuild) {
-    const auto mid = std::stable_partition(lemma7.begin(), lemma7.end(), [&](const CollarViolation& x) {
-      return !is_2b_point(store, x.vertex);
-    });
+    const auto mid = std::stable_partition(
+        lemma7.begin(), lemma7.end(),
+        [&](const CollarViolation& x) { return !is_2b_point(store, x.vertex); });
     by_2b.assign(mid, lemma7.end());
     lemma7.erase(mid, lemma7.end());
     MESSAGE("Lemma 7 (ii)/(iii) violations by kept 2b points: " << by_2b.size());
@@ -85,8 +87,10 @@ void check_collar_result(const MeshStore& store, bool rebuild = true) {
   // Pieces tiled by their collar triangles; with the 2b mesh kept a 2b point may even lie
   // inside a piece (then it also shows in the disks and balls above).
   const std::vector<CollarViolation> pieces = check_collar_pieces(store, all);
-  if (rebuild || by_2b.empty()) CHECK_MESSAGE(pieces.empty(), to_string(pieces));
-  else MESSAGE("pieces holding a kept 2b point: " << pieces.size());
+  if (rebuild || by_2b.empty())
+    CHECK_MESSAGE(pieces.empty(), to_string(pieces));
+  else
+    MESSAGE("pieces holding a kept 2b point: " << pieces.size());
   // Every collar point lies strictly inside its face (exact position in the face mesh).
   std::size_t outside = 0, collar_points = 0;
   for (Index v = 0; v < store.num_vertices(); ++v) {
@@ -102,21 +106,24 @@ void check_collar_result(const MeshStore& store, bool rebuild = true) {
   std::size_t disagree = 0;
   for (const CollarSimplex& x : collar_simplices(store)) {
     if (x.dim == 2)
-      disagree += store.collar().collar_triangle_piece(x.vertices[0], x.vertices[1], x.vertices[2]) != x.piece;
+      disagree += store.collar().collar_triangle_piece(x.vertices[0], x.vertices[1],
+                                                       x.vertices[2]) != x.piece;
     else
       disagree += !store.collar().is_collar_subsegment(store, x.vertices[0], x.vertices[1]);
   }
   CHECK(disagree == 0);
   CHECK(collar_points == [&] {
     std::size_t n = 0;
-    for (Index f = 0; f < store.plc().num_faces(); ++f) n += store.face_record(f).collar_vertices.size();
+    for (Index f = 0; f < store.plc().num_faces(); ++f)
+      n += store.face_record(f).collar_vertices.size();
     return n;
   }());
 }
 
 }  // namespace
 
-TEST_CASE("2c placement: segment angles of the pyramid, where-needed at the paper's and our thresholds") {
+TEST_CASE(
+    "2c placement: segment angles of the pyramid, where-needed at the paper's and our thresholds") {
   const Plc plc = load_plc("generated/pyramid.poly");
   const std::vector<SegmentAngles> angles = segment_angles(plc);
   // The pyramid: base [0,1]^2 at z = 0, apex (0.5, 0.5, 1). Base edges: dihedral with the
@@ -136,7 +143,8 @@ TEST_CASE("2c placement: segment angles of the pyramid, where-needed at the pape
       continue;
     }
     CAPTURE(s);
-    const bool is_base = plc.point(plc.segment(s).a).z() == 0 && plc.point(plc.segment(s).b).z() == 0;
+    const bool is_base =
+        plc.point(plc.segment(s).a).z() == 0 && plc.point(plc.segment(s).b).z() == 0;
     if (is_base) {
       ++base;
       CHECK(angles[s].face_face == doctest::Approx(base_ff).epsilon(1e-9));
@@ -201,8 +209,10 @@ TEST_CASE("2c placement on hand-made PLCs: a hinge, a sharp corner, a segment st
       // to the hinge); each rises from the other's face at that angle, counted as a
       // segment-face angle only while its projection points into that face (below 90).
       const Index side1 = plc.find_segment(0, 3), side2 = plc.find_segment(0, 5);
-      CHECK(angles[side1].segment_segment == doctest::Approx(std::min(90.0, dihedral)).epsilon(1e-9));
-      CHECK(angles[side2].segment_face == doctest::Approx(dihedral < 90 ? dihedral : 180).epsilon(1e-9));
+      CHECK(angles[side1].segment_segment ==
+            doctest::Approx(std::min(90.0, dihedral)).epsilon(1e-9));
+      CHECK(angles[side2].segment_face ==
+            doctest::Approx(dihedral < 90 ? dihedral : 180).epsilon(1e-9));
       const CollarPlacement p = collar_placement(plc, collar_options(CollarPolicy::where_needed));
       if (dihedral < 90) {
         CHECK(p.num_segments() == 1);
@@ -238,8 +248,10 @@ TEST_CASE("2c placement on hand-made PLCs: a hinge, a sharp corner, a segment st
     const Plc plc = Plc::build(in, {});
     const Index up = plc.find_segment(0, 4);
     const std::vector<SegmentAngles> angles = segment_angles(plc);
-    CHECK(angles[up].segment_face == doctest::Approx(std::atan(1 / std::sqrt(2.0)) * kDeg).epsilon(1e-9));
-    CHECK(angles[up].segment_segment == doctest::Approx(std::acos(1 / std::sqrt(3.0)) * kDeg).epsilon(1e-9));
+    CHECK(angles[up].segment_face ==
+          doctest::Approx(std::atan(1 / std::sqrt(2.0)) * kDeg).epsilon(1e-9));
+    CHECK(angles[up].segment_segment ==
+          doctest::Approx(std::acos(1 / std::sqrt(3.0)) * kDeg).epsilon(1e-9));
     CollarOptions o = collar_options(CollarPolicy::where_needed);
     o.segment_segment_threshold = 45;  // 54.74 passes: only the segment-face rule applies
     CollarPlacement p = collar_placement(plc, o);
@@ -289,15 +301,16 @@ TEST_CASE("after 2c Lemma 7 holds (both policies, split parts 4 and 2, rebuild o
           }
           if (parts == 4 && rebuild)  // the measured sizes of docs/collar.md
             MESSAGE(name << " " << policy_name(policy) << ": vertices after 2b "
-                         << p.reports()[p.reports().size() - 2].vertices << ", after 2c " << r.vertices
-                         << "; collared segments " << r.counter("collared segments") << ", vertices "
-                         << r.counter("collared vertices") << "; collar points " << r.counter("collar points")
-                         << " (rule 1 " << r.counter("rule 1 points") << ", rule 2 " << r.counter("rule 2 points")
-                         << ", arc " << r.counter("arc points") << ", of which for empty circumballs "
-                         << r.counter("arc points for empty circumballs") << "); strips " << r.counter("strips")
-                         << ", sectors " << r.counter("sectors") << ", collar segments "
-                         << r.counter("collar segments") << "; 2b points discarded "
-                         << r.counter("2b points discarded"));
+                         << p.reports()[p.reports().size() - 2].vertices << ", after 2c "
+                         << r.vertices << "; collared segments " << r.counter("collared segments")
+                         << ", vertices " << r.counter("collared vertices") << "; collar points "
+                         << r.counter("collar points") << " (rule 1 " << r.counter("rule 1 points")
+                         << ", rule 2 " << r.counter("rule 2 points") << ", arc "
+                         << r.counter("arc points") << ", of which for empty circumballs "
+                         << r.counter("arc points for empty circumballs") << "); strips "
+                         << r.counter("strips") << ", sectors " << r.counter("sectors")
+                         << ", collar segments " << r.counter("collar segments")
+                         << "; 2b points discarded " << r.counter("2b points discarded"));
           // Rebuild: no face or volume point of 2b is left, apart from the box's.
           std::size_t steiner_on_faces = 0;
           for (Index v = 0; v < store.num_vertices(); ++v) {
@@ -346,19 +359,24 @@ TEST_CASE("2c halves exactly the non-end subsegments; policy none adds no collar
   Pipeline before = make_default_pipeline(plc, o, "2b");
   before.run();
   std::size_t non_end = 0, end = 0;
-  for (const Subsegment& s : all_subsegments(before.store())) (before.store().is_end(s) ? end : non_end) += 1;
+  for (const Subsegment& s : all_subsegments(before.store()))
+    (before.store().is_end(s) ? end : non_end) += 1;
   for (const bool rebuild : {true, false}) {
     CAPTURE(rebuild);
     const Pipeline p = run_2c(plc, collar_options(CollarPolicy::none, rebuild));
     const MeshStore& store = p.store();
     const StageReport& r = p.reports().back();
-    CHECK(r.counter("halving points on input segments") + r.counter("halving points on box segments") == non_end);
+    CHECK(r.counter("halving points on input segments") +
+              r.counter("halving points on box segments") ==
+          non_end);
     CHECK(all_subsegments(store).size() == end + 2 * non_end);
     CHECK(r.counter("collar points") == 0);
     CHECK(store.collar().empty());
     CHECK(store.collar().collared_segments().size() == plc.num_segments());
-    CHECK(std::count(store.collar().collared_segments().begin(), store.collar().collared_segments().end(), 1) == 0);
-    for (Index v = 0; v < store.num_vertices(); ++v) CHECK(store.vertex(v).kind != VertexKind::collar);
+    CHECK(std::count(store.collar().collared_segments().begin(),
+                     store.collar().collared_segments().end(), 1) == 0);
+    for (Index v = 0; v < store.num_vertices(); ++v)
+      CHECK(store.vertex(v).kind != VertexKind::collar);
     CHECK(r.inserted == non_end);
   }
 }
@@ -443,8 +461,9 @@ TEST_CASE("2c refuses segments without a non-end subsegment, naming the segment"
   MeshOptions o = quiet_options();
   Pipeline p = make_default_pipeline(plc, o, "0");
   p.add(make_stage2c(collar_options(CollarPolicy::everywhere)));
-  CHECK_THROWS_WITH_AS(p.run(), doctest::Contains("has 1 subsegments; the collar needs a non-end subsegment"),
-                       MeshingError);
+  CHECK_THROWS_WITH_AS(
+      p.run(), doctest::Contains("has 1 subsegments; the collar needs a non-end subsegment"),
+      MeshingError);
 }
 
 TEST_CASE("2c on a hand-made face with a lone interior segment and an isolated point") {
@@ -453,7 +472,7 @@ TEST_CASE("2c on a hand-made face with a lone interior segment and an isolated p
   // segment rises (a full circle around it in the square).
   PlcInput in;
   in.source = "square-with-inside-features";
-  in.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+  in.points = {{0, 0, 0},     {1, 0, 0},     {1, 1, 0},      {0, 1, 0},
                {0.3, 0.6, 0}, {0.7, 0.6, 0}, {0.5, 0.25, 0}, {0.5, 0.25, 0.5}};
   in.facets.push_back({{{0, 1, 2, 3}, {4, 5}, {6}}, {}, 0, 0});
   in.segments.push_back({6, 7, 0, 0});
@@ -480,7 +499,8 @@ TEST_CASE("2c on a hand-made face with a lone interior segment and an isolated p
               (isolated ? VertexKind::collar : VertexKind::steiner));
         CHECK(piece.chain.size() >= (isolated ? 6u : 5u));
       }
-      if (piece.kind == CollarPieceKind::strip && piece.segment == plc.face(square).interior_segments[0])
+      if (piece.kind == CollarPieceKind::strip &&
+          piece.segment == plc.face(square).interior_segments[0])
         ++strips_on_interior;
     }
     CHECK(closed == 3);
