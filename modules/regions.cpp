@@ -1,6 +1,8 @@
 #include "modules/regions.hpp"
 
+#include "modules/conformity.hpp"
 #include "modules/log.hpp"
+#include "kernels/predicates.hpp"
 
 #include <algorithm>
 #include <array>
@@ -132,7 +134,13 @@ std::size_t Regions::num_dropped_tets() const {
 }
 
 Regions compute_regions(const MeshStore& store, std::span<const MeshTriangleOnFace> face_triangles) {
+  return Regions::compute(store, face_triangles, {});
+}
+
+Regions Regions::compute(const MeshStore& store, std::span<const MeshTriangleOnFace> face_triangles,
+                         std::span<const char> excluded) {
   const Delaunay3& dt = store.delaunay();
+  auto is_excluded = [&](Delaunay3::TetId t) { return !excluded.empty() && excluded[t]; };
   const Plc& plc = store.plc();
 
   // Triangles on input faces block the fill.
@@ -158,7 +166,7 @@ Regions compute_regions(const MeshStore& store, std::span<const MeshTriangleOnFa
   std::vector<Index> comp_of(dt.num_tet_slots(), kUnset);
   std::vector<Delaunay3::TetId> stack;
   dt.for_each_finite_tet([&](Delaunay3::TetId seed) {
-    if (comp_of[seed] != kUnset) return;
+    if (comp_of[seed] != kUnset || is_excluded(seed)) return;
     const Index c = static_cast<Index>(comps.size());
     Component comp;
     comp.key = sorted_tet(dt, seed);
@@ -175,7 +183,7 @@ Regions compute_regions(const MeshStore& store, std::span<const MeshTriangleOnFa
           comp.exterior = true;
           continue;
         }
-        if (comp_of[u] != kUnset) continue;
+        if (comp_of[u] != kUnset || is_excluded(u)) continue;
         if (blocked(sorted_face(dt, t, i))) continue;
         comp_of[u] = c;
         stack.push_back(u);
@@ -214,6 +222,11 @@ Regions compute_regions(const MeshStore& store, std::span<const MeshTriangleOnFa
       return Regions::kNoRegion;
     }
     const Index r = detail::preferred_region(out, tets);
+    if (r == Regions::kNoRegion) {  // only in tets left out (RegionLocator's boundary tets)
+      logger()->debug("{}: {} {} at {} lies in boundary tets only; ignored", plc.source(), what, k,
+                      point_text(p));
+      return r;
+    }
     for (auto t : tets)
       if (out.region_of_tet(t) != r) {
         logger()->warn("{}: {} {} at {} lies on an input face between regions; taken to be in region {}",
@@ -275,21 +288,146 @@ Regions compute_regions(const MeshStore& store) {
   return compute_regions(store, faces);
 }
 
-RegionLocator::RegionLocator(const MeshStore& store) : RegionLocator(store, compute_regions(store)) {}
+namespace {
 
-RegionLocator::RegionLocator(const MeshStore& store, Regions regions)
-    : mesh_(store.delaunay()), regions_(std::move(regions)) {}
+// Closed segment s0-s1 meets closed triangle abc (a coplanar pair counts as meeting when
+// their bounding boxes overlap: conservative).
+bool segment_meets_triangle(const double* s0, const double* s1, const double* a, const double* b,
+                            const double* c) {
+  const Sign o0 = orient3d(a, b, c, s0), o1 = orient3d(a, b, c, s1);
+  if (o0 == o1 && o0 != Sign::zero) return false;
+  if (o0 == Sign::zero && o1 == Sign::zero) {
+    for (int k = 0; k < 3; ++k) {
+      const double lo = std::min({a[k], b[k], c[k]}), hi = std::max({a[k], b[k], c[k]});
+      if (std::max(s0[k], s1[k]) < lo || std::min(s0[k], s1[k]) > hi) return false;
+    }
+    return true;
+  }
+  const Sign e0 = orient3d(s0, s1, a, b), e1 = orient3d(s0, s1, b, c), e2 = orient3d(s0, s1, c, a);
+  const bool nonneg = e0 != Sign::negative && e1 != Sign::negative && e2 != Sign::negative;
+  const bool nonpos = e0 != Sign::positive && e1 != Sign::positive && e2 != Sign::positive;
+  return nonneg || nonpos;
+}
+
+// p in the closed tet abcd (orient3d(a,b,c,d) > 0).
+bool point_in_tet(const double* p, const double* a, const double* b, const double* c, const double* d) {
+  return orient3d(p, b, c, d) != Sign::negative && orient3d(a, p, c, d) != Sign::negative &&
+         orient3d(a, b, p, d) != Sign::negative && orient3d(a, b, c, p) != Sign::negative;
+}
+
+// Closed tet t (vertices v, orient3d > 0) meets closed triangle tri: a triangle vertex in
+// the tet, a triangle edge through a tet face, or a tet edge through the triangle.
+bool tet_meets_triangle(const std::array<const double*, 4>& v, const std::array<const double*, 3>& tri) {
+  for (const double* p : tri)
+    if (point_in_tet(p, v[0], v[1], v[2], v[3])) return true;
+  static constexpr int kFace[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  for (int e = 0; e < 3; ++e)
+    for (const auto& f : kFace)
+      if (segment_meets_triangle(tri[e], tri[(e + 1) % 3], v[f[0]], v[f[1]], v[f[2]])) return true;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j)
+      if (segment_meets_triangle(v[i], v[j], tri[0], tri[1], tri[2])) return true;
+  return false;
+}
+
+}  // namespace
+
+std::vector<char> tets_touching_input_faces(const MeshStore& store) {
+  const Delaunay3& dt = store.delaunay();
+  const Plc& plc = store.plc();
+  std::vector<char> out(dt.num_tet_slots(), 0);
+  std::vector<std::array<Index, 3>> tris;
+  for (Index f = 0; f < plc.num_faces(); ++f)
+    if (!plc.face(f).box)
+      for (const auto& t : plc.face_triangles(f)) tris.push_back(t);
+  if (tris.empty()) return out;
+
+  // A uniform grid over the box; each triangle in the cells its bounding box overlaps.
+  const Vec3 lo = plc.box_lo(), hi = plc.box_hi();
+  const int k = std::clamp(static_cast<int>(std::cbrt(double(tris.size())) * 2), 1, 64);
+  const Vec3 cell = ((hi - lo) / k).cwiseMax(Vec3::Constant(1e-300));
+  auto cell_range = [&](Vec3 a, Vec3 b, std::array<int, 3>& c0, std::array<int, 3>& c1) {
+    for (int i = 0; i < 3; ++i) {
+      c0[i] = std::clamp(static_cast<int>(std::floor((a[i] - lo[i]) / cell[i])), 0, k - 1);
+      c1[i] = std::clamp(static_cast<int>(std::floor((b[i] - lo[i]) / cell[i])), 0, k - 1);
+    }
+  };
+  std::vector<std::vector<Index>> grid(static_cast<std::size_t>(k) * k * k);
+  auto cell_id = [&](int x, int y, int z) { return (static_cast<std::size_t>(z) * k + y) * k + x; };
+  for (Index i = 0; i < tris.size(); ++i) {
+    const Vec3 a = plc.point(tris[i][0]), b = plc.point(tris[i][1]), c = plc.point(tris[i][2]);
+    std::array<int, 3> c0{}, c1{};
+    cell_range(a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c), c0, c1);
+    for (int z = c0[2]; z <= c1[2]; ++z)
+      for (int y = c0[1]; y <= c1[1]; ++y)
+        for (int x = c0[0]; x <= c1[0]; ++x) grid[cell_id(x, y, z)].push_back(i);
+  }
+  std::vector<std::uint32_t> stamp(tris.size(), 0);
+  std::uint32_t now = 0;
+  dt.for_each_finite_tet([&](Delaunay3::TetId t) {
+    std::array<const double*, 4> v{};
+    Vec3 a = dt.point(dt.tet_vertex(t, 0)), b = a;
+    for (int i = 0; i < 4; ++i) {
+      v[i] = dt.point_data(dt.tet_vertex(t, i));
+      const Vec3 p = dt.point(dt.tet_vertex(t, i));
+      a = a.cwiseMin(p);
+      b = b.cwiseMax(p);
+    }
+    std::array<int, 3> c0{}, c1{};
+    cell_range(a, b, c0, c1);
+    ++now;
+    for (int z = c0[2]; z <= c1[2]; ++z)
+      for (int y = c0[1]; y <= c1[1]; ++y)
+        for (int x = c0[0]; x <= c1[0]; ++x)
+          for (Index i : grid[cell_id(x, y, z)]) {
+            if (stamp[i] == now) continue;
+            stamp[i] = now;
+            const std::array<const double*, 3> tri{plc.point(tris[i][0]).data(), plc.point(tris[i][1]).data(),
+                                                   plc.point(tris[i][2]).data()};
+            // Bounding boxes first (exact comparisons of the coordinates).
+            bool apart = false;
+            for (int d = 0; d < 3 && !apart; ++d)
+              apart = std::min({tri[0][d], tri[1][d], tri[2][d]}) > b[d] ||
+                      std::max({tri[0][d], tri[1][d], tri[2][d]}) < a[d];
+            if (!apart && tet_meets_triangle(v, tri)) {
+              out[t] = 1;
+              return;
+            }
+          }
+  });
+  return out;
+}
+
+RegionLocator::RegionLocator(const MeshStore& store) : mesh_(store.delaunay()) {
+  const std::vector<MeshTriangleOnFace> faces = mesh_face_triangles(store);
+  ConformityOptions co;
+  co.check_mesh_validity = false;  // the store keeps its mesh valid; faces and subsegments decide
+  conforming_ = check_conformity(store, faces, co).conforms();
+  if (conforming_) {
+    regions_ = Regions::compute(store, faces, {});
+  } else {
+    const std::vector<char> boundary = tets_touching_input_faces(store);
+    regions_ = Regions::compute(store, faces, boundary);
+  }
+}
 
 int RegionLocator::region_of(const Vec3& p, Index hint) const {
   thread_local std::vector<Delaunay3::TetId> tets;
   detail::tets_containing(mesh_, p, hint == kNoIndex ? Delaunay3::kNoVertex : hint, tets);
+  if (tets.empty()) return -1;
   const Index r = detail::preferred_region(regions_, tets);
-  return r == Regions::kNoRegion ? -1 : static_cast<int>(r);
+  return r == Regions::kNoRegion ? kBoundary : static_cast<int>(r);
 }
 
 bool RegionLocator::is_exterior(const Vec3& p, Index hint) const {
-  const int r = region_of(p, hint);
-  return r < 0 || regions_.regions()[static_cast<std::size_t>(r)].dropped();
+  thread_local std::vector<Delaunay3::TetId> tets;
+  detail::tets_containing(mesh_, p, hint == kNoIndex ? Delaunay3::kNoVertex : hint, tets);
+  if (tets.empty()) return true;
+  for (auto t : tets) {
+    const Index r = regions_.region_of_tet(t);
+    if (r == Regions::kNoRegion || !regions_.regions()[r].dropped()) return false;
+  }
+  return true;
 }
 
 }  // namespace sharpmesh

@@ -72,6 +72,10 @@ class Regions {
 
  private:
   friend Regions compute_regions(const MeshStore&, std::span<const MeshTriangleOnFace>);
+  friend class RegionLocator;
+  // The flood fill and attributes; tets with excluded[t] (when not empty) are left out.
+  static Regions compute(const MeshStore& store, std::span<const MeshTriangleOnFace> face_triangles,
+                         std::span<const char> excluded);
   std::vector<RegionInfo> regions_;
   std::vector<Index> tet_region_;  // per tet slot
 };
@@ -81,28 +85,49 @@ class Regions {
 Regions compute_regions(const MeshStore& store, std::span<const MeshTriangleOnFace> face_triangles);
 Regions compute_regions(const MeshStore& store);
 
+// Per tet slot of the store's 3D mesh: 1 when the tet's closure meets an input face (box
+// faces excluded), exactly by orient3d (a coplanar edge-triangle pair counts as meeting).
+std::vector<char> tets_touching_input_faces(const MeshStore& store);
+
 // A snapshot of a store's 3D mesh with its regions, for point queries while the store
 // keeps changing (Step 3 skips tets outside the domain with QualityOptions::skip_exterior).
-// Built from a store whose mesh conforms (else the regions are merged as said above).
-// Const methods are thread-safe (Delaunay3::locate is) and cost one point location.
+// When the mesh conforms (modules/conformity.hpp, without the validity check) its regions
+// are compute_regions'. When it does not (after Step 2c, before Step 3 made the faces
+// unions of mesh triangles) it stays sound: its flood fill then does not enter BOUNDARY
+// tets, those whose closure meets an input face (box faces excluded; exact orient3d tests,
+// a coplanar edge-triangle pair counted as meeting), so no region reaches across a face;
+// a point in a boundary tet is never exterior. Right after Step 2c nearly every tet touches
+// the input, so such a snapshot skips little: rebuild it when the mesh conforms (in Step 3,
+// whenever the collar, subsegment and face queues are empty). Building costs O(mesh) (the
+// copy, the conformity test, the flood fill); const methods are thread-safe
+// (Delaunay3::locate is) and cost one point location.
 class RegionLocator {
  public:
-  explicit RegionLocator(const MeshStore& store);
-  RegionLocator(const MeshStore& store, Regions regions);
+  // region_of's answer for a point in a boundary tet only.
+  static constexpr int kBoundary = -2;
 
+  explicit RegionLocator(const MeshStore& store);
+
+  // The snapshot's regions (boundary tets have Regions::kNoRegion), numbered and
+  // attributed as compute_regions does.
   const Regions& regions() const { return regions_; }
+  // Whether the mesh conformed when the snapshot was taken (no boundary tets then).
+  bool conforming() const { return conforming_; }
   // Index into regions().regions() of the region containing p, by the boundary rule of
-  // the header comment; -1 when p is outside the enclosing box. `hint`: a vertex of the
-  // snapshot near p (a store vertex id older than the snapshot), where the walk starts.
+  // the header comment; kBoundary when every tet containing p is a boundary tet; -1 when
+  // p is outside the enclosing box. `hint`: a vertex of the snapshot near p (a store
+  // vertex id older than the snapshot), where the walk starts.
   int region_of(const Vec3& p, Index hint = kNoIndex) const;
-  // p lies outside the domain --drop-exterior keeps: in the exterior, in a hole, or
-  // outside the box. A point on an input face between the domain and the exterior is
-  // inside (false), so refinement near the boundary is never skipped.
+  // p lies outside the domain --drop-exterior keeps: outside the box, or every tet of the
+  // snapshot containing p is in the exterior or a hole. A point in or on a boundary tet,
+  // or on an input face between the domain and the exterior, is not exterior, so
+  // refinement near the input is never skipped.
   bool is_exterior(const Vec3& p, Index hint = kNoIndex) const;
 
  private:
   Delaunay3 mesh_;
   Regions regions_;
+  bool conforming_ = false;
 };
 
 namespace detail {

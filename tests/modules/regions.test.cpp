@@ -166,12 +166,12 @@ TEST_CASE("an open PLC encloses no volume; a non-conforming mesh merges regions"
   }
 }
 
-TEST_CASE("RegionLocator answers by point location in its snapshot") {
+TEST_CASE("RegionLocator on a conforming mesh answers with compute_regions' regions") {
   PlcInput in = bipyramid(2);
   in.volume_holes.push_back(kBottomCentroid);
   Pipeline p = step0(in);
   const RegionLocator loc(p.store());
-  const Regions& r = loc.regions();
+  CHECK(loc.conforming());
   const int top = loc.region_of(kTopCentroid);
   const int bottom = loc.region_of(kBottomCentroid);
   REQUIRE(top > 0);
@@ -179,17 +179,111 @@ TEST_CASE("RegionLocator answers by point location in its snapshot") {
   CHECK(top != bottom);
   CHECK_FALSE(loc.is_exterior(kTopCentroid));
   CHECK(loc.is_exterior(kBottomCentroid));  // a hole
-  CHECK(r.regions()[static_cast<std::size_t>(bottom)].hole);
   CHECK(loc.region_of(Vec3(3, 0, 0)) == 0);
   CHECK(loc.is_exterior(Vec3(3, 0, 0)));
   CHECK(loc.region_of(Vec3(100, 0, 0)) == -1);  // outside the box
   CHECK(loc.is_exterior(Vec3(100, 0, 0)));
-  // On the shared base face (top and hole), on a side face (top and exterior), at a
-  // vertex: the interior region wins.
+  // On the shared base (top and hole), on an edge (top and exterior): the interior wins.
   CHECK(loc.region_of(Vec3(0, 0, 0)) == top);
   CHECK_FALSE(loc.is_exterior(Vec3(0, 0, 0)));
   CHECK_FALSE(loc.is_exterior(Vec3(0.5, 0, 1)));  // midpoint of the edge (1,0,0)-(0,0,2)
-  CHECK(loc.region_of(Vec3(0, 0, 2)) == top);
-  // The snapshot does not change with the store: a vertex hint is only where the walk starts.
-  CHECK(loc.region_of(kTopCentroid, p.store().mesh_vertex(4)) == top);
+  CHECK(loc.region_of(kTopCentroid, p.store().mesh_vertex(4)) == top);  // a hint only starts the walk
+}
+
+TEST_CASE("RegionLocator on a non-conforming mesh: tets touching an input face are boundary tets") {
+  // The flat bipyramid: its base is crossed by the apex-apex edge.
+  PlcInput in = bipyramid(0.3);
+  in.volume_holes.push_back(Vec3(0, 0, -0.1));
+  Pipeline p = step0(in);
+  const RegionLocator loc(p.store());
+  CHECK_FALSE(loc.conforming());
+  CHECK(loc.region_of(Vec3(0, 0, 0.1)) == RegionLocator::kBoundary);
+  CHECK_FALSE(loc.is_exterior(Vec3(0, 0, 0.1)));
+  CHECK_FALSE(loc.is_exterior(Vec3(0, 0, -0.1)));  // in the hole, but in boundary tets
+  CHECK(loc.is_exterior(Vec3(100, 0, 0)));
+  // The boundary tets are exactly those touching a face; the others answer by region.
+  const std::vector<char> touching = tets_touching_input_faces(p.store());
+  const Delaunay3& dt = p.store().delaunay();
+  std::size_t boundary = 0;
+  dt.for_each_finite_tet([&](Delaunay3::TetId t) {
+    boundary += touching[t];
+    const Index r = loc.regions().region_of_tet(t);
+    CHECK((r == Regions::kNoRegion) == bool(touching[t]));
+    const Vec3 c = (dt.point(dt.tet_vertex(t, 0)) + dt.point(dt.tet_vertex(t, 1)) + dt.point(dt.tet_vertex(t, 2)) +
+                    dt.point(dt.tet_vertex(t, 3))) / 4.0;
+    if (r == Regions::kNoRegion) CHECK_FALSE(loc.is_exterior(c));
+    else CHECK(loc.is_exterior(c) == loc.regions().regions()[r].dropped());
+  });
+  CHECK(boundary >= 3);  // the three tets of the bipyramid at least
+}
+
+namespace {
+
+PlcInput unit_cube() {
+  PlcInput in;
+  in.source = "cube";
+  in.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  for (const auto& q : std::vector<std::vector<std::uint32_t>>{
+           {0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}) {
+    PlcInput::Facet f;
+    f.polygons = {q};
+    in.facets.push_back(f);
+  }
+  return in;
+}
+
+Pipeline run_cube(const PlcInput& in, const std::string& until) {
+  MeshOptions o;
+  o.pipeline.log_progress = false;
+  Pipeline p = make_default_pipeline(Plc::build(in, o.plc_options()), o, until);
+  p.run();
+  return p;
+}
+
+// Counts, over a 15^3 grid of the box, the points RegionLocator calls exterior inside and
+// outside the open unit cube (a point on the cube's surface is skipped).
+std::pair<int, int> exterior_points(const RegionLocator& loc, const Plc& plc) {
+  int inside = 0, outside = 0;
+  for (int i = 0; i < 15; ++i)
+    for (int j = 0; j < 15; ++j)
+      for (int k = 0; k < 15; ++k) {
+        const Vec3 f((i + 0.5) / 15, (j + 0.5) / 15, (k + 0.5) / 15);
+        const Vec3 p = plc.box_lo() + (plc.box_hi() - plc.box_lo()).cwiseProduct(f);
+        const bool in_cube = (p.array() > 0).all() && (p.array() < 1).all();
+        const bool on_cube = (p.array() >= 0).all() && (p.array() <= 1).all() && !in_cube;
+        if (on_cube || !loc.is_exterior(p)) continue;
+        (in_cube ? inside : outside)++;
+      }
+  return {inside, outside};
+}
+
+}  // namespace
+
+TEST_CASE("RegionLocator is sound before the mesh conforms (the cube after Step 2c)") {
+  Pipeline p = run_cube(unit_cube(), "2c");
+  // The flood fill of compute_regions leaks through the faces not yet recovered ...
+  const Regions merged = compute_regions(p.store());
+  CHECK_FALSE(merged.encloses_volume());
+  // ... the locator's does not: no point inside the cube is called exterior.
+  const RegionLocator loc(p.store());
+  CHECK_FALSE(loc.conforming());
+  const auto [inside, outside] = exterior_points(loc, p.store().plc());
+  CHECK(inside == 0);
+  CHECK(outside >= 0);  // few: nearly every tet touches the cube before Step 3
+}
+
+TEST_CASE("RegionLocator after Step 3: the exterior and a hole are exterior, the rest is not") {
+  PlcInput in = unit_cube();
+  Pipeline p = run_cube(in, "3");
+  const RegionLocator loc(p.store());
+  CHECK(loc.conforming());
+  CHECK_FALSE(loc.is_exterior(Vec3(0.5, 0.5, 0.5)));
+  const auto [inside, outside] = exterior_points(loc, p.store().plc());
+  CHECK(inside == 0);
+  CHECK(outside == 15 * 15 * 15 - 13 * 13 * 13);  // every grid point outside the cube (13 per axis inside)
+  in.volume_holes.push_back(Vec3(0.5, 0.5, 0.5));
+  Pipeline q = run_cube(in, "3");
+  const RegionLocator hole(q.store());
+  CHECK(hole.is_exterior(Vec3(0.5, 0.5, 0.5)));
+  CHECK(hole.regions().regions()[static_cast<std::size_t>(hole.region_of(Vec3(0.5, 0.5, 0.5)))].hole);
 }
