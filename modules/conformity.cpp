@@ -27,7 +27,8 @@ double projected_area(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n
 }
 
 // The undirected keys of the subsegments of `segments`.
-std::vector<std::uint64_t> subsegment_keys(const MeshStore& store, std::span<const Index> segments) {
+std::vector<std::uint64_t> subsegment_keys(const MeshStore& store,
+                                           std::span<const Index> segments) {
   std::vector<std::uint64_t> out;
   std::vector<Subsegment> subs;
   for (Index s : segments) {
@@ -138,8 +139,9 @@ ConformityReport check_conformity(const MeshStore& store,
 
   // face_triangles may come in any order: group them by face.
   std::vector<MeshTriangleOnFace> tris(face_triangles.begin(), face_triangles.end());
-  std::stable_sort(tris.begin(), tris.end(),
-                   [](const MeshTriangleOnFace& a, const MeshTriangleOnFace& b) { return a.face < b.face; });
+  std::stable_sort(
+      tris.begin(), tris.end(),
+      [](const MeshTriangleOnFace& a, const MeshTriangleOnFace& b) { return a.face < b.face; });
   r.num_face_triangles = tris.size();
   const double far = std::max(1.0, (plc.box_hi() - plc.box_lo()).norm());
   r.num_faces = plc.num_faces();
@@ -151,7 +153,8 @@ ConformityReport check_conformity(const MeshStore& store,
         check_face(store, f, std::span(tris).subspan(begin, end - begin), far,
                    r.face_mesh_triangles_not_in_mesh);
     begin = end;
-    if (std::isfinite(d.area_deviation)) r.max_area_deviation = std::max(r.max_area_deviation, d.area_deviation);
+    if (std::isfinite(d.area_deviation))
+      r.max_area_deviation = std::max(r.max_area_deviation, d.area_deviation);
     if (defective(d, options.area_tolerance)) {
       ++r.uncovered_faces;
       if (r.uncovered_examples.size() < options.max_examples) r.uncovered_examples.push_back(d);
@@ -173,7 +176,8 @@ ConformityReport check_conformity(const MeshStore& store,
         for (int j = 0; j < 4; ++j)
           if (j != i) v[k++] = dt.tet_vertex(t, j);
         std::sort(v.begin(), v.end());
-        const auto it = std::lower_bound(on_face.begin(), on_face.end(), std::make_pair(v, Index(0)));
+        const auto it =
+            std::lower_bound(on_face.begin(), on_face.end(), std::make_pair(v, Index(0)));
         if (it != on_face.end() && it->first == v) faces[i] = it->second;
       }
       std::sort(faces.begin(), faces.end());
@@ -203,7 +207,8 @@ std::string ConformityReport::summary() const {
   if (conforms()) {
     os << "conformity: ok (" << num_subsegments << " subsegments are mesh edges, " << num_faces
        << " faces are unions of " << num_face_triangles << " mesh triangles"
-       << (mesh_checked ? ", the 3D mesh is valid" : ", validity of the 3D mesh not checked") << ")";
+       << (mesh_checked ? ", the 3D mesh is valid" : ", validity of the 3D mesh not checked")
+       << ")";
     return os.str();
   }
   os << "conformity: FAILED";
@@ -219,15 +224,18 @@ std::string ConformityReport::summary() const {
     for (const FaceDefect& d : uncovered_examples) {
       os << "\n    face " << d.face << ": " << d.triangles << " mesh triangles";
       if (d.open_edges) os << ", " << d.open_edges << " open edges";
-      if (d.uncovered_boundary) os << ", " << d.uncovered_boundary << " boundary subsegments uncovered";
-      if (d.uncovered_interior) os << ", " << d.uncovered_interior << " interior subsegments uncovered";
+      if (d.uncovered_boundary)
+        os << ", " << d.uncovered_boundary << " boundary subsegments uncovered";
+      if (d.uncovered_interior)
+        os << ", " << d.uncovered_interior << " interior subsegments uncovered";
       if (d.repeated_edges) os << ", " << d.repeated_edges << " overlapping edges";
       if (d.flat_triangles) os << ", " << d.flat_triangles << " triangles perpendicular to it";
       os << ", area off by " << d.area_deviation << " (relative)";
     }
   }
   if (flat_tets_on_faces)
-    os << "\n  " << flat_tets_on_faces << " tets lie flat in an input face (all four vertices on it)";
+    os << "\n  " << flat_tets_on_faces
+       << " tets lie flat in an input face (all four vertices on it)";
   if (!mesh_valid) os << "\n  the 3D mesh is not valid: " << mesh_invalid_reason;
   return os.str();
 }

@@ -49,8 +49,8 @@ struct ConformityOptions {
 struct ConformityReport {
   // Subsegments.
   std::size_t num_subsegments = 0;
-  std::size_t missing_subsegments = 0;          // not edges of the 3D mesh
-  std::vector<Subsegment> missing_examples;     // the first few
+  std::size_t missing_subsegments = 0;       // not edges of the 3D mesh
+  std::vector<Subsegment> missing_examples;  // the first few
 
   // Faces.
   struct FaceDefect {
@@ -80,7 +80,8 @@ struct ConformityReport {
   std::string mesh_invalid_reason;
 
   bool conforms() const {
-    return missing_subsegments == 0 && uncovered_faces == 0 && flat_tets_on_faces == 0 && mesh_valid;
+    return missing_subsegments == 0 && uncovered_faces == 0 && flat_tets_on_faces == 0 &&
+           mesh_valid;
   }
   // One line when it conforms ("conformity: ok, ..."), else several, each ending '\n'
   // except the last.

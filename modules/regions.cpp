@@ -66,7 +66,9 @@ void tets_containing(const Delaunay3& dt, const Vec3& p, Delaunay3::VertexId hin
     if (t != Delaunay3::kNoTet && !dt.is_infinite(t)) out.push_back(t);
   };
   switch (loc.type) {
-    case Delaunay3::LocateType::in_tet: add(loc.tet); break;
+    case Delaunay3::LocateType::in_tet:
+      add(loc.tet);
+      break;
     case Delaunay3::LocateType::on_face:
       add(loc.tet);
       add(dt.tet_neighbor(loc.tet, loc.i));
@@ -86,7 +88,8 @@ void tets_containing(const Delaunay3& dt, const Vec3& p, Delaunay3::VertexId hin
       break;
     }
     case Delaunay3::LocateType::outside_hull:
-    case Delaunay3::LocateType::empty: break;
+    case Delaunay3::LocateType::empty:
+      break;
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -123,7 +126,8 @@ std::vector<int> Regions::tet_attributes(const Delaunay3& dt) const {
 }
 
 bool Regions::encloses_volume() const {
-  return std::any_of(regions_.begin(), regions_.end(), [](const RegionInfo& r) { return !r.dropped(); });
+  return std::any_of(regions_.begin(), regions_.end(),
+                     [](const RegionInfo& r) { return !r.dropped(); });
 }
 
 std::size_t Regions::num_dropped_tets() const {
@@ -133,7 +137,8 @@ std::size_t Regions::num_dropped_tets() const {
   return n;
 }
 
-Regions compute_regions(const MeshStore& store, std::span<const MeshTriangleOnFace> face_triangles) {
+Regions compute_regions(const MeshStore& store,
+                        std::span<const MeshTriangleOnFace> face_triangles) {
   return Regions::compute(store, face_triangles, {});
 }
 
@@ -153,7 +158,9 @@ Regions Regions::compute(const MeshStore& store, std::span<const MeshTriangleOnF
   }
   std::sort(blocking.begin(), blocking.end());
   blocking.erase(std::unique(blocking.begin(), blocking.end()), blocking.end());
-  auto blocked = [&](const Triple& f) { return std::binary_search(blocking.begin(), blocking.end(), f); };
+  auto blocked = [&](const Triple& f) {
+    return std::binary_search(blocking.begin(), blocking.end(), f);
+  };
 
   // Flood fill into components (in tet-id order; renumbered canonically below).
   struct Component {
@@ -229,8 +236,9 @@ Regions Regions::compute(const MeshStore& store, std::span<const MeshTriangleOnF
     }
     for (auto t : tets)
       if (out.region_of_tet(t) != r) {
-        logger()->warn("{}: {} {} at {} lies on an input face between regions; taken to be in region {}",
-                       plc.source(), what, k, point_text(p), r);
+        logger()->warn(
+            "{}: {} {} at {} lies on an input face between regions; taken to be in region {}",
+            plc.source(), what, k, point_text(p), r);
         break;
       }
     return r;
@@ -240,8 +248,8 @@ Regions Regions::compute(const MeshStore& store, std::span<const MeshTriangleOnF
     const Index r = locate(holes[k], "hole point", k);
     if (r == Regions::kNoRegion) continue;
     if (out.regions_[r].exterior) {
-      logger()->warn("{}: hole point {} at {} lies in the exterior region; ignored", plc.source(), k,
-                     point_text(holes[k]));
+      logger()->warn("{}: hole point {} at {} lies in the exterior region; ignored", plc.source(),
+                     k, point_text(holes[k]));
       continue;
     }
     out.regions_[r].hole = true;
@@ -264,10 +272,11 @@ Regions Regions::compute(const MeshStore& store, std::span<const MeshTriangleOnF
     }
     if (info.region_point != kNoIndex) {
       if (attrs[info.region_point] != attrs[k])
-        logger()->warn("{}: region points {} and {} lie in the same region with attributes {} and {}; "
-                       "using {}",
-                       plc.source(), info.region_point, k, attrs[info.region_point], attrs[k],
-                       attrs[info.region_point]);
+        logger()->warn(
+            "{}: region points {} and {} lie in the same region with attributes {} and {}; "
+            "using {}",
+            plc.source(), info.region_point, k, attrs[info.region_point], attrs[k],
+            attrs[info.region_point]);
       continue;
     }
     info.region_point = static_cast<Index>(k);
@@ -275,10 +284,14 @@ Regions Regions::compute(const MeshStore& store, std::span<const MeshTriangleOnF
   const int hole_attr = min_attr - 1;
   int next = max_attr + 1;
   for (RegionInfo& info : out.regions_) {
-    if (info.hole) info.attribute = hole_attr;
-    else if (info.region_point != kNoIndex) info.attribute = attrs[info.region_point];
-    else if (info.exterior) info.attribute = 0;
-    else info.attribute = next++;
+    if (info.hole)
+      info.attribute = hole_attr;
+    else if (info.region_point != kNoIndex)
+      info.attribute = attrs[info.region_point];
+    else if (info.exterior)
+      info.attribute = 0;
+    else
+      info.attribute = next++;
   }
   return out;
 }
@@ -310,14 +323,16 @@ bool segment_meets_triangle(const double* s0, const double* s1, const double* a,
 }
 
 // p in the closed tet abcd (orient3d(a,b,c,d) > 0).
-bool point_in_tet(const double* p, const double* a, const double* b, const double* c, const double* d) {
+bool point_in_tet(const double* p, const double* a, const double* b, const double* c,
+                  const double* d) {
   return orient3d(p, b, c, d) != Sign::negative && orient3d(a, p, c, d) != Sign::negative &&
          orient3d(a, b, p, d) != Sign::negative && orient3d(a, b, c, p) != Sign::negative;
 }
 
 // Closed tet t (vertices v, orient3d > 0) meets closed triangle tri: a triangle vertex in
 // the tet, a triangle edge through a tet face, or a tet edge through the triangle.
-bool tet_meets_triangle(const std::array<const double*, 4>& v, const std::array<const double*, 3>& tri) {
+bool tet_meets_triangle(const std::array<const double*, 4>& v,
+                        const std::array<const double*, 3>& tri) {
   for (const double* p : tri)
     if (point_in_tet(p, v[0], v[1], v[2], v[3])) return true;
   static constexpr int kFace[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
@@ -382,7 +397,8 @@ std::vector<char> tets_touching_input_faces(const MeshStore& store) {
           for (Index i : grid[cell_id(x, y, z)]) {
             if (stamp[i] == now) continue;
             stamp[i] = now;
-            const std::array<const double*, 3> tri{plc.point(tris[i][0]).data(), plc.point(tris[i][1]).data(),
+            const std::array<const double*, 3> tri{plc.point(tris[i][0]).data(),
+                                                   plc.point(tris[i][1]).data(),
                                                    plc.point(tris[i][2]).data()};
             // Bounding boxes first (exact comparisons of the coordinates).
             bool apart = false;

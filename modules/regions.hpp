@@ -41,9 +41,9 @@
 namespace sharpmesh {
 
 struct RegionInfo {
-  int attribute = 0;         // the region id written for its tets
-  bool exterior = false;     // has a tet on the hull (the enclosing box)
-  bool hole = false;         // contains a hole point (never the exterior)
+  int attribute = 0;      // the region id written for its tets
+  bool exterior = false;  // has a tet on the hull (the enclosing box)
+  bool hole = false;      // contains a hole point (never the exterior)
   std::size_t num_tets = 0;
   Index region_point = kNoIndex;  // the Plc::regions() entry giving the attribute, or kNoIndex
   // Dropped by --drop-exterior (and skipped by Step 3 with QualityOptions::skip_exterior).

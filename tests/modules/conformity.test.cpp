@@ -17,10 +17,13 @@ namespace {
 PlcInput bipyramid(double h) {
   PlcInput in;
   in.source = "bipyramid";
-  in.points = {{1, 0, 0}, {-0.5, 0.8660254037844386, 0}, {-0.5, -0.8660254037844386, 0},
-               {0, 0, h}, {0, 0, -h}};
-  const std::vector<std::vector<std::uint32_t>> tris = {
-      {0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}, {0, 1, 4}, {1, 2, 4}, {2, 0, 4}};
+  in.points = {{1, 0, 0},
+               {-0.5, 0.8660254037844386, 0},
+               {-0.5, -0.8660254037844386, 0},
+               {0, 0, h},
+               {0, 0, -h}};
+  const std::vector<std::vector<std::uint32_t>> tris = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3},
+                                                        {0, 1, 4}, {1, 2, 4}, {2, 0, 4}};
   for (const auto& t : tris) {
     PlcInput::Facet f;
     f.polygons = {t};
@@ -32,7 +35,8 @@ PlcInput bipyramid(double h) {
 PlcInput cube() {
   PlcInput in;
   in.source = "cube";
-  in.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  in.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+               {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
   for (const auto& q : std::vector<std::vector<std::uint32_t>>{
            {0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}) {
     PlcInput::Facet f;
@@ -68,7 +72,8 @@ TEST_CASE("conforming stores pass") {
     CHECK(r.max_area_deviation < 1e-12);
     // Every segment (box edges with their midpoints included) is counted.
     std::size_t subs = 0;
-    for (Index s = 0; s < p.store().plc().num_segments(); ++s) subs += p.store().num_interior_vertices(s) + 1;
+    for (Index s = 0; s < p.store().plc().num_segments(); ++s)
+      subs += p.store().num_interior_vertices(s) + 1;
     CHECK(r.num_subsegments == subs);
     CHECK(r.summary().rfind("conformity: ok (", 0) == 0);
   }
@@ -91,7 +96,8 @@ TEST_CASE("a face crossed by a mesh edge is reported") {
   CHECK(r.mesh_valid);
   const std::string s = r.summary();
   CHECK(s.rfind("conformity: FAILED", 0) == 0);
-  CHECK(s.find("1 of " + std::to_string(plc.num_faces()) + " faces are not unions") != std::string::npos);
+  CHECK(s.find("1 of " + std::to_string(plc.num_faces()) + " faces are not unions") !=
+        std::string::npos);
   CHECK(s.find("face " + std::to_string(d.face) + ": 0 mesh triangles") != std::string::npos);
 }
 
@@ -138,7 +144,8 @@ TEST_CASE("missing subsegments are counted as a direct look at the mesh finds th
       CHECK(r.missing_examples.size() == std::min<std::size_t>(missing, 5));
       CHECK(r.mesh_valid);
       CHECK(r.conforms() == (missing == 0 && r.uncovered_faces == 0));
-      if (missing > 0) CHECK(r.summary().find("subsegments are not edges of the 3D mesh") != std::string::npos);
+      if (missing > 0)
+        CHECK(r.summary().find("subsegments are not edges of the 3D mesh") != std::string::npos);
       for (const Subsegment& s : r.missing_examples) CHECK(p.store().is_subsegment(s));
     }
   }

@@ -21,10 +21,13 @@ namespace {
 PlcInput bipyramid(double h) {
   PlcInput in;
   in.source = "bipyramid";
-  in.points = {{1, 0, 0}, {-0.5, 0.8660254037844386, 0}, {-0.5, -0.8660254037844386, 0},
-               {0, 0, h}, {0, 0, -h}};
-  const std::vector<std::vector<std::uint32_t>> tris = {
-      {0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}, {0, 1, 4}, {1, 2, 4}, {2, 0, 4}};
+  in.points = {{1, 0, 0},
+               {-0.5, 0.8660254037844386, 0},
+               {-0.5, -0.8660254037844386, 0},
+               {0, 0, h},
+               {0, 0, -h}};
+  const std::vector<std::vector<std::uint32_t>> tris = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3},
+                                                        {0, 1, 4}, {1, 2, 4}, {2, 0, 4}};
   for (const auto& t : tris) {
     PlcInput::Facet f;
     f.polygons = {t};
@@ -59,7 +62,8 @@ int attribute_of_tet(const MeshStore& store, const Regions& r, std::array<Index,
   const Delaunay3& dt = store.delaunay();
   int found = -1000;
   dt.for_each_finite_tet([&](Delaunay3::TetId t) {
-    std::array<Index, 4> q{dt.tet_vertex(t, 0), dt.tet_vertex(t, 1), dt.tet_vertex(t, 2), dt.tet_vertex(t, 3)};
+    std::array<Index, 4> q{dt.tet_vertex(t, 0), dt.tet_vertex(t, 1), dt.tet_vertex(t, 2),
+                           dt.tet_vertex(t, 3)};
     std::sort(q.begin(), q.end());
     if (q == want) found = r.regions()[r.region_of_tet(t)].attribute;
   });
@@ -114,7 +118,8 @@ TEST_CASE("region and hole points set the attributes") {
     CHECK(attribute_of_tet(s, r, {b0, b1, b2, s.mesh_vertex(4)}) == 6);
     CHECK(r.regions()[0].attribute == 0);
   }
-  SUBCASE("a hole point makes a hole, below every attribute; a region point in the exterior names it") {
+  SUBCASE(
+      "a hole point makes a hole, below every attribute; a region point in the exterior names it") {
     PlcInput in = bipyramid(2);
     in.volume_holes.push_back(kBottomCentroid);
     in.regions.push_back({Vec3(3, 3, 3), 3.0, -1});
@@ -144,8 +149,11 @@ TEST_CASE("region and hole points set the attributes") {
     Pipeline p = step0(in);
     const Regions r = compute_regions(p.store());
     const MeshStore& s = p.store();
-    CHECK(attribute_of_tet(s, r, {s.mesh_vertex(0), s.mesh_vertex(1), s.mesh_vertex(2), s.mesh_vertex(3)}) == 9);
-    CHECK(attribute_of_tet(s, r, {s.mesh_vertex(0), s.mesh_vertex(1), s.mesh_vertex(2), s.mesh_vertex(4)}) == 10);
+    CHECK(attribute_of_tet(
+              s, r, {s.mesh_vertex(0), s.mesh_vertex(1), s.mesh_vertex(2), s.mesh_vertex(3)}) == 9);
+    CHECK(attribute_of_tet(
+              s, r, {s.mesh_vertex(0), s.mesh_vertex(1), s.mesh_vertex(2), s.mesh_vertex(4)}) ==
+          10);
   }
 }
 
@@ -187,7 +195,8 @@ TEST_CASE("RegionLocator on a conforming mesh answers with compute_regions' regi
   CHECK(loc.region_of(Vec3(0, 0, 0)) == top);
   CHECK_FALSE(loc.is_exterior(Vec3(0, 0, 0)));
   CHECK_FALSE(loc.is_exterior(Vec3(0.5, 0, 1)));  // midpoint of the edge (1,0,0)-(0,0,2)
-  CHECK(loc.region_of(kTopCentroid, p.store().mesh_vertex(4)) == top);  // a hint only starts the walk
+  CHECK(loc.region_of(kTopCentroid, p.store().mesh_vertex(4)) ==
+        top);  // a hint only starts the walk
 }
 
 TEST_CASE("RegionLocator on a non-conforming mesh: tets touching an input face are boundary tets") {
@@ -209,10 +218,13 @@ TEST_CASE("RegionLocator on a non-conforming mesh: tets touching an input face a
     boundary += touching[t];
     const Index r = loc.regions().region_of_tet(t);
     CHECK((r == Regions::kNoRegion) == bool(touching[t]));
-    const Vec3 c = (dt.point(dt.tet_vertex(t, 0)) + dt.point(dt.tet_vertex(t, 1)) + dt.point(dt.tet_vertex(t, 2)) +
-                    dt.point(dt.tet_vertex(t, 3))) / 4.0;
-    if (r == Regions::kNoRegion) CHECK_FALSE(loc.is_exterior(c));
-    else CHECK(loc.is_exterior(c) == loc.regions().regions()[r].dropped());
+    const Vec3 c = (dt.point(dt.tet_vertex(t, 0)) + dt.point(dt.tet_vertex(t, 1)) +
+                    dt.point(dt.tet_vertex(t, 2)) + dt.point(dt.tet_vertex(t, 3))) /
+                   4.0;
+    if (r == Regions::kNoRegion)
+      CHECK_FALSE(loc.is_exterior(c));
+    else
+      CHECK(loc.is_exterior(c) == loc.regions().regions()[r].dropped());
   });
   CHECK(boundary >= 3);  // the three tets of the bipyramid at least
 }
@@ -222,7 +234,8 @@ namespace {
 PlcInput unit_cube() {
   PlcInput in;
   in.source = "cube";
-  in.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  in.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+               {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
   for (const auto& q : std::vector<std::vector<std::uint32_t>>{
            {0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}) {
     PlcInput::Facet f;
@@ -280,10 +293,12 @@ TEST_CASE("RegionLocator after Step 3: the exterior and a hole are exterior, the
   CHECK_FALSE(loc.is_exterior(Vec3(0.5, 0.5, 0.5)));
   const auto [inside, outside] = exterior_points(loc, p.store().plc());
   CHECK(inside == 0);
-  CHECK(outside == 15 * 15 * 15 - 13 * 13 * 13);  // every grid point outside the cube (13 per axis inside)
+  CHECK(outside ==
+        15 * 15 * 15 - 13 * 13 * 13);  // every grid point outside the cube (13 per axis inside)
   in.volume_holes.push_back(Vec3(0.5, 0.5, 0.5));
   Pipeline q = run_cube(in, "3");
   const RegionLocator hole(q.store());
   CHECK(hole.is_exterior(Vec3(0.5, 0.5, 0.5)));
-  CHECK(hole.regions().regions()[static_cast<std::size_t>(hole.region_of(Vec3(0.5, 0.5, 0.5)))].hole);
+  CHECK(
+      hole.regions().regions()[static_cast<std::size_t>(hole.region_of(Vec3(0.5, 0.5, 0.5)))].hole);
 }

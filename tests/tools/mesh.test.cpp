@@ -53,11 +53,13 @@ std::map<long, long> ele_regions(const fs::path& ele) {
 }
 
 // The values of attribute `name` of every element of class `cls` in an SVG text.
-std::vector<long> svg_attribute(const std::string& svg, const std::string& cls, const std::string& name) {
+std::vector<long> svg_attribute(const std::string& svg, const std::string& cls,
+                                const std::string& name) {
   std::vector<long> out;
   const std::regex element("<[a-z]+ class=\"" + cls + "\"[^>]*>");
   const std::regex attribute(" " + name + "=\"([0-9]+)\"");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), element); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), element);
+       it != std::sregex_iterator(); ++it) {
     std::smatch m;
     const std::string e = it->str();
     if (std::regex_search(e, m, attribute)) out.push_back(std::stol(m[1].str()));
@@ -77,8 +79,8 @@ TEST_CASE("mesh writes the TetGen files (and the formats asked for) up to the la
   const fs::path prefix = scratch() / "pyr";
   const fs::path stats = scratch() / "pyr.json";
   const Result r = run("mesh " + quote(corpus("generated/pyramid.poly")) + " --until 2b -o " +
-                       quote(prefix.string()) + " --format vtu,msh --stats " + quote(stats.string()) +
-                       " --threads 2");
+                       quote(prefix.string()) + " --format vtu,msh --stats " +
+                       quote(stats.string()) + " --threads 2");
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
   for (const char* ext : {".node", ".ele", ".face", ".edge", ".vtu", ".msh"})
@@ -110,17 +112,21 @@ TEST_CASE("--until stops after the named stage; --snapshots writes a .vtu per st
 
 TEST_CASE("--split-parts 2 gives fewer vertices after 2a than 4") {
   const fs::path p4 = scratch() / "p4", p2 = scratch() / "p2";
-  REQUIRE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2a -o " + quote(p4.string())).code == 0);
-  REQUIRE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2a -o " + quote(p2.string()) +
-              " --split-parts 2").code == 0);
+  REQUIRE(
+      run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2a -o " + quote(p4.string()))
+          .code == 0);
+  REQUIRE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2a -o " +
+              quote(p2.string()) + " --split-parts 2")
+              .code == 0);
   CHECK(node_count(p2.string() + ".node") < node_count(p4.string() + ".node"));
 }
 
 TEST_CASE("the vertex limit exits 1 with the partial mesh and the stats written") {
   const fs::path prefix = scratch() / "limited";
   const fs::path stats = scratch() / "limited.json";
-  const Result r = run("mesh " + quote(corpus("generated/pyramid.poly")) + " -o " +
-                       quote(prefix.string()) + " --max-vertices 60 --stats " + quote(stats.string()));
+  const Result r =
+      run("mesh " + quote(corpus("generated/pyramid.poly")) + " -o " + quote(prefix.string()) +
+          " --max-vertices 60 --stats " + quote(stats.string()));
   CHECK(r.code == 1);
   CHECK(contains(r.err, "stage 1b: vertex limit of 60 vertices reached"));
   REQUIRE(fs::exists(prefix.string() + ".node"));
@@ -138,27 +144,42 @@ TEST_CASE("bad input and bad usage exit 2 and write nothing") {
     out << "3 3 0 0\n1 0 0 0\n";
   }
   CHECK(run("mesh " + quote(broken.string()) + " -o " + quote(prefix.string())).code == 2);
-  CHECK(run("mesh " + quote((scratch() / "missing.poly").string()) + " -o " + quote(prefix.string())).code == 2);
-  CHECK(run("mesh " + quote(corpus("generated/cube.poly")) + " --split-parts 3 -o " + quote(prefix.string())).code == 2);
-  CHECK(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 9z -o " + quote(prefix.string())).code == 2);
-  CHECK(run("mesh " + quote(corpus("generated/cube.poly")) + " --format xyz -o " + quote(prefix.string())).code == 2);
+  CHECK(
+      run("mesh " + quote((scratch() / "missing.poly").string()) + " -o " + quote(prefix.string()))
+          .code == 2);
+  CHECK(run("mesh " + quote(corpus("generated/cube.poly")) + " --split-parts 3 -o " +
+            quote(prefix.string()))
+            .code == 2);
+  CHECK(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 9z -o " +
+            quote(prefix.string()))
+            .code == 2);
+  CHECK(run("mesh " + quote(corpus("generated/cube.poly")) + " --format xyz -o " +
+            quote(prefix.string()))
+            .code == 2);
   CHECK(run("mesh " + quote(corpus("generated/cube.poly")) + " -o " +
-            quote((scratch() / "no-such-dir" / "x").string())).code == 2);
+            quote((scratch() / "no-such-dir" / "x").string()))
+            .code == 2);
   CHECK_FALSE(fs::exists(prefix.string() + ".node"));
 }
 
-TEST_CASE("the Step 2c and Step 3 options are accepted, reported in --stats, and refused out of range") {
+TEST_CASE(
+    "the Step 2c and Step 3 options are accepted, reported in --stats, and refused out of range") {
   const fs::path prefix = scratch() / "opts";
   const fs::path stats = scratch() / "opts.json";
-  const Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 1b -o " + quote(prefix.string()) +
-                       " --kappa 3.5 --collar everywhere --keep-2b-mesh --stats " + quote(stats.string()));
+  const Result r = run(
+      "mesh " + quote(corpus("generated/cube.poly")) + " --until 1b -o " + quote(prefix.string()) +
+      " --kappa 3.5 --collar everywhere --keep-2b-mesh --stats " + quote(stats.string()));
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
   const std::string json = slurp(stats);
-  CHECK(contains(json, "\"kappa\": 3.5, \"collar\": \"everywhere\", \"keep_2b_mesh\": true, \"drop_exterior\": false"));
+  CHECK(contains(json,
+                 "\"kappa\": 3.5, \"collar\": \"everywhere\", \"keep_2b_mesh\": true, "
+                 "\"drop_exterior\": false"));
   for (const char* policy : {"where-needed", "none"})
-    CHECK_MESSAGE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 0 -o " + quote(prefix.string()) +
-                      " --collar " + policy).code == 0, policy);
+    CHECK_MESSAGE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 0 -o " +
+                      quote(prefix.string()) + " --collar " + policy)
+                          .code == 0,
+                  policy);
 
   const std::string base = "mesh " + quote(corpus("generated/cube.poly")) + " --until 0 -o " +
                            quote((scratch() / "refused").string());
@@ -171,10 +192,12 @@ TEST_CASE("the Step 2c and Step 3 options are accepted, reported in --stats, and
   CHECK(run(base + " --kappa two").code == 2);
   CHECK(run(base + " --collar sometimes").code == 2);
   CHECK(run(base + " --figure-faces 0").code == 2);  // needs --figures
-  bad = run(base + " --figures " + quote((scratch() / "figs-bad").string()) + " --figure-faces 0,99");
+  bad =
+      run(base + " --figures " + quote((scratch() / "figs-bad").string()) + " --figure-faces 0,99");
   CHECK(bad.code == 2);
   CHECK(contains(bad.err, "--figure-faces: there is no face 99"));
-  CHECK(run(base + " --figures " + quote((scratch() / "figs-bad").string()) + " --figure-faces x").code == 2);
+  CHECK(run(base + " --figures " + quote((scratch() / "figs-bad").string()) + " --figure-faces x")
+            .code == 2);
   CHECK_FALSE(fs::exists(scratch() / "refused.node"));
   // --kappa 2 (TetGen's -q default) is accepted.
   CHECK(run(base + " --kappa 2").code == 0);
@@ -184,8 +207,8 @@ TEST_CASE("tets carry region ids from the flood fill; --drop-exterior leaves out
   // The cube conforms after Step 2b: the exterior (0) and the cube (1).
   const fs::path full = scratch() / "regions-full", kept = scratch() / "regions-kept";
   const fs::path stats = scratch() / "regions.json";
-  Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b -o " + quote(full.string()) +
-                 " --stats " + quote(stats.string()));
+  Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b -o " +
+                 quote(full.string()) + " --stats " + quote(stats.string()));
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
   const std::map<long, long> all = ele_regions(full.string() + ".ele");
@@ -193,14 +216,18 @@ TEST_CASE("tets carry region ids from the flood fill; --drop-exterior leaves out
   REQUIRE(all.count(0) == 1);
   REQUIRE(all.count(1) == 1);
   const std::string json = slurp(stats);
-  CHECK(contains(json, "\"regions\": {\"count\": 2, \"exterior\": 1, \"holes\": 0, \"encloses_volume\": true, "
-                       "\"dropped_tets\": " + std::to_string(all.at(0))));
-  CHECK(contains(json, "{\"attribute\": 1, \"tets\": " + std::to_string(all.at(1)) + ", \"exterior\": false"));
+  CHECK(contains(
+      json,
+      "\"regions\": {\"count\": 2, \"exterior\": 1, \"holes\": 0, \"encloses_volume\": true, "
+      "\"dropped_tets\": " +
+          std::to_string(all.at(0))));
+  CHECK(contains(
+      json, "{\"attribute\": 1, \"tets\": " + std::to_string(all.at(1)) + ", \"exterior\": false"));
   CHECK(contains(json, "\"conformity\": {\"after\": \"2b\", \"conforms\": true"));
   CHECK(contains(r.out, "conformity: ok"));
 
-  r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b --drop-exterior -o " + quote(kept.string()) +
-          " --stats " + quote(stats.string()));
+  r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b --drop-exterior -o " +
+          quote(kept.string()) + " --stats " + quote(stats.string()));
   REQUIRE(r.code == 0);
   const std::map<long, long> inside = ele_regions(kept.string() + ".ele");
   REQUIRE(inside.size() == 1);
@@ -214,8 +241,8 @@ TEST_CASE("tets carry region ids from the flood fill; --drop-exterior leaves out
 TEST_CASE("--drop-exterior on a PLC that encloses no volume is refused with exit 2") {
   // wheel12: twelve spokes and a base face, all open.
   const fs::path prefix = scratch() / "open";
-  const Result r = run("mesh " + quote(corpus("generated/wheel12.poly")) + " --until 1a --drop-exterior -o " +
-                       quote(prefix.string()));
+  const Result r = run("mesh " + quote(corpus("generated/wheel12.poly")) +
+                       " --until 1a --drop-exterior -o " + quote(prefix.string()));
   CHECK(r.code == 2);
   CHECK(contains(r.err, "wheel12.poly: --drop-exterior: the input encloses no volume"));
   CHECK_FALSE(fs::exists(prefix.string() + ".node"));
@@ -224,23 +251,24 @@ TEST_CASE("--drop-exterior on a PLC that encloses no volume is refused with exit
 
 TEST_CASE("--check validates the written mesh: exit 0 when valid, 1 when not") {
   const fs::path prefix = scratch() / "checked";
-  Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b --check -o " + quote(prefix.string()));
+  Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b --check -o " +
+                 quote(prefix.string()));
   CAPTURE(r.err);
   CHECK(r.code == 0);
   CHECK(contains(r.out, "checked " + prefix.string() + " against "));
   CHECK(contains(r.out, "(c) conformity to the input: ok"));
   CHECK(contains(r.out, "result: valid"));
   // With --drop-exterior the full mesh (a triangulation of the box) is what is checked.
-  r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b --check --drop-exterior -o " +
-          quote(prefix.string()));
+  r = run("mesh " + quote(corpus("generated/cube.poly")) +
+          " --until 2b --check --drop-exterior -o " + quote(prefix.string()));
   CHECK(r.code == 0);
   CHECK(contains(r.out, "checked the full mesh"));
   CHECK(contains(r.out, "result: valid"));
   // After Step 0 the pyramid's segments are not all mesh edges: the check fails, exit 1,
   // the mesh and the stats are written all the same.
   const fs::path stats = scratch() / "checked.json";
-  r = run("mesh " + quote(corpus("generated/pyramid.poly")) + " --until 0 --check -o " + quote(prefix.string()) +
-          " --stats " + quote(stats.string()));
+  r = run("mesh " + quote(corpus("generated/pyramid.poly")) + " --until 0 --check -o " +
+          quote(prefix.string()) + " --stats " + quote(stats.string()));
   CHECK(r.code == 1);
   CHECK(contains(r.out, "result: INVALID"));
   CHECK(fs::exists(prefix.string() + ".ele"));
@@ -250,11 +278,13 @@ TEST_CASE("--check validates the written mesh: exit 0 when valid, 1 when not") {
 TEST_CASE("--figures writes the face series, the histograms and the stage chart as SVG") {
   const fs::path dir = scratch() / "figures";
   const fs::path prefix = scratch() / "fig";
-  const Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b -o " + quote(prefix.string()) +
-                       " --figures " + quote(dir.string()) + " --figure-faces 0,3");
+  const Result r =
+      run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b -o " +
+          quote(prefix.string()) + " --figures " + quote(dir.string()) + " --figure-faces 0,3");
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
-  for (const char* name : {"face0.svg", "face3.svg", "radius_edge.svg", "dihedral.svg", "stages.svg"}) {
+  for (const char* name :
+       {"face0.svg", "face3.svg", "radius_edge.svg", "dihedral.svg", "stages.svg"}) {
     CAPTURE(name);
     REQUIRE(fs::exists(dir / name));
     CHECK(well_formed_svg(slurp(dir / name)));
@@ -284,8 +314,9 @@ TEST_CASE("--figures writes the face series, the histograms and the stage chart 
   CHECK(bars.back() == node_count(prefix.string() + ".node"));
   // Default face: the input face with the smallest angle (all the cube's are 90: face 0).
   const fs::path dir2 = scratch() / "figures-default";
-  REQUIRE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 0 -o " + quote(prefix.string()) +
-              " --figures " + quote(dir2.string())).code == 0);
+  REQUIRE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 0 -o " +
+              quote(prefix.string()) + " --figures " + quote(dir2.string()))
+              .code == 0);
   CHECK(fs::exists(dir2 / "face0.svg"));
 }
 
@@ -294,8 +325,9 @@ TEST_CASE("--figures writes the face series, the histograms and the stage chart 
 TEST_CASE("the complete pipeline: a conforming mesh, Theorem 4 in --stats, --check valid") {
   const fs::path prefix = scratch() / "full-cube";
   const fs::path stats = scratch() / "full-cube.json";
-  const Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " -o " + quote(prefix.string()) +
-                       " --check --threads 2 --stats " + quote(stats.string()));
+  const Result r =
+      run("mesh " + quote(corpus("generated/cube.poly")) + " -o " + quote(prefix.string()) +
+          " --check --threads 2 --stats " + quote(stats.string()));
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
   CHECK(contains(r.out, "stage 3:"));
@@ -313,8 +345,9 @@ TEST_CASE("the complete pipeline: a conforming mesh, Theorem 4 in --stats, --che
 TEST_CASE("the complete pipeline with --drop-exterior keeps the two nested cubes' regions") {
   const fs::path kept = scratch() / "nested-kept";
   const fs::path stats = scratch() / "nested.json";
-  const Result r = run("mesh " + quote(corpus("generated/nested_cubes.poly")) + " -o " + quote(kept.string()) +
-                       " --threads 2 --drop-exterior --check --stats " + quote(stats.string()));
+  const Result r =
+      run("mesh " + quote(corpus("generated/nested_cubes.poly")) + " -o " + quote(kept.string()) +
+          " --threads 2 --drop-exterior --check --stats " + quote(stats.string()));
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
   CHECK(contains(r.out, "result: valid"));
@@ -337,14 +370,16 @@ TEST_CASE("--kappa, --collar and --keep-2b-mesh change the result") {
   const std::string cube = quote(corpus("generated/cube.poly"));
   CHECK(vertices(cube + " --kappa 8") < vertices(cube + " --kappa 4"));
   const std::string pyramid = quote(corpus("generated/pyramid.poly"));
-  CHECK(vertices(pyramid + " --until 2c --collar none") < vertices(pyramid + " --until 2c --collar everywhere"));
+  CHECK(vertices(pyramid + " --until 2c --collar none") <
+        vertices(pyramid + " --until 2c --collar everywhere"));
   CHECK(vertices(pyramid + " --until 2c --keep-2b-mesh") > vertices(pyramid + " --until 2c"));
 }
 
 TEST_CASE("--figures shades the collar simplices from Step 2c on") {
   const fs::path dir = scratch() / "collar-figures";
-  const Result r = run("mesh " + quote(corpus("generated/pyramid.poly")) + " --until 2c --collar everywhere -o " +
-                       quote((scratch() / "collar-fig").string()) + " --figures " + quote(dir.string()));
+  const Result r = run(
+      "mesh " + quote(corpus("generated/pyramid.poly")) + " --until 2c --collar everywhere -o " +
+      quote((scratch() / "collar-fig").string()) + " --figures " + quote(dir.string()));
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
   // The default face: the one with the smallest angle (a side face: 48.19 degrees at the apex).

@@ -75,8 +75,8 @@ inline Result run(const std::string& args) {
   static int counter = 0;
   const fs::path out = scratch() / ("stdout." + std::to_string(counter));
   const fs::path err = scratch() / ("stderr." + std::to_string(counter++));
-  const std::string cmd = quote(SHARPMESH_TOOL) + " " + args + " >" + quote(out.string()) +
-                          " 2>" + quote(err.string());
+  const std::string cmd =
+      quote(SHARPMESH_TOOL) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string());
   const int status = std::system(cmd.c_str());
   Result r;
   if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
@@ -86,8 +86,12 @@ inline Result run(const std::string& args) {
 }
 
 // A file of the shared test corpus.
-inline std::string corpus(const std::string& rel) { return std::string(SHARPMESH_CORPUS_DIR) + "/" + rel; }
+inline std::string corpus(const std::string& rel) {
+  return std::string(SHARPMESH_CORPUS_DIR) + "/" + rel;
+}
 
-inline bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+inline bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 }  // namespace sharpmesh::tool_test

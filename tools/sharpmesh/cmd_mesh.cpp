@@ -87,16 +87,16 @@ TetMesh to_tet_mesh(const MeshStore& store, const Regions& regions,
     m.points.push_back(store.point(v));
     const VertexRecord& r = store.vertex(v);
     m.point_owner_dim.push_back(static_cast<std::int8_t>(r.owner.dim));
-    m.point_owner_id.push_back(r.owner.dim == FeatureDim::volume ? -1
-                                                                 : static_cast<std::int32_t>(r.owner.id));
+    m.point_owner_id.push_back(
+        r.owner.dim == FeatureDim::volume ? -1 : static_cast<std::int32_t>(r.owner.id));
     m.point_kind.push_back(static_cast<TetMesh::PointKind>(r.kind));
   }
   m.tets.reserve(dt.num_finite_tets());
   dt.for_each_finite_tet([&](Delaunay3::TetId t) {
     // Delaunay3's finite tets have orient3d(a,b,c,d) > 0; TetMesh wants the opposite
     // (right-handed), so two vertices swap.
-    m.tets.push_back({dt.tet_vertex(t, 0), dt.tet_vertex(t, 1), dt.tet_vertex(t, 3),
-                      dt.tet_vertex(t, 2)});
+    m.tets.push_back(
+        {dt.tet_vertex(t, 0), dt.tet_vertex(t, 1), dt.tet_vertex(t, 3), dt.tet_vertex(t, 2)});
   });
   m.tet_region = regions.tet_attributes(dt);  // the same enumeration order
   for (const MeshEdgeOnSegment& e : mesh_subsegment_edges(store))
@@ -136,7 +136,8 @@ TetMesh drop_regions(const TetMesh& full, const Regions& regions, const Delaunay
         if (b != a) f[k++] = t[b];
       std::sort(f.begin(), f.end());
       kept_faces.push_back(f);
-      for (int b = a + 1; b < 4; ++b) kept_edges.push_back({std::min(t[a], t[b]), std::max(t[a], t[b])});
+      for (int b = a + 1; b < 4; ++b)
+        kept_edges.push_back({std::min(t[a], t[b]), std::max(t[a], t[b])});
     }
   }
   std::sort(kept_faces.begin(), kept_faces.end());
@@ -179,10 +180,18 @@ std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char buf[8];
@@ -212,7 +221,7 @@ InputCounts input_counts(const Plc& plc) {
 // What the run found besides the stage reports, for --stats.
 struct RunSummary {
   const Regions* regions = nullptr;
-  bool dropped = false;                       // --drop-exterior applied to the outputs
+  bool dropped = false;  // --drop-exterior applied to the outputs
   std::size_t written_vertices = 0, written_tets = 0;
   std::optional<ConformityReport> conformity;  // after the last stage that ran
   std::string conformity_after;                // its name
@@ -229,11 +238,12 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
   os << "{\n  \"input\": " << json_string(o.input) << ",\n";
   os << "  \"plc\": {\"vertices\": " << in.vertices << ", \"segments\": " << in.segments
      << ", \"faces\": " << in.faces << "},\n";
-  os << "  \"options\": {\"until\": " << json_string(o.until) << ", \"split_parts\": "
-     << o.split_parts << ", \"threads\": " << o.threads << ", \"max_vertices\": "
-     << o.max_vertices << ", \"box_margin\": " << o.box_margin << ", \"kappa\": " << o.kappa
-     << ", \"collar\": " << json_string(o.collar) << ", \"keep_2b_mesh\": "
-     << json_bool(o.keep_2b_mesh) << ", \"drop_exterior\": " << json_bool(o.drop_exterior) << "},\n";
+  os << "  \"options\": {\"until\": " << json_string(o.until)
+     << ", \"split_parts\": " << o.split_parts << ", \"threads\": " << o.threads
+     << ", \"max_vertices\": " << o.max_vertices << ", \"box_margin\": " << o.box_margin
+     << ", \"kappa\": " << o.kappa << ", \"collar\": " << json_string(o.collar)
+     << ", \"keep_2b_mesh\": " << json_bool(o.keep_2b_mesh)
+     << ", \"drop_exterior\": " << json_bool(o.drop_exterior) << "},\n";
   os << "  \"stages\": [";
   bool first = true;
   for (const StageReport& r : p.reports()) {
@@ -252,8 +262,9 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
   os << "\n  ],\n";
   os << "  \"vertices\": " << p.store().num_vertices() << ",\n";
   os << "  \"tets\": " << p.store().delaunay().num_finite_tets() << ",\n";
-  os << "  \"written\": {\"vertices\": " << sum.written_vertices << ", \"tets\": " << sum.written_tets
-     << ", \"exterior_dropped\": " << json_bool(sum.dropped) << "},\n";
+  os << "  \"written\": {\"vertices\": " << sum.written_vertices
+     << ", \"tets\": " << sum.written_tets << ", \"exterior_dropped\": " << json_bool(sum.dropped)
+     << "},\n";
   if (sum.regions) {
     const Regions& r = *sum.regions;
     std::size_t exterior = 0, holes = 0;
@@ -266,20 +277,23 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
        << ", \"dropped_tets\": " << r.num_dropped_tets() << ", \"list\": [";
     for (std::size_t i = 0; i < r.num_regions(); ++i) {
       const RegionInfo& info = r.regions()[i];
-      os << (i ? ", " : "") << "{\"attribute\": " << info.attribute << ", \"tets\": " << info.num_tets
-         << ", \"exterior\": " << json_bool(info.exterior) << ", \"hole\": " << json_bool(info.hole) << "}";
+      os << (i ? ", " : "") << "{\"attribute\": " << info.attribute
+         << ", \"tets\": " << info.num_tets << ", \"exterior\": " << json_bool(info.exterior)
+         << ", \"hole\": " << json_bool(info.hole) << "}";
     }
     os << "]},\n";
   }
   if (sum.conformity) {
     const ConformityReport& c = *sum.conformity;
     os << "  \"conformity\": {\"after\": " << json_string(sum.conformity_after)
-       << ", \"conforms\": " << json_bool(c.conforms()) << ", \"subsegments\": " << c.num_subsegments
+       << ", \"conforms\": " << json_bool(c.conforms())
+       << ", \"subsegments\": " << c.num_subsegments
        << ", \"missing_subsegments\": " << c.missing_subsegments << ", \"faces\": " << c.num_faces
-       << ", \"uncovered_faces\": " << c.uncovered_faces << ", \"face_triangles\": " << c.num_face_triangles
-       << ", \"flat_tets_on_faces\": " << c.flat_tets_on_faces << ", \"max_area_deviation\": "
-       << c.max_area_deviation << ", \"mesh_valid\": " << (c.mesh_checked ? json_bool(c.mesh_valid) : "null")
-       << "},\n";
+       << ", \"uncovered_faces\": " << c.uncovered_faces
+       << ", \"face_triangles\": " << c.num_face_triangles
+       << ", \"flat_tets_on_faces\": " << c.flat_tets_on_faces
+       << ", \"max_area_deviation\": " << c.max_area_deviation
+       << ", \"mesh_valid\": " << (c.mesh_checked ? json_bool(c.mesh_valid) : "null") << "},\n";
   }
   // Theorem 4 over every tet of the box (the exterior included, also with --drop-exterior).
   if (sum.quality) os << "  \"theorem4\": " << sum.quality->to_json() << ",\n";
@@ -332,7 +346,8 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   if (!o.snapshots.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.snapshots, ec);
-    if (ec) throw OutputError(o.snapshots + ": cannot create the snapshot directory: " + ec.message());
+    if (ec)
+      throw OutputError(o.snapshots + ": cannot create the snapshot directory: " + ec.message());
     pipeline.add_snapshot_observer([&o, &context](const MeshStore& store, const StageReport& r) {
       const std::string path =
           (std::filesystem::path(o.snapshots) / ("stage_" + r.stage + ".vtu")).string();
@@ -360,7 +375,8 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
     // A partial mesh is written whole: its regions may be merged (it need not conform).
     const bool drop = o.drop_exterior && error.empty();
     if (drop && !regions.encloses_volume())
-      throw InputError(o.input + ": --drop-exterior: the input encloses no volume (every "
+      throw InputError(o.input +
+                       ": --drop-exterior: the input encloses no volume (every "
                        "tetrahedron is in the exterior region, connected to the enclosing box, "
                        "or in a hole), so nothing would be left to write");
     RunSummary sum;
@@ -384,8 +400,9 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
       std::ostringstream line;
       line.precision(4);
       line << "theorem 4: " << (q.theorem4_holds() ? "holds" : "FAILS") << " (" << q.bad
-           << " tets above kappa " << o.kappa << ", " << q.near_collar << " of them near the collar; worst ratio "
-           << q.worst_ratio << ", " << q.worst_ratio_not_near_collar << " away from the collar)";
+           << " tets above kappa " << o.kappa << ", " << q.near_collar
+           << " of them near the collar; worst ratio " << q.worst_ratio << ", "
+           << q.worst_ratio_not_near_collar << " away from the collar)";
       print_result(context, line.str());
       if (!q.theorem4_holds())
         logger()->warn("Theorem 4 does not hold: {} tets above kappa are not near the collar",
@@ -434,9 +451,8 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
     }
     if (!o.stats.empty()) {
       const std::string json = stats_json(o, counts, pipeline, sum, error);
-      write_output(o.stats, [&] {
-        write_file_atomically(o.stats, [&](std::ostream& os) { os << json; });
-      });
+      write_output(o.stats,
+                   [&] { write_file_atomically(o.stats, [&](std::ostream& os) { os << json; }); });
       print_result(context, "wrote " + o.stats);
     }
     if (figures) {
@@ -445,8 +461,9 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
       for (const std::string& f : svgs) print_result(context, "wrote " + f);
     }
     if (after_step3 && !sum.conformity->conforms())
-      throw MeshingError("the mesh after Step 3 does not conform to the input (written as it is):\n" +
-                         sum.conformity->summary());
+      throw MeshingError(
+          "the mesh after Step 3 does not conform to the input (written as it is):\n" +
+          sum.conformity->summary());
     return code;
   };
 
@@ -460,8 +477,8 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   for (const StageReport& r : pipeline.reports()) {
     std::ostringstream line;
     line.precision(3);
-    line << std::fixed << "stage " << r.stage << ": " << r.vertices << " vertices (+"
-         << r.inserted << "), " << r.tets << " tets, " << r.seconds << " s";
+    line << std::fixed << "stage " << r.stage << ": " << r.vertices << " vertices (+" << r.inserted
+         << "), " << r.tets << " tets, " << r.seconds << " s";
     print_result(context, line.str());
   }
   return write_outputs("");
@@ -534,9 +551,7 @@ void add_mesh_command(CLI::App& app, Context& context) {
       ->needs(fig);
   cmd->add_flag("--check", o->check,
                 "Validate the written mesh as `sharpmesh check` does; exit 1 if it is not valid");
-  cmd->callback([o, &context] {
-    context.run = [o, &context] { return run_mesh(*o, context); };
-  });
+  cmd->callback([o, &context] { context.run = [o, &context] { return run_mesh(*o, context); }; });
 }
 
 }  // namespace sharpmesh::cli

@@ -41,9 +41,12 @@ FaceDrawing face_drawing(const MeshStore& store, Index face, const std::string& 
     FigurePointKind kind = FigurePointKind::none;
     if (g < store.num_vertices()) {
       const VertexRecord& r = store.vertex(g);
-      if (r.owner.dim == FeatureDim::vertex) kind = FigurePointKind::input;
-      else if (r.kind == VertexKind::collar) kind = FigurePointKind::collar;
-      else kind = FigurePointKind::steiner;
+      if (r.owner.dim == FeatureDim::vertex)
+        kind = FigurePointKind::input;
+      else if (r.kind == VertexKind::collar)
+        kind = FigurePointKind::collar;
+      else
+        kind = FigurePointKind::steiner;
     }
     d.point_kinds.push_back(kind);
   }
@@ -84,7 +87,8 @@ std::string path_in(const std::string& dir, const std::string& name) {
 
 }  // namespace
 
-std::vector<std::string> MeshFigures::write(const TetMesh& mesh, std::span<const StageReport> reports,
+std::vector<std::string> MeshFigures::write(const TetMesh& mesh,
+                                            std::span<const StageReport> reports,
                                             double kappa) const {
   std::vector<std::string> files;
   for (Index f : faces_) {
@@ -116,8 +120,10 @@ std::vector<std::string> MeshFigures::write(const TetMesh& mesh, std::span<const
     const Vec3& d = mesh.points[t[3]];
     const double r = radius_edge_ratio(a, b, c, d);
     std::size_t bin = ratio.counts.size() - 1;
-    if (std::isfinite(r) && r < top) bin = std::min(bin, static_cast<std::size_t>(r / 0.25));
-    else ++above_top;
+    if (std::isfinite(r) && r < top)
+      bin = std::min(bin, static_cast<std::size_t>(r / 0.25));
+    else
+      ++above_top;
     ++ratio.counts[bin];
     for (double angle : dihedral_angles(a, b, c, d)) {
       const double deg = angle * 180.0 / std::numbers::pi;

@@ -27,7 +27,8 @@ FaceDrawing face_drawing(const MeshStore& store, Index face, const std::string& 
 
 class MeshFigures {
  public:
-  MeshFigures(std::string dir, std::vector<Index> faces) : dir_(std::move(dir)), faces_(std::move(faces)) {}
+  MeshFigures(std::string dir, std::vector<Index> faces)
+      : dir_(std::move(dir)), faces_(std::move(faces)) {}
   const std::vector<Index>& faces() const { return faces_; }
   // After each stage (the pipeline's snapshot observer): the drawings of the faces.
   void record(const MeshStore& store, const StageReport& report);
