@@ -31,6 +31,9 @@ void validate(const MeshOptions& options) {
       throw InputError(std::string("option ") + name + " must be an angle in (0, 180] degrees, got " +
                        std::to_string(v));
   };
+  if (!(options.collar.height_factor >= 0.5 && options.collar.height_factor <= 0.75))
+    throw InputError("option collar height_factor must be in [0.5, 0.75], got " +
+                     std::to_string(options.collar.height_factor));
   threshold("face_face_threshold", options.collar.face_face_threshold);
   threshold("segment_segment_threshold", options.collar.segment_segment_threshold);
   threshold("segment_face_threshold", options.collar.segment_face_threshold);

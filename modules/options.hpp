@@ -62,6 +62,14 @@ struct CollarOptions {
   double face_face_threshold = 90;
   double segment_segment_threshold = 60;
   double segment_face_threshold = 60;
+  // Rules 1 and 2 place a collar point at height_factor x the subsegment length from the
+  // segment (rule 1: of the longer adjacent subsegment; rule 2: of the non-end one). The
+  // paper's one half puts every straight collar segment tangent to its subsegment's
+  // diametral sphere, so the midpoint that splits it in Step 3 lies exactly on that sphere
+  // (a tie decided by rounding: with many faces around a segment -- a wheel's hub -- the
+  // subsegment then stops being a Delaunay edge). 0.55 keeps those points strictly outside
+  // with a 10% margin; Lemma 7 is checked with it (docs/collar.md). In [0.5, 0.75].
+  double height_factor = 0.55;
   // true: discard the face points of Step 2b and put the collar on a blank copy of the PLC
   // plus all segment vertices (the paper's practical variant, Section 5); false: keep the
   // Step 2b mesh (the variant the analysis covers).

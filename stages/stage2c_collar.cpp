@@ -90,8 +90,9 @@ struct FacePlan {
 class FacePlanner {
  public:
   FacePlanner(const MeshStore& store, const CollarPlacement& placement,
-              const std::vector<double>& radius, Index f, FacePlan& plan)
+              const std::vector<double>& radius, double height, Index f, FacePlan& plan)
       : store_(store),
+        height_(height),
         plc_(store.plc()),
         placement_(placement),
         radius_(radius),
@@ -195,14 +196,14 @@ class FacePlanner {
     const Vec3 n = side_normal(s, side);
     auto len = [&](std::size_t i) { return (store_.point(v[i + 1]) - store_.point(v[i])).norm(); };
     std::vector<Index> idx(m + 1, kNoIndex);
-    idx[1] = rule2(v[0], v[1], d, 0.5 * len(1), n, s);
+    idx[1] = rule2(v[0], v[1], d, height_ * len(1), n, s);
     for (std::size_t i = 2; i + 1 < m; ++i) {
-      const Vec3 p = store_.point(v[i]) + 0.5 * std::max(len(i - 1), len(i)) * n;
+      const Vec3 p = store_.point(v[i]) + height_ * std::max(len(i - 1), len(i)) * n;
       ++plan_.rule1;
       idx[i] =
           plan_point(p, v[i], "rule-1", vertex_name(v[i]) + " of segment " + std::to_string(s));
     }
-    idx[m - 1] = rule2(v[m], v[m - 1], -d, 0.5 * len(m - 2), n, s);
+    idx[m - 1] = rule2(v[m], v[m - 1], -d, height_ * len(m - 2), n, s);
     const PlcSegment& seg = plc_.segment(s);
     ends_[{s, side, seg.a}] = idx[1];
     ends_[{s, side, seg.b}] = idx[m - 1];
@@ -353,6 +354,9 @@ class FacePlanner {
   }
 
   const MeshStore& store_;
+  // Rules 1 and 2 put the collar at height_ times the subsegment length from the segment
+  // (the paper: one half; CollarOptions::height_factor).
+  double height_;
   const Plc& plc_;
   const CollarPlacement& placement_;
   const std::vector<double>& radius_;
@@ -484,9 +488,12 @@ std::uint64_t refine_sectors(const MeshStore& store, std::vector<FacePlan>& plan
 
 // --- Placement ---------------------------------------------------------------------------
 
-std::vector<SegmentAngles> segment_angles(const Plc& plc) {
+std::vector<SegmentAngles> segment_angles(const Plc& plc, std::vector<SegmentAngles>* at_vertex) {
   const Index nv = plc.num_points(), ns = plc.num_segments(), nf = plc.num_faces();
   std::vector<SegmentAngles> out(ns);
+  std::vector<SegmentAngles> vertex_scratch;
+  std::vector<SegmentAngles>& at = at_vertex ? *at_vertex : vertex_scratch;
+  at.assign(nv, SegmentAngles{});
   const auto lower = [](double& x, double a) { x = std::min(x, a); };
 
   // Segment-segment, at each input vertex.
@@ -500,6 +507,7 @@ std::vector<SegmentAngles> segment_angles(const Plc& plc) {
         const double a = angle_deg(di, dj);
         lower(out[segs[i]].segment_segment, a);
         lower(out[segs[j]].segment_segment, a);
+        lower(at[v].segment_segment, a);
       }
     }
   }
@@ -550,6 +558,7 @@ std::vector<SegmentAngles> segment_angles(const Plc& plc) {
           a = std::atan2(std::abs(h), pn) * kDeg;
         }
         lower(out[s].segment_face, a);
+        lower(at[v].segment_face, a);
       }
     }
   }
@@ -576,13 +585,22 @@ CollarPlacement collar_placement(const Plc& plc, const CollarOptions& options) {
       for (Index s = 0; s < plc.num_segments(); ++s) p.segments[s] = plc.segment(s).box ? 0 : 1;
       break;
     case CollarPolicy::where_needed: {
-      const std::vector<SegmentAngles> angles = segment_angles(plc);
+      // A small dihedral angle runs along its whole segment: the segment is collared. A
+      // small angle between a segment and another segment or a face sits at their shared
+      // vertex: that vertex's sectors protect it (the end subsegments there bound them and
+      // are never split), so only the vertex is collared -- as the paper does for the
+      // wheel, whose spokes' edges meet at 18 degrees at the hub's ends but only the hub
+      // gets a collar.
+      std::vector<SegmentAngles> at_vertex;
+      const std::vector<SegmentAngles> angles = segment_angles(plc, &at_vertex);
       for (Index s = 0; s < plc.num_segments(); ++s) {
         if (plc.segment(s).box) continue;
-        const SegmentAngles& a = angles[s];
-        p.segments[s] = a.face_face < options.face_face_threshold ||
-                        a.segment_segment < options.segment_segment_threshold ||
-                        a.segment_face < options.segment_face_threshold;
+        p.segments[s] = angles[s].face_face < options.face_face_threshold;
+      }
+      for (Index v = 0; v < plc.num_points(); ++v) {
+        if (plc.is_box_vertex(v) || plc.segments_at(v).empty()) continue;
+        p.vertices[v] = at_vertex[v].segment_segment < options.segment_segment_threshold ||
+                        at_vertex[v].segment_face < options.segment_face_threshold;
       }
       break;
     }
@@ -655,7 +673,7 @@ StageReport Stage2cCollar::run(MeshStore& store, const RunContext& context) {
     for (Index f = range.begin(); f != range.end(); ++f) {
       if (!face_needs_collar(plc, placement, f)) continue;
       try {
-        FacePlanner(view, placement, radius, f, plans[f]).run();
+        FacePlanner(view, placement, radius, options_.height_factor, f, plans[f]).run();
       } catch (const MeshingError& e) {
         plans[f].error = e.what();
       }

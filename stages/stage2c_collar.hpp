@@ -54,7 +54,10 @@ struct SegmentAngles {
   double segment_segment = 180;
   double segment_face = 180;
 };
-std::vector<SegmentAngles> segment_angles(const Plc& plc);
+// at_vertex, when given, receives per Plc vertex the smallest segment-segment and
+// segment-face angle at it (face_face unused: 180).
+std::vector<SegmentAngles> segment_angles(const Plc& plc,
+                                          std::vector<SegmentAngles>* at_vertex = nullptr);
 
 // Where the collar goes: one flag per Plc segment and per Plc vertex.
 struct CollarPlacement {
@@ -67,10 +70,11 @@ struct CollarPlacement {
 // The policy's choice, a function of the Plc alone:
 //  - everywhere: every input segment, and every input vertex that ends an input segment
 //    (a vertex on no segment has no end length to give its circle a radius);
-//  - where_needed: a segment whose face-face angle is below options.face_face_threshold or
-//    whose segment-segment / segment-face angle is below its threshold; a vertex when a
-//    collared segment ends at it (every angle at a vertex involves a segment through it,
-//    so the vertex rule of Section 5 reduces to this);
+//  - where_needed: a segment whose face-face (dihedral) angle is below
+//    options.face_face_threshold; a vertex when a collared segment ends at it or a
+//    segment-segment / segment-face angle at it is below its threshold (such an angle is
+//    protected by the vertex's sectors alone, as in the paper's wheel, where only the hub
+//    is collared);
 //  - none: nothing.
 // Box segments and vertices are never collared; a collared segment's endpoints always are.
 CollarPlacement collar_placement(const Plc& plc, const CollarOptions& options);

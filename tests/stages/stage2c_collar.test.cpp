@@ -161,24 +161,24 @@ TEST_CASE(
   CHECK(side == 4);
   CHECK(side_ss == doctest::Approx(48.1897).epsilon(1e-5));  // the corpus README's figure
 
-  // Our defaults (90 / 60 / 60): the side edges meet at 48.19 < 60 deg at the apex, so every
-  // segment and vertex is collared.
+  // Our defaults (90 / 60 / 60): only the base edges are collared (dihedral 63.43 < 90), as
+  // in the paper's Section 5 ("each of the edges around the base is protected with a
+  // collar"); their endpoints, and the apex, where the side edges meet at 48.19 < 60 deg (a
+  // vertex collar: the angle sits at the vertex).
   CollarOptions o = collar_options(CollarPolicy::where_needed);
   CollarPlacement p = collar_placement(plc, o);
-  CHECK(p.num_segments() == 8);
-  CHECK(p.num_vertices() == 5);
-  // Segment thresholds below 48.19 deg: only the base edges (dihedral 63.43 < 90), as in
-  // the paper's Section 5 ("each of the edges around the base is protected with a collar"),
-  // and their endpoints, not the apex.
-  o.segment_segment_threshold = o.segment_face_threshold = 45;
-  p = collar_placement(plc, o);
   CHECK(p.num_segments() == 4);
-  CHECK(p.num_vertices() == 4);
+  CHECK(p.num_vertices() == 5);
   for (Index s = 0; s < plc.num_segments(); ++s) {
     const bool is_base = !plc.segment(s).box && plc.point(plc.segment(s).a).z() == 0 &&
                          plc.point(plc.segment(s).b).z() == 0;
     CHECK(bool(p.segments[s]) == is_base);
   }
+  // Segment thresholds below 48.19 deg: the base edges and their endpoints, not the apex.
+  o.segment_segment_threshold = o.segment_face_threshold = 45;
+  p = collar_placement(plc, o);
+  CHECK(p.num_segments() == 4);
+  CHECK(p.num_vertices() == 4);
   // Dihedral threshold at or below 63.43 deg as well: nothing.
   o.face_face_threshold = 60;
   CHECK(collar_placement(plc, o).num_segments() == 0);
@@ -226,7 +226,7 @@ TEST_CASE("2c placement on hand-made PLCs: a hinge, a sharp corner, a segment st
       }
     }
   }
-  SUBCASE("a triangle with a 30 degree corner: its two sides at the corner") {
+  SUBCASE("a triangle with a 30 degree corner: a vertex collar at the corner only") {
     PlcInput in;
     in.source = "sharp-triangle";
     const double a = 30 / kDeg;
@@ -234,10 +234,9 @@ TEST_CASE("2c placement on hand-made PLCs: a hinge, a sharp corner, a segment st
     in.facets.push_back({{{0, 1, 2}}, {}, 0, 0});
     const Plc plc = Plc::build(in, {});
     const CollarPlacement p = collar_placement(plc, collar_options(CollarPolicy::where_needed));
-    CHECK(p.segments[plc.find_segment(0, 1)] == 1);
-    CHECK(p.segments[plc.find_segment(0, 2)] == 1);
-    CHECK(p.segments[plc.find_segment(1, 2)] == 0);  // its corners are 75 degrees
-    CHECK(p.num_vertices() == 3);
+    CHECK(p.num_segments() == 0);  // no dihedral angle in a lone face
+    CHECK(p.vertices[0] == 1);
+    CHECK(p.num_vertices() == 1);  // the other corners are 75 degrees
   }
   SUBCASE("a segment rising at 35.26 degrees from a square's corner: segment-face only") {
     PlcInput in;
@@ -255,12 +254,12 @@ TEST_CASE("2c placement on hand-made PLCs: a hinge, a sharp corner, a segment st
     CollarOptions o = collar_options(CollarPolicy::where_needed);
     o.segment_segment_threshold = 45;  // 54.74 passes: only the segment-face rule applies
     CollarPlacement p = collar_placement(plc, o);
-    CHECK(p.num_segments() == 1);
-    CHECK(p.segments[up] == 1);
-    CHECK(p.num_vertices() == 2);
+    CHECK(p.num_segments() == 0);  // the angle sits at vertex 0: a vertex collar
+    CHECK(p.vertices[0] == 1);
+    CHECK(p.num_vertices() == 1);
     o.segment_face_threshold = 30;
     p = collar_placement(plc, o);
-    CHECK(p.num_segments() == 0);
+    CHECK(p.num_vertices() == 0);
   }
 }
 
