@@ -251,7 +251,7 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
        << ", \"completed\": " << (r.completed ? "true" : "false")
        << ", \"vertices\": " << r.vertices << ", \"tets\": " << r.tets
        << ", \"inserted\": " << r.inserted << ", \"rejected\": " << r.rejected
-       << ", \"seconds\": " << r.seconds;
+       << ", \"seconds\": " << r.seconds << ", \"peak_rss_bytes\": " << r.peak_rss_bytes;
     if (!r.completed) os << ", \"error\": " << json_string(r.error);
     os << ", \"counters\": {";
     for (std::size_t i = 0; i < r.counters.size(); ++i)

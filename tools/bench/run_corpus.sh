@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# The recorded corpus run of issue 6 (docs/results.md, "Step 3 on the whole corpus"):
+# every input of ../shared/corpus (generated and real; every file goes through
+# `sharpmesh convert` first, so surfaces are meshed as the PLC convert writes) meshed with
+# the complete pipeline for each collar policy, split-parts setting and kappa asked for.
+#
+#   tools/bench/run_corpus.sh [-b BUILD_DIR] [-c CORPUS_DIR] [-o OUT_DIR] [-t SECONDS]
+#                             [-m MAX_VERTICES] [-p "where-needed everywhere"]
+#                             [-s "4 2"] [-k "2 4 8"] [-x] [FILE ...]
+#
+# Prints one JSON line per run (input, policy, split_parts, kappa, exit code, vertices,
+# seconds, peak RSS, conformity, Theorem 4 counts) and writes them to OUT_DIR/runs.jsonl,
+# with each run's --stats file and log in OUT_DIR. A run that exceeds SECONDS (default
+# 600) is killed and recorded with exit code 124; MAX_VERTICES (default 3000000) is the
+# vertex limit (exit code 1, "vertex limit" in the error). With -x, an input whose run
+# timed out skips its remaining settings (recorded with exit code "skipped"). FILEs (paths
+# relative to the corpus directory) restrict the inputs.
+set -uo pipefail
+
+root=$(cd "$(dirname "$0")/../.." && pwd)
+build="$root/build/release"
+corpus="$root/../shared/corpus"
+out="corpus-run"
+limit_s=600
+max_vertices=3000000
+policies="where-needed everywhere"
+parts_list="4 2"
+kappas="2 4 8"
+skip_after_timeout=0
+while getopts "b:c:o:t:m:p:s:k:xh" opt; do
+  case $opt in
+    b) build=$(cd "$OPTARG" && pwd) ;;
+    c) corpus=$(cd "$OPTARG" && pwd) ;;
+    o) out=$OPTARG ;;
+    t) limit_s=$OPTARG ;;
+    m) max_vertices=$OPTARG ;;
+    p) policies=$OPTARG ;;
+    s) parts_list=$OPTARG ;;
+    k) kappas=$OPTARG ;;
+    x) skip_after_timeout=1 ;;
+    h) sed -n '2,17p' "$0"; exit 0 ;;
+    *) sed -n '2,17p' "$0" >&2; exit 2 ;;
+  esac
+done
+shift $((OPTIND - 1))
+
+tool="$build/tools/sharpmesh"
+[[ -x "$tool" ]] || { echo "no $tool (build the sharpmesh target)" >&2; exit 2; }
+command -v jq > /dev/null || { echo "jq is needed" >&2; exit 2; }
+mkdir -p "$out"
+runs="$out/runs.jsonl"
+: > "$runs"
+
+if [[ $# -gt 0 ]]; then
+  inputs=("$@")
+else
+  mapfile -t inputs < <(cd "$corpus" && ls generated/*.poly real/*.{poly,smesh,off,stl,obj,mesh} 2> /dev/null | sort)
+fi
+
+for rel in "${inputs[@]}"; do
+  name=$(echo "$rel" | tr '/.' '__')
+  poly="$out/$name.poly"
+  if ! "$tool" convert "$corpus/$rel" -o "$poly" > "$out/$name.convert.log" 2>&1; then
+    code=$?
+    msg=$(tail -n 1 "$out/$name.convert.log")
+    jq -cn --arg input "$rel" --argjson exit "$code" --arg error "$msg" \
+      '{input: $input, step: "convert", exit: $exit, error: $error}' | tee -a "$runs"
+    continue
+  fi
+  timed_out=0
+  for policy in $policies; do
+    for parts in $parts_list; do
+      for kappa in $kappas; do
+        if [[ $timed_out -eq 1 ]]; then
+          jq -cn --arg input "$rel" --arg policy "$policy" --argjson parts "$parts" \
+            --argjson kappa "$kappa" \
+            '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, exit: "skipped"}' |
+            tee -a "$runs"
+          continue
+        fi
+        tag="$name.$policy.p$parts.k$kappa"
+        stats="$out/$tag.json"
+        rm -f "$stats"
+        start=$(date +%s.%N)
+        /usr/bin/time -f "%M" -o "$out/$tag.rss" timeout "$limit_s" "$tool" mesh "$poly" \
+          -o "$out/$tag" --collar "$policy" --split-parts "$parts" --kappa "$kappa" \
+          --max-vertices "$max_vertices" --stats "$stats" > "$out/$tag.log" 2>&1
+        code=$?
+        [[ $code -eq 124 && $skip_after_timeout -eq 1 ]] && timed_out=1
+        end=$(date +%s.%N)
+        wall=$(echo "$end - $start" | bc)
+        rss_kb=$(tail -n 1 "$out/$tag.rss" 2> /dev/null | tr -dc '0-9')
+        if [[ -s "$stats" ]]; then
+          jq -c --arg input "$rel" --arg policy "$policy" --argjson parts "$parts" \
+            --argjson kappa "$kappa" --argjson exit "$code" --argjson wall "$wall" \
+            --argjson rss "${rss_kb:-0}" \
+            '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, exit: $exit,
+              wall_seconds: $wall, peak_rss_kb: $rss, vertices, tets,
+              stages: [.stages[] | {stage, vertices, seconds}],
+              conforms: (.conformity.conforms // null),
+              flat_tets_on_faces: (.conformity.flat_tets_on_faces // null),
+              bad: (.theorem4.bad // null), near_collar: (.theorem4.near_collar // null),
+              theorem4: (.theorem4.theorem4 // null),
+              worst_ratio_not_near_collar: (.theorem4.worst_ratio_not_near_collar // null),
+              error: (.error // null)}' "$stats" | tee -a "$runs"
+        else
+          msg=$(grep -m1 "error" "$out/$tag.log" || tail -n 1 "$out/$tag.log")
+          jq -cn --arg input "$rel" --arg policy "$policy" --argjson parts "$parts" \
+            --argjson kappa "$kappa" --argjson exit "$code" --argjson wall "$wall" \
+            --arg error "$msg" \
+            '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, exit: $exit,
+              wall_seconds: $wall, error: $error}' | tee -a "$runs"
+        fi
+      done
+    done
+  done
+done
