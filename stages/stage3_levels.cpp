@@ -174,9 +174,13 @@ bool QualityFaceLevel::is_mesh_face(const MeshStore& store, const std::array<Ind
                                     std::array<Index, 2>* apex) {
   const Delaunay3& d = store.delaunay();
   thread_local std::vector<Delaunay3::TetId> tets;
-  d.incident_tets(t[0], tets, true);
+  // Walk the star of the newest corner: input vertices (the oldest ids) can have thousands
+  // of tetrahedra around a sharp vertex; newer vertices have few.
+  const int k0 = t[0] > t[1] ? (t[0] > t[2] ? 0 : 2) : (t[1] > t[2] ? 1 : 2);
+  const Index o1 = t[(k0 + 1) % 3], o2 = t[(k0 + 2) % 3];
+  d.incident_tets(t[k0], tets, true);
   for (Delaunay3::TetId k : tets) {
-    if (d.tet_index(k, t[1]) < 0 || d.tet_index(k, t[2]) < 0) continue;
+    if (d.tet_index(k, o1) < 0 || d.tet_index(k, o2) < 0) continue;
     if (apex) {
       int i = 0;
       while (i < 4 && (d.tet_vertex(k, i) == t[0] || d.tet_vertex(k, i) == t[1] ||
