@@ -54,10 +54,35 @@ bool CollarRecords::is_collar_subsegment(const MeshStore& store, Index a, Index 
   return false;
 }
 
+void CollarRecords::index_chain(Index p, std::size_t from) {
+  if (positions_.size() <= p) positions_.resize(static_cast<std::size_t>(p) + 1);
+  auto& m = positions_[p];
+  const std::vector<Index>& chain = pieces_[p].chain;
+  for (std::size_t i = from; i < chain.size(); ++i) {
+    const auto [it, fresh] = m.try_emplace(chain[i], static_cast<Index>(i));
+    // Keep a genuine earlier occurrence (a closed chain repeats its first vertex at the
+    // end); an entry left from before the insertion shifted the chain is stale (the vertex
+    // now at its old index is another one: a chain never repeats a vertex consecutively).
+    if (!fresh && !(it->second < i && chain[it->second] == chain[i]))
+      it->second = static_cast<Index>(i);
+  }
+}
+
+Index CollarRecords::chain_position(Index piece, Index v) const {
+  if (piece >= positions_.size()) return kNoIndex;
+  const auto& m = positions_[piece];
+  const auto it = m.find(v);
+  return it == m.end() ? kNoIndex : it->second;
+}
+
 void CollarRecords::segments_at(Index piece, Index v, std::vector<CollarSegmentRef>& out) const {
-  const CollarPiece& p = pieces_[piece];
-  for (std::size_t i = 0; i + 1 < p.chain.size(); ++i)
-    if (p.chain[i] == v || p.chain[i + 1] == v) out.push_back({piece, static_cast<Index>(i)});
+  const Index i = chain_position(piece, v);
+  if (i == kNoIndex) return;
+  const std::vector<Index>& chain = pieces_[piece].chain;
+  const Index n = static_cast<Index>(chain.size());
+  if (i > 0) out.push_back({piece, i - 1});
+  if (i + 1 < n) out.push_back({piece, i});
+  if (i == 0 && n > 2 && chain.back() == v) out.push_back({piece, n - 2});
 }
 
 bool in_disk(const CollarDisk& d, const Vec3& normal, const Vec3& p) {

@@ -35,6 +35,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 namespace sharpmesh {
@@ -108,8 +109,12 @@ class CollarRecords {
   // only the other subsegments. Needs the store's chains.
   bool is_collar_subsegment(const MeshStore& store, Index a, Index b) const;
 
-  // The collar segments of the piece that have store vertex v as an endpoint (appended).
+  // The collar segments of the piece that have store vertex v as an endpoint (appended,
+  // by increasing edge index). O(1) expected.
   void segments_at(Index piece, Index v, std::vector<CollarSegmentRef>& out) const;
+  // The index of v in the piece's chain (its first occurrence: a closed circle around an
+  // isolated point repeats its first vertex at the end), or kNoIndex. O(1) expected.
+  Index chain_position(Index piece, Index v) const;
   // Endpoints of a collar segment.
   std::array<Index, 2> endpoints(const CollarSegmentRef& s) const {
     const CollarPiece& p = pieces_[s.piece];
@@ -125,7 +130,11 @@ class CollarRecords {
   std::vector<std::uint8_t> collared_segments_, collared_vertices_;
   // CSR-free incremental index: per store vertex, its pieces (sorted).
   std::vector<std::vector<Index>> vertex_pieces_;
+  // Per piece: chain vertex -> its first index in the chain.
+  std::vector<std::unordered_map<Index, Index>> positions_;
   void index_vertex(Index v, Index piece);
+  // Re-records the chain positions of piece p from index `from` on (after an insertion).
+  void index_chain(Index p, std::size_t from);
 };
 
 // Geometry shared by Step 2c, Step 3 and the checks (modules/collar.cpp).

@@ -528,6 +528,7 @@ Index MeshStore::add_collar_piece(CollarPiece piece) {
   collar_.index_vertex(piece.base_a, id);
   if (piece.base_b != kNoIndex) collar_.index_vertex(piece.base_b, id);
   collar_.pieces_.push_back(std::move(piece));
+  collar_.index_chain(id, 0);
   return id;
 }
 
@@ -576,6 +577,7 @@ Insertion MeshStore::split_collar_segment(const CollarSegmentRef& s) {
   piece.disks[s.edge] = child_disk(parent, px, m);
   piece.disks.insert(piece.disks.begin() + s.edge + 1, child_disk(parent, py, m));
   collar_.index_vertex(v, s.piece);
+  collar_.index_chain(s.piece, s.edge + 1);
   Insertion out;
   out.vertex = v;
   out.new_neighbors.assign(nb.begin(), nb.end());
@@ -685,8 +687,13 @@ void MeshStore::check_invariants() const {
     const CollarPiece& piece = collar_.piece(pi);
     if (piece.disks.size() + 1 != piece.chain.size())
       fail("collar piece " + std::to_string(pi) + ": disks do not match its chain");
-    for (Index v : piece.chain) {
+    for (std::size_t i = 0; i < piece.chain.size(); ++i) {
+      const Index v = piece.chain[i];
       if (v >= records_.size()) fail("collar piece " + std::to_string(pi) + ": bad vertex");
+      const Index at = collar_.chain_position(pi, v);
+      if (at == kNoIndex || at > i || piece.chain[at] != v)
+        fail("collar piece " + std::to_string(pi) + ": chain position of vertex " +
+             std::to_string(v) + " is stale");
       const auto ps = collar_.pieces_of_vertex(v);
       if (!std::binary_search(ps.begin(), ps.end(), pi))
         fail("collar piece " + std::to_string(pi) + ": vertex " + std::to_string(v) +
