@@ -116,7 +116,7 @@ std::string QualityReport::to_json() const {
   return j;
 }
 
-QualityReport quality_report(const MeshStore& store, double kappa) {
+QualityReport quality_report(const MeshStore& store, double kappa, std::span<const char> excluded) {
   if (!std::isfinite(kappa) || !(kappa > 0))
     throw std::invalid_argument("quality_report: kappa must be positive and finite");
   QualityReport r;
@@ -182,6 +182,7 @@ QualityReport quality_report(const MeshStore& store, double kappa) {
   r.min_dihedral = 180;
   r.max_dihedral = 0;
   d.for_each_finite_tet([&](Delaunay3::TetId t) {
+    if (!excluded.empty() && t < excluded.size() && excluded[t]) return;
     // Sorted vertex ids, as Step 3 measures (the rounded values then do not depend on the
     // order a tetrahedron stores its vertices in).
     const auto v = sorted_vertices(d, t);

@@ -8,6 +8,7 @@
 #include "modules/mesh_store.hpp"
 
 #include <cstddef>
+#include <span>
 #include <string>
 
 namespace sharpmesh {
@@ -50,6 +51,9 @@ Vec3 tet_circumcenter(const MeshStore& store, Delaunay3::TetId t);
 
 // Measures the store's 3D mesh (sequentially over tetrahedra in tet-slot order; the
 // result does not depend on the order). kappa: the radius-edge bound (finite, > 0).
-QualityReport quality_report(const MeshStore& store, double kappa);
+// `excluded`, when not empty, has one flag per tet slot: flagged tets are left out (the
+// exterior and holes that --drop-exterior drops and Step 3 does not refine).
+QualityReport quality_report(const MeshStore& store, double kappa,
+                             std::span<const char> excluded = {});
 
 }  // namespace sharpmesh

@@ -388,9 +388,22 @@ bool TetLevel::alive(const MeshStore& store, const Entry& e) const {
   return v == e.v;  // a destroyed tetrahedron never comes back (its killer stays inside)
 }
 
+bool TetLevel::exterior(const MeshStore& store, const Entry& e) {
+  if (!locator_ || (!locator_->conforming() &&
+                    store.num_vertices() > locator_vertices_ + locator_vertices_ / 2)) {
+    locator_ = std::make_unique<RegionLocator>(store);
+    locator_vertices_ = store.num_vertices();
+  }
+  const Vec3 g =
+      0.25 * (store.point(e.v[0]) + store.point(e.v[1]) + store.point(e.v[2]) + store.point(e.v[3]));
+  return locator_->is_exterior(g, e.v[0] < locator_vertices_ ? e.v[0] : kNoIndex);
+}
+
 void TetLevel::initialize(const MeshStore& store) {
   queue_ = {};
-  collar_rejected_ = stale_ = degenerate_ = 0;
+  collar_rejected_ = stale_ = degenerate_ = exterior_skipped_ = 0;
+  locator_.reset();
+  locator_vertices_ = 0;
   store.delaunay().for_each_finite_tet([&](Delaunay3::TetId t) { consider(store, t); });
 }
 
@@ -400,6 +413,10 @@ std::optional<Refinement> TetLevel::next(const MeshStore& store) {
     queue_.pop();
     if (!alive(store, last_)) {
       ++stale_;
+      continue;
+    }
+    if (options_.skip_exterior && exterior(store, last_)) {
+      ++exterior_skipped_;
       continue;
     }
     const Vec3 c = tet_circumcenter(store, last_.tet);
@@ -463,6 +480,7 @@ void TetLevel::report(StageReport& report) const {
   report.add_counter("rejected: in a collar simplex circumball", collar_rejected_);
   report.add_counter("tets without a usable split point", degenerate_);
   report.add_counter("tet stale pops", stale_);
+  report.add_counter("exterior tets skipped", exterior_skipped_);
 }
 
 }  // namespace sharpmesh

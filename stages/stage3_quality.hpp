@@ -29,6 +29,7 @@
 
 #include "modules/options.hpp"
 #include "modules/refinement_stage.hpp"
+#include "modules/regions.hpp"
 
 #include <array>
 #include <cstdint>
@@ -271,8 +272,17 @@ class TetLevel : public RefinementLevel {
   };
   void consider(const MeshStore& store, std::uint32_t tet);
   bool alive(const MeshStore& store, const Entry& e) const;
+  // QualityOptions::skip_exterior: whether e's centroid lies in the exterior or a hole,
+  // by a RegionLocator snapshot taken the first time it is asked (the lower levels are
+  // drained then, so the mesh conforms and the snapshot's regions are exact); a
+  // snapshot that did not conform (it then never calls a boundary tet exterior) is
+  // retaken once the mesh has grown by half.
+  bool exterior(const MeshStore& store, const Entry& e);
 
   QualityOptions options_;
+  std::unique_ptr<RegionLocator> locator_;
+  std::size_t locator_vertices_ = 0;
+  std::uint64_t exterior_skipped_ = 0;
   std::shared_ptr<detail::Stage3Shared> shared_;
   std::priority_queue<Entry, std::vector<Entry>, Before> queue_;
   Entry last_{};

@@ -394,3 +394,36 @@ TEST_CASE("Step 3 with the collar does not depend on the thread count") {
   CHECK(s1.delaunay().num_finite_tets() == s2.delaunay().num_finite_tets());
   CHECK(s1.collar().num_collar_segments() == s2.collar().num_collar_segments());
 }
+
+TEST_CASE("skip_exterior: Step 3 refines the enclosed volume only, and all of it") {
+  // nested_cubes encloses two regions; the box around it is the exterior.
+  const Plc plc = load_plc("generated/nested_cubes.poly");
+  MeshOptions all = step3_options(2);
+  MeshOptions inside = all;
+  inside.quality.skip_exterior = true;
+  Pipeline pa = make_default_pipeline(plc, all);
+  pa.run();
+  Pipeline pi = make_default_pipeline(plc, inside);
+  pi.run();
+  const MeshStore& store = pi.store();
+  CHECK(pi.reports().back().counter("exterior tets skipped") > 0);
+  CHECK(store.num_vertices() < pa.store().num_vertices());
+  // Every tet of the kept regions is within kappa (no collar here: every angle is 90
+  // degrees); some exterior tet is not (the refinement really was skipped there).
+  const Regions regions = compute_regions(store);
+  REQUIRE(regions.encloses_volume());
+  std::vector<char> dropped(store.delaunay().num_tet_slots(), 0);
+  std::size_t bad_outside = 0;
+  store.delaunay().for_each_finite_tet([&](Delaunay3::TetId t) {
+    const Index r = regions.region_of_tet(t);
+    REQUIRE(r != Regions::kNoRegion);
+    dropped[t] = regions.regions()[r].dropped() ? 1 : 0;
+    if (dropped[t] && tet_radius_edge_ratio(store, t) > 2) ++bad_outside;
+  });
+  CHECK(bad_outside > 0);
+  const QualityReport kept = quality_report(store, 2, dropped);
+  CHECK(kept.bad == 0);
+  CHECK(kept.worst_ratio <= 2);
+  CHECK(kept.tets < quality_report(store, 2).tets);
+  CHECK(conformity(store).missing_edges == 0);
+}

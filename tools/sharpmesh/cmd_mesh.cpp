@@ -395,7 +395,16 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
     if (after_step3) {
       // Rand & Walkington's Theorem 4: every tet with ratio > kappa has its circumcenter in
       // the circumball of a collar simplex.
-      sum.quality = quality_report(store, o.kappa);
+      // With --drop-exterior, over the tets written (Step 3 refined only those).
+      std::vector<char> excluded;
+      if (drop) {
+        excluded.assign(store.delaunay().num_tet_slots(), 0);
+        store.delaunay().for_each_finite_tet([&](Delaunay3::TetId t) {
+          const Index ri = regions.region_of_tet(t);
+          excluded[t] = ri != Regions::kNoRegion && regions.regions()[ri].dropped() ? 1 : 0;
+        });
+      }
+      sum.quality = quality_report(store, o.kappa, excluded);
       const QualityReport& q = *sum.quality;
       std::ostringstream line;
       line.precision(4);
