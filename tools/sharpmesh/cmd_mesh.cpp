@@ -295,7 +295,7 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
        << ", \"max_area_deviation\": " << c.max_area_deviation
        << ", \"mesh_valid\": " << (c.mesh_checked ? json_bool(c.mesh_valid) : "null") << "},\n";
   }
-  // Theorem 4 over every tet of the box (the exterior included, also with --drop-exterior).
+  // Theorem 4 over every tet of the box, or with --drop-exterior over the tets written.
   if (sum.quality) os << "  \"theorem4\": " << sum.quality->to_json() << ",\n";
   if (!sum.check_json.empty()) os << "  \"check\": " << sum.check_json << ",\n";
   os << "  \"completed\": " << (error.empty() ? "true" : "false");
