@@ -7,6 +7,7 @@
 
 #include "modules/errors.hpp"
 #include "tools/bench/delaunay_command.hpp"
+#include "tools/bench/mesh_command.hpp"
 #include "tools/bench/stage_variants.hpp"
 
 int main(int argc, char** argv) {
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   sharpmesh::bench::add_delaunay_command(app, argv[0], exit_code);
   sharpmesh::bench::add_stage_variants_command(app, exit_code);
+  sharpmesh::bench::add_mesh_command(app, argv[0], exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
