@@ -115,6 +115,15 @@ double number_in(std::string_view json, std::string_view block, std::string_view
   return json_number(*b, key).value_or(kUnknown);
 }
 
+// A count of `sharpmesh check --json`: `"key":{"count":N,...}` inside block.
+double count_in(std::string_view json, std::string_view block, std::string_view key) {
+  auto b = after_key(json, block);
+  if (!b) return kUnknown;
+  auto k = after_key(b->substr(1), key);
+  if (!k) return kUnknown;
+  return json_number(*k, "count").value_or(kUnknown);
+}
+
 std::optional<bool> bool_in(std::string_view json, std::string_view block, std::string_view key) {
   auto b = block.empty() ? std::optional<std::string_view>(json) : after_key(json, block);
   if (!b) return std::nullopt;
@@ -260,7 +269,7 @@ struct EngineRow {
   double worst_ratio = kUnknown;
   std::string worst_ratio_source;
   std::string check_terminated = "not run";
-  std::optional<bool> check_valid;
+  std::optional<bool> check_valid, check_triangulation, check_delaunay, check_conformity;
   double non_delaunay = kUnknown, cospherical = kUnknown, check_worst_ratio = kUnknown;
   double rate_vs_tetgen = kUnknown;
 };
@@ -275,13 +284,16 @@ void run_check(EngineRow& row, const MeshBenchOptions& o, const std::string& too
                const std::string& prefix, const std::string& log) {
   std::ostringstream k;
   k << row.kappa;
-  const TimedRun c = run_timed({tool, "-q", "check", poly, prefix, "--kappa", k.str(), "--json"}, log, o.timeout);
+  const TimedRun c = run_timed({tool, "check", poly, prefix, "--kappa", k.str(), "--json"}, log, o.timeout);
   row.check_terminated = c.timed_out ? "timeout" : (c.started && c.exit_code <= 2 ? "yes" : "error");
   const std::string line = last_line(slurp(log));
   if (line.empty() || line[0] != '{') return;
   row.check_valid = bool_in(line, "", "valid");
-  row.non_delaunay = number_in(line, "delaunay", "violations");
-  row.cospherical = number_in(line, "delaunay", "cospherical");
+  row.check_triangulation = bool_in(line, "triangulation", "passed");
+  row.check_delaunay = bool_in(line, "delaunay", "passed");
+  row.check_conformity = bool_in(line, "conformity", "passed");
+  row.non_delaunay = count_in(line, "delaunay", "violations");
+  row.cospherical = count_in(line, "delaunay", "cospherical");
   row.check_worst_ratio = number_in(line, "quality", "worst_ratio");
 }
 
@@ -310,8 +322,14 @@ JsonObject row_json(const EngineRow& r) {
   j.add("worst_ratio", r.worst_ratio).add("worst_ratio_source", r.worst_ratio_source);
   JsonObject c;
   c.add("terminated", r.check_terminated);
-  if (r.check_valid) c.add("valid", *r.check_valid);
-  else c.add_null("valid");
+  const auto add_bool = [&c](const char* key, const std::optional<bool>& b) {
+    if (b) c.add(key, *b);
+    else c.add_null(key);
+  };
+  add_bool("valid", r.check_valid);
+  add_bool("triangulation_passed", r.check_triangulation);
+  add_bool("delaunay_passed", r.check_delaunay);
+  add_bool("conformity_passed", r.check_conformity);
   c.add("non_delaunay_triangles", r.non_delaunay).add("cospherical_triangles", r.cospherical);
   c.add("worst_ratio", r.check_worst_ratio);
   j.add("check", c);
