@@ -1690,6 +1690,69 @@ void Delaunay3::incident_tets(VertexId v, std::vector<TetId>& out, bool include_
   }
 }
 
+Delaunay3::TetId Delaunay3::find_facet(VertexId a, VertexId b, VertexId c) const {
+  const TetId t0 = incident_tet(a);
+  if (t0 == kNoTet || b == c || a == b || a == c) return kNoTet;
+  // 1. A tet of a's star containing b (the edge (a, b)).
+  QueryScratch& s = query_scratch();
+  s.marks.clear();
+  std::vector<TetId>& stack = s.stack;
+  stack.clear();
+  stack.push_back(t0);
+  s.marks.set(t0, 1);
+  TetId start = kNoTet;
+  while (!stack.empty()) {
+    const TetId t = stack.back();
+    stack.pop_back();
+    const Tet& T = tets_[t];
+    if (T.v[0] == b || T.v[1] == b || T.v[2] == b || T.v[3] == b) {
+      start = t;
+      break;
+    }
+    for (int j = 0; j < 4; ++j) {
+      if (T.v[j] == a) continue;
+      const TetId u = (T.n[j] & kMask) >> 2;
+      if (s.marks.get(u) != 0) continue;
+      s.marks.set(u, 1);
+      stack.push_back(u);
+    }
+  }
+  if (start == kNoTet) return kNoTet;
+  // 2. The ring around the edge: each tet {a, b, x, y} shares the face (a, b, y) with the
+  // next one (across the face opposite x), whose fourth vertex is the new y.
+  TetId t = start;
+  int ix = -1;  // index in t of the vertex whose opposite face leads on
+  {
+    const Tet& T = tets_[t];
+    for (int i = 0; i < 4; ++i)
+      if (T.v[i] != a && T.v[i] != b) {
+        ix = i;
+        break;
+      }
+  }
+  for (std::size_t steps = 0; steps <= num_alive_tets_; ++steps) {
+    const Tet& T = tets_[t];
+    for (int i = 0; i < 4; ++i)
+      if (T.v[i] == c) return t;
+    const TetId u = (T.n[ix] & kMask) >> 2;
+    const int back = static_cast<int>(T.n[ix] & 3u);  // index in u of its vertex off the face
+    if (u == start) break;
+    // In u, the vertex to leave through next is the one of the shared face (a, b, y) that
+    // is neither a nor b: the face opposite it contains a, b and u's new vertex.
+    const Tet& U = tets_[u];
+    int next = -1;
+    for (int i = 0; i < 4; ++i)
+      if (i != back && U.v[i] != a && U.v[i] != b) {
+        next = i;
+        break;
+      }
+    if (next < 0) break;
+    t = u;
+    ix = next;
+  }
+  return kNoTet;
+}
+
 void Delaunay3::neighbors(VertexId v, std::vector<VertexId>& out, bool include_infinite) const {
   out.clear();
   const TetId t0 = incident_tet(v);

@@ -145,6 +145,11 @@ class Delaunay3 {
   void neighbors(VertexId v, std::vector<VertexId>& out, bool include_infinite = false) const;
   // Tets incident to v (finite ones; infinite ones too if include_infinite).
   void incident_tets(VertexId v, std::vector<TetId>& out, bool include_infinite = false) const;
+  // A tet (finite or infinite) having the triangle (a, b, c) as a face, or kNoTet when the
+  // triangle is not a face of the mesh. Walks the star of a only until a tet containing
+  // the edge (a, b) is found, then the ring of tets around that edge: much cheaper than
+  // incident_tets when a's star is large. a, b, c must be distinct finite vertices.
+  TetId find_facet(VertexId a, VertexId b, VertexId c) const;
 
   // --- Vertices ---------------------------------------------------------------------
   std::size_t num_vertices() const { return num_vertices_; }  // finite vertices

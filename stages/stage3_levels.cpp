@@ -173,14 +173,13 @@ QualityFaceLevel::QualityFaceLevel(std::shared_ptr<detail::Stage3Shared> shared)
 bool QualityFaceLevel::is_mesh_face(const MeshStore& store, const std::array<Index, 3>& t,
                                     std::array<Index, 2>* apex) {
   const Delaunay3& d = store.delaunay();
-  thread_local std::vector<Delaunay3::TetId> tets;
-  // Walk the star of the newest corner: input vertices (the oldest ids) can have thousands
-  // of tetrahedra around a sharp vertex; newer vertices have few.
-  const int k0 = t[0] > t[1] ? (t[0] > t[2] ? 0 : 2) : (t[1] > t[2] ? 1 : 2);
-  const Index o1 = t[(k0 + 1) % 3], o2 = t[(k0 + 2) % 3];
-  d.incident_tets(t[k0], tets, true);
-  for (Delaunay3::TetId k : tets) {
-    if (d.tet_index(k, o1) < 0 || d.tet_index(k, o2) < 0) continue;
+  // Start from the newest corner: input vertices (the oldest ids) can have thousands of
+  // tetrahedra around a sharp vertex; newer vertices have few. find_facet walks that star
+  // only up to the edge to the second newest corner, then the ring around that edge.
+  std::array<Index, 3> by_age = t;
+  std::sort(by_age.begin(), by_age.end());
+  const Delaunay3::TetId k = d.find_facet(by_age[2], by_age[1], by_age[0]);
+  if (k != Delaunay3::kNoTet) {
     if (apex) {
       int i = 0;
       while (i < 4 && (d.tet_vertex(k, i) == t[0] || d.tet_vertex(k, i) == t[1] ||

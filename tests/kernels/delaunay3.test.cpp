@@ -481,3 +481,57 @@ TEST_CASE("parallel batch insertion: same tets and vertex ids for 1, 2 and 3 thr
   for (std::size_t i = 0; i < batch.size(); ++i) CHECK(b.point(vb2[i]) == batch[i]);
   CHECK(tet_set(a) == tet_set(b));
 }
+
+TEST_CASE("find_facet finds every face, in both orientations, and no non-face") {
+  for (const bool grid : {false, true}) {
+    CAPTURE(grid);
+    std::vector<Vec3> pts;
+    if (grid) {
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+          for (int k = 0; k < 6; ++k) pts.emplace_back(i, j, k);
+    } else {
+      pts = random_points(400, 11);
+    }
+    const Delaunay3 d(pts);
+    std::set<std::array<Delaunay3::VertexId, 3>> faces;
+    d.for_each_finite_face([&](Delaunay3::TetId t, int i) {
+      std::array<Delaunay3::VertexId, 3> f{};
+      int k = 0;
+      for (int j = 0; j < 4; ++j)
+        if (j != i) f[k++] = d.tet_vertex(t, j);
+      std::sort(f.begin(), f.end());
+      faces.insert(f);
+    });
+    // Hull faces (with the infinite vertex as fourth) are faces too.
+    for (Delaunay3::TetId t = 0; t < d.num_tet_slots(); ++t) {
+      if (!d.is_alive(t) || !d.is_infinite(t)) continue;
+      std::array<Delaunay3::VertexId, 3> f{d.tet_vertex(t, 0), d.tet_vertex(t, 1), d.tet_vertex(t, 2)};
+      std::sort(f.begin(), f.end());
+      faces.insert(f);
+    }
+    std::size_t checked = 0;
+    for (const auto& f : faces) {
+      for (const auto& o : {std::array<int, 3>{0, 1, 2}, {2, 0, 1}, {1, 2, 0}, {2, 1, 0}}) {
+        const Delaunay3::TetId t = d.find_facet(f[o[0]], f[o[1]], f[o[2]]);
+        REQUIRE(t != Delaunay3::kNoTet);
+        for (int j = 0; j < 3; ++j) CHECK(d.tet_index(t, f[j]) >= 0);
+        ++checked;
+      }
+    }
+    CHECK(checked == 4 * faces.size());
+    // Random triples that are not faces.
+    std::mt19937_64 rng(5);
+    std::uniform_int_distribution<Delaunay3::VertexId> pick(0, static_cast<Delaunay3::VertexId>(pts.size() - 1));
+    std::size_t non_faces = 0;
+    for (int n = 0; n < 3000; ++n) {
+      std::array<Delaunay3::VertexId, 3> f{pick(rng), pick(rng), pick(rng)};
+      if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) continue;
+      const bool is_face = faces.count([&] { auto g = f; std::sort(g.begin(), g.end()); return g; }());
+      CHECK((d.find_facet(f[0], f[1], f[2]) != Delaunay3::kNoTet) == is_face);
+      non_faces += is_face ? 0 : 1;
+    }
+    CHECK(non_faces > 1000);
+    CHECK(d.find_facet(0, 0, 1) == Delaunay3::kNoTet);
+  }
+}
