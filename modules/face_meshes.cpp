@@ -159,15 +159,22 @@ void FaceMeshes::inserted(const MeshStore& store, Index v) {
   }
 }
 
-void FaceMeshes::add_collar_constraint(const MeshStore& store, Index f, Index a, Index b,
-                                       std::uint32_t tag) {
-  FT& ft = meshes_[f];
+std::pair<FaceTriangulation::VertexId, FaceTriangulation::VertexId> FaceMeshes::collar_ends(
+    const MeshStore& store, Index f, Index a, Index b) const {
+  const FT& ft = meshes_[f];
   const FT::VertexId la = ft.find_vertex(static_cast<FT::GlobalId>(a));
   const FT::VertexId lb = ft.find_vertex(static_cast<FT::GlobalId>(b));
   if (la == FT::kNoVertex || lb == FT::kNoVertex)
     throw std::logic_error(face_error(store, f, "collar segment " + std::to_string(a) + "-" +
                                                     std::to_string(b) +
                                                     ": a vertex is not in the face mesh"));
+  return {la, lb};
+}
+
+void FaceMeshes::add_collar_constraint(const MeshStore& store, Index f, Index a, Index b,
+                                       std::uint32_t tag) {
+  FT& ft = meshes_[f];
+  const auto [la, lb] = collar_ends(store, f, a, b);
   changes_.clear();
   const auto r = ft.insert_constraint(la, lb, FT::ConstraintKind::interior, tag, &changes_);
   if (r.status != FT::Status::ok)
@@ -186,12 +193,7 @@ void FaceMeshes::add_collar_constraint(const MeshStore& store, Index f, Index a,
 void FaceMeshes::split_collar_constraint(const MeshStore& store, Index f, Index a, Index b,
                                          const Vec3& p, Index v) {
   FT& ft = meshes_[f];
-  const FT::VertexId la = ft.find_vertex(static_cast<FT::GlobalId>(a));
-  const FT::VertexId lb = ft.find_vertex(static_cast<FT::GlobalId>(b));
-  if (la == FT::kNoVertex || lb == FT::kNoVertex)
-    throw std::logic_error(face_error(store, f, "collar segment " + std::to_string(a) + "-" +
-                                                    std::to_string(b) +
-                                                    ": a vertex is not in the face mesh"));
+  const auto [la, lb] = collar_ends(store, f, a, b);
   changes_.clear();
   const auto r = ft.split_constraint(la, lb, p, static_cast<FT::GlobalId>(v), &changes_);
   if (!r.inserted())

@@ -19,6 +19,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace sharpmesh {
@@ -91,6 +92,9 @@ class FaceMeshes {
 
  private:
   void note_created(Index f, const FaceTriangulation::Changes& changes);
+  // Face-mesh vertices of collar segment (a, b) of face f (std::logic_error if missing).
+  std::pair<FaceTriangulation::VertexId, FaceTriangulation::VertexId> collar_ends(
+      const MeshStore& store, Index f, Index a, Index b) const;
 
   bool built_ = false;
   std::vector<FaceTriangulation> meshes_;

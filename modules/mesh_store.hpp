@@ -157,6 +157,9 @@ class MeshStore {
   // batch are inserted first, as a batch of their own, so that the batch's segment
   // points may have them as endpoints (the checks of the other points then follow).
   std::vector<Index> insert_batch(std::span<const PointRequest> requests);
+  // The point a request denotes (a Plc vertex; a + t (b - a) for a segment owner, computed
+  // from the Plc endpoints exactly as insertion does; `point` otherwise).
+  Vec3 request_point(const PointRequest& r) const;
 
   // --- Vertices ------------------------------------------------------------------------
   std::size_t num_vertices() const { return records_.size(); }
@@ -275,7 +278,6 @@ class MeshStore {
   };
 
   void check_limit(std::size_t adding) const;
-  Vec3 request_point(const PointRequest& r) const;
   void check_request(const PointRequest& r) const;
   SegmentSlot find_slot(Index s, double t, Index hint) const;
   void check_slot(Index s, double t, const Vec3& p, const SegmentSlot& slot) const;

@@ -41,19 +41,7 @@ bool Stage3Shared::duplicate(const MeshStore& store, const Vec3& p, Index hint) 
 }  // namespace detail
 
 Vec3 request_position(const MeshStore& store, const PointRequest& r) {
-  const Plc& plc = store.plc();
-  switch (r.owner.dim) {
-    case FeatureDim::vertex: return plc.point(r.owner.id);
-    case FeatureDim::segment: {
-      const PlcSegment& seg = plc.segment(r.owner.id);
-      const Vec3& a = plc.point(seg.a);
-      const Vec3& b = plc.point(seg.b);
-      return a + r.t * (b - a);
-    }
-    case FeatureDim::face:
-    case FeatureDim::volume: return r.point;
-  }
-  return r.point;
+  return store.request_point(r);
 }
 
 bool is_protected_subsegment(const MeshStore& store, const Subsegment& s) {
