@@ -400,13 +400,22 @@ bool TetLevel::exterior(const MeshStore& store, const Entry& e) {
 
 void TetLevel::initialize(const MeshStore& store) {
   queue_ = {};
-  collar_rejected_ = stale_ = degenerate_ = exterior_skipped_ = 0;
+  collar_rejected_ = stale_ = degenerate_ = exterior_skipped_ = recheck_rounds_ = 0;
+  rejected_.clear();
+  collar_changed_ = false;
   locator_.reset();
   locator_vertices_ = 0;
   store.delaunay().for_each_finite_tet([&](Delaunay3::TetId t) { consider(store, t); });
 }
 
 std::optional<Refinement> TetLevel::next(const MeshStore& store) {
+  if (queue_.empty() && collar_changed_ && !rejected_.empty()) {
+    // The collar simplices changed since these were rejected: look at them again.
+    for (const Entry& e : rejected_) queue_.push(e);
+    rejected_.clear();
+    collar_changed_ = false;
+    ++recheck_rounds_;
+  }
   while (!queue_.empty()) {
     last_ = queue_.top();
     queue_.pop();
@@ -463,6 +472,7 @@ Conflict TetLevel::screen(const MeshStore& store, const Refinement& r) {
     return Conflict::none;
   if (in_collar_circumball(store, shared_->prospective(store, p.point, p.hint), p.point)) {
     ++collar_rejected_;
+    rejected_.push_back(last_);
     return Conflict::drop;
   }
   return Conflict::none;
@@ -471,6 +481,7 @@ Conflict TetLevel::screen(const MeshStore& store, const Refinement& r) {
 void TetLevel::defer() { queue_.push(last_); }
 
 void TetLevel::inserted(const MeshStore& store, const Insertion& insertion) {
+  if (store.vertex(insertion.vertex).kind == VertexKind::collar) collar_changed_ = true;
   store.delaunay().incident_tets(insertion.vertex, tets_);
   for (std::uint32_t t : tets_) consider(store, t);
 }
@@ -480,6 +491,7 @@ void TetLevel::report(StageReport& report) const {
   report.add_counter("tets without a usable split point", degenerate_);
   report.add_counter("tet stale pops", stale_);
   report.add_counter("exterior tets skipped", exterior_skipped_);
+  report.add_counter("recheck rounds of rejected tets", recheck_rounds_);
 }
 
 }  // namespace sharpmesh

@@ -242,7 +242,12 @@ class TetLevel : public RefinementLevel {
   TetLevel(const QualityOptions& options, std::shared_ptr<detail::Stage3Shared> shared = nullptr);
   std::string_view name() const override { return "tetrahedra"; }
   void initialize(const MeshStore& store) override;
-  std::size_t queue_size() const override { return queue_.size(); }
+  // Rejected tets wait apart and come back (once the queue is empty) after a collar
+  // split changed the collar simplices they were rejected for (Theorem 4 is about the
+  // final collar): they count as queued while they would.
+  std::size_t queue_size() const override {
+    return queue_.size() + (collar_changed_ ? rejected_.size() : 0);
+  }
   std::optional<Refinement> next(const MeshStore& store) override;
   // The paper's rejection rule: drops a circumcenter strictly inside the circumball of a
   // collar simplex (collar triangle or collared subsegment).
@@ -283,6 +288,11 @@ class TetLevel : public RefinementLevel {
   std::unique_ptr<RegionLocator> locator_;
   std::size_t locator_vertices_ = 0;
   std::uint64_t exterior_skipped_ = 0;
+  // Tets whose circumcenter was rejected (in a collar simplex's circumball), and whether
+  // a collar point was inserted since they were set aside.
+  std::vector<Entry> rejected_;
+  bool collar_changed_ = false;
+  std::uint64_t recheck_rounds_ = 0;
   std::shared_ptr<detail::Stage3Shared> shared_;
   std::priority_queue<Entry, std::vector<Entry>, Before> queue_;
   Entry last_{};
