@@ -7,30 +7,15 @@
 
 #include <doctest/doctest.h>
 
+#include "plc_fixture.hpp"
+
 #include <algorithm>
 #include <string>
 
 using namespace sharpmesh;
+using sharpmesh::test::bipyramid;
 
 namespace {
-
-PlcInput bipyramid(double h) {
-  PlcInput in;
-  in.source = "bipyramid";
-  in.points = {{1, 0, 0},
-               {-0.5, 0.8660254037844386, 0},
-               {-0.5, -0.8660254037844386, 0},
-               {0, 0, h},
-               {0, 0, -h}};
-  const std::vector<std::vector<std::uint32_t>> tris = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3},
-                                                        {0, 1, 4}, {1, 2, 4}, {2, 0, 4}};
-  for (const auto& t : tris) {
-    PlcInput::Facet f;
-    f.polygons = {t};
-    in.facets.push_back(f);
-  }
-  return in;
-}
 
 PlcInput cube() {
   PlcInput in;

@@ -6,35 +6,15 @@
 
 #include <doctest/doctest.h>
 
+#include "plc_fixture.hpp"
+
 #include <algorithm>
 #include <map>
 
 using namespace sharpmesh;
+using sharpmesh::test::bipyramid;
 
 namespace {
-
-// A triangular bipyramid: base triangle (circumradius 1) at z = 0 as facet 0, apexes at
-// z = +h (vertex 3) and -h (vertex 4). With h = 2 the two tets (base + apex) are
-// Delaunay, so after Step 0 (box far away: margin 2) the mesh conforms; with h = 0.3 the
-// Delaunay tetrahedralization of the five points is three tets around the apex-apex edge,
-// the base is no union of mesh triangles and the two halves are one region.
-PlcInput bipyramid(double h) {
-  PlcInput in;
-  in.source = "bipyramid";
-  in.points = {{1, 0, 0},
-               {-0.5, 0.8660254037844386, 0},
-               {-0.5, -0.8660254037844386, 0},
-               {0, 0, h},
-               {0, 0, -h}};
-  const std::vector<std::vector<std::uint32_t>> tris = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3},
-                                                        {0, 1, 4}, {1, 2, 4}, {2, 0, 4}};
-  for (const auto& t : tris) {
-    PlcInput::Facet f;
-    f.polygons = {t};
-    in.facets.push_back(f);
-  }
-  return in;
-}
 
 // One triangle: encloses nothing.
 PlcInput lone_triangle() {
