@@ -1690,25 +1690,21 @@ void Delaunay3::incident_tets(VertexId v, std::vector<TetId>& out, bool include_
   }
 }
 
-Delaunay3::TetId Delaunay3::find_facet(VertexId a, VertexId b, VertexId c) const {
+Delaunay3::TetId Delaunay3::find_edge(VertexId a, VertexId b) const {
   const TetId t0 = incident_tet(a);
-  if (t0 == kNoTet || b == c || a == b || a == c) return kNoTet;
-  // 1. A tet of a's star containing b (the edge (a, b)).
+  if (t0 == kNoTet || a == b) return kNoTet;
+  // Depth-first over a's star until a tet containing b turns up.
   QueryScratch& s = query_scratch();
   s.marks.clear();
   std::vector<TetId>& stack = s.stack;
   stack.clear();
   stack.push_back(t0);
   s.marks.set(t0, 1);
-  TetId start = kNoTet;
   while (!stack.empty()) {
     const TetId t = stack.back();
     stack.pop_back();
     const Tet& T = tets_[t];
-    if (T.v[0] == b || T.v[1] == b || T.v[2] == b || T.v[3] == b) {
-      start = t;
-      break;
-    }
+    if (T.v[0] == b || T.v[1] == b || T.v[2] == b || T.v[3] == b) return t;
     for (int j = 0; j < 4; ++j) {
       if (T.v[j] == a) continue;
       const TetId u = (T.n[j] & kMask) >> 2;
@@ -1717,6 +1713,13 @@ Delaunay3::TetId Delaunay3::find_facet(VertexId a, VertexId b, VertexId c) const
       stack.push_back(u);
     }
   }
+  return kNoTet;
+}
+
+Delaunay3::TetId Delaunay3::find_facet(VertexId a, VertexId b, VertexId c) const {
+  if (b == c || a == c) return kNoTet;
+  // 1. A tet of a's star containing b (the edge (a, b)).
+  const TetId start = find_edge(a, b);
   if (start == kNoTet) return kNoTet;
   // 2. The ring around the edge: each tet {a, b, x, y} shares the face (a, b, y) with the
   // next one (across the face opposite x), whose fourth vertex is the new y.
@@ -1879,12 +1882,16 @@ bool Delaunay3::is_valid(std::string* why) const {
       if (x == kInf) continue;  // t finite, u infinite: a hull face (checked from u)
       const double* px = point_data(x);
       if (T.v[3] != kInf) {
+        // Between two finite tets the test is one determinant of the same five points,
+        // whichever side it is asked from: ask it once.
+        if (u < t && tets_[u].v[3] != kInf) continue;
         const Sign s = insphere(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]),
                                 point_data(T.v[3]), px);
         if (s == Sign::positive)
           return fail(ts + std::to_string(t) + ": vertex " + std::to_string(x) +
                       " inside its circumsphere");
-        if (insphere_perturbed(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]),
+        if (s == Sign::zero &&
+            insphere_perturbed(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]),
                                point_data(T.v[3]), px) != Sign::negative)
           return fail(ts + std::to_string(t) + ": vertex " + std::to_string(x) +
                       " inside its perturbed circumsphere");

@@ -145,6 +145,10 @@ class Delaunay3 {
   void neighbors(VertexId v, std::vector<VertexId>& out, bool include_infinite = false) const;
   // Tets incident to v (finite ones; infinite ones too if include_infinite).
   void incident_tets(VertexId v, std::vector<TetId>& out, bool include_infinite = false) const;
+  // A tet (finite or infinite) having the edge (a, b), or kNoTet when (a, b) is not an
+  // edge of the mesh. Walks the star of a only until such a tet is found (start from the
+  // vertex with the smaller star: the newer one, as a rule). a, b must be finite vertices.
+  TetId find_edge(VertexId a, VertexId b) const;
   // A tet (finite or infinite) having the triangle (a, b, c) as a face, or kNoTet when the
   // triangle is not a face of the mesh. Walks the star of a only until a tet containing
   // the edge (a, b) is found, then the ring of tets around that edge: much cheaper than
