@@ -124,13 +124,13 @@ ConformityReport check_conformity(const MeshStore& store,
   const Plc& plc = store.plc();
 
   std::vector<Subsegment> subs;
-  std::vector<Index> nb;
+  const Delaunay3& d3 = store.delaunay();
   for (Index s = 0; s < plc.num_segments(); ++s) {
     store.subsegments(s, subs);
     for (const Subsegment& sub : subs) {
       ++r.num_subsegments;
-      store.neighbors(sub.a, nb);
-      if (!std::binary_search(nb.begin(), nb.end(), sub.b)) {
+      // From the newer endpoint: input vertices can have huge stars.
+      if (d3.find_edge(std::max(sub.a, sub.b), std::min(sub.a, sub.b)) == Delaunay3::kNoTet) {
         ++r.missing_subsegments;
         if (r.missing_examples.size() < options.max_examples) r.missing_examples.push_back(sub);
       }
@@ -169,6 +169,9 @@ ConformityReport check_conformity(const MeshStore& store,
     std::sort(on_face.begin(), on_face.end());
     const Delaunay3& dt = store.delaunay();
     dt.for_each_finite_tet([&](Delaunay3::TetId t) {
+      // Only a tet with four vertices on input features can have two triangles on a face.
+      for (int j = 0; j < 4; ++j)
+        if (store.vertex(dt.tet_vertex(t, j)).owner.dim == FeatureDim::volume) return;
       std::array<Index, 4> faces{kNoIndex, kNoIndex, kNoIndex, kNoIndex};
       for (int i = 0; i < 4; ++i) {
         std::array<Index, 3> v{};
