@@ -248,6 +248,30 @@ void FaceMeshes::triangles_at(const MeshStore& store, Index v,
   }
 }
 
+void FaceMeshes::find_triangles(const MeshStore& store, Index a, Index b, Index c,
+                                std::vector<FaceTriangleRef>& out) const {
+  thread_local std::vector<Index> faces;
+  thread_local std::vector<FT::TriangleId> tris;
+  faces_of_vertex(store, a, faces);
+  for (Index f : faces) {
+    if (!on_face(store, b, f) || !on_face(store, c, f)) continue;
+    const FT& ft = meshes_[f];
+    const FT::VertexId la = ft.find_vertex(static_cast<FT::GlobalId>(a));
+    if (la == FT::kNoVertex) continue;
+    const FT::VertexId lb = ft.find_vertex(static_cast<FT::GlobalId>(b));
+    const FT::VertexId lc = ft.find_vertex(static_cast<FT::GlobalId>(c));
+    if (lb == FT::kNoVertex || lc == FT::kNoVertex) continue;
+    ft.incident_triangles(la, tris);
+    for (FT::TriangleId t : tris) {
+      if (!ft.is_inside(t)) continue;
+      const auto v = ft.vertices(t);
+      const bool has_b = v[0] == lb || v[1] == lb || v[2] == lb;
+      const bool has_c = v[0] == lc || v[1] == lc || v[2] == lc;
+      if (has_b && has_c) out.push_back({f, ft.handle(t)});
+    }
+  }
+}
+
 std::array<Index, 3> FaceMeshes::corners(const FaceTriangleRef& t) const {
   const FT& ft = meshes_[t.face];
   const auto v = ft.vertices(t.handle.id);

@@ -72,6 +72,11 @@ class FaceMeshes {
   // The triangles inside their face incident to store vertex v, over all its faces
   // (appended).
   void triangles_at(const MeshStore& store, Index v, std::vector<FaceTriangleRef>& out) const;
+  // The triangles inside their face whose corners are store vertices a, b, c (in any
+  // order), over the faces holding all three (appended; none when no face mesh has that
+  // triangle). Costs one star of a in each such face.
+  void find_triangles(const MeshStore& store, Index a, Index b, Index c,
+                      std::vector<FaceTriangleRef>& out) const;
   // Exact position of p (projected into f's frame) relative to face f.
   FacePosition position(Index f, const Vec3& p) const { return meshes_[f].face_position(p); }
   bool is_alive(const FaceTriangleRef& t) const {

@@ -144,17 +144,27 @@ void UnprotectedSubsegmentLevel::inserted(const MeshStore& store, const Insertio
   // A subsegment at a new neighbour u became encroached only if v lies in its diametral
   // sphere (which then was empty, so u's neighbourhood shows it) or if it stopped being
   // a mesh edge (then both its endpoints were vertices of v's cavity: new neighbours).
+  // Every other subsegment was unencroached (or queued) before v, so these two tests
+  // decide without looking at the stars of its endpoints.
   const double* pv = pt(store, v);
+  const Delaunay3& d = store.delaunay();
   for (Index u : nbs) {
     scratch_.clear();
     store.subsegments_at(u, scratch_);
     for (const Subsegment& s : scratch_) {
-      if (s.a == v || s.b == v) continue;
+      if (s.a == v || s.b == v || is_protected_subsegment(store, s)) continue;
       const Index other = s.a == u ? s.b : s.a;
-      if (in_diametral_sphere(pt(store, s.a), pt(store, s.b), pv) == Sign::positive ||
-          std::binary_search(nbs.begin(), nbs.end(), other)) {
-        if (encroached(store, s)) push(store, s);
+      if (other < u && std::binary_search(nbs.begin(), nbs.end(), other))
+        continue;  // seen from `other` (both endpoints are new neighbours)
+      if (in_diametral_sphere(pt(store, s.a), pt(store, s.b), pv) == Sign::positive) {
+        push(store, s);
+        continue;
       }
+      // Both endpoints are new neighbours: the edge may have been in v's cavity. Walk
+      // the star of the newer endpoint (the smaller one, as a rule).
+      if (std::binary_search(nbs.begin(), nbs.end(), other) &&
+          d.find_edge(std::max(s.a, s.b), std::min(s.a, s.b)) == Delaunay3::kNoTet)
+        push(store, s);
     }
   }
 }
@@ -284,18 +294,31 @@ Conflict QualityFaceLevel::veto(const MeshStore& store, const Refinement& r) {
   const Vec3& c = p.point;
   const FaceMeshes& fm = store.face_meshes();
   const CollarRecords& collar = store.collar();
-  // Candidates: the face triangles at c's prospective neighbours (a circumball holding c
-  // and no vertex has a corner that would become c's neighbour: docs/collar.md).
   thread_local std::vector<FaceTriangleRef> hits;
   hits.clear();
-  for (Index u : shared_->prospective(store, c, p.hint)) {
-    scratch_.clear();
-    fm.triangles_at(store, u, scratch_);
-    for (const FaceTriangleRef& t : scratch_) {
-      const std::array<Index, 3> k = fm.corners(t);
-      if (!in_circumball(store, k, c)) continue;
-      if (collar.collar_triangle_piece(k[0], k[1], k[2]) != kNoIndex) continue;
-      hits.push_back(t);
+  auto consider = [&](const FaceTriangleRef& t) {
+    const std::array<Index, 3> k = fm.corners(t);
+    if (!in_circumball(store, k, c)) return;
+    if (collar.collar_triangle_piece(k[0], k[1], k[2]) != kNoIndex) return;
+    hits.push_back(t);
+  };
+  if (shared_->unresolved_face_points.empty()) {
+    // Candidates: the face triangles among the facets of c's cavity. The lower levels are
+    // drained, so every face triangle outside the collar is a face of the 3D mesh, and a
+    // circumball holding c then has one of its two tets in the cavity (nested caps).
+    for (const auto& f : shared_->cavity_face_facets(store, c, p.hint)) {
+      scratch_.clear();
+      fm.find_triangles(store, f.v[2], f.v[1], f.v[0], scratch_);
+      for (const FaceTriangleRef& t : scratch_) consider(t);
+    }
+  } else {
+    // A triangle whose split was dropped may not be a face of the 3D mesh: the face
+    // triangles at c's prospective neighbours (a circumball holding c and no vertex has a
+    // corner that would become c's neighbour: docs/collar.md).
+    for (Index u : shared_->prospective(store, c, p.hint)) {
+      scratch_.clear();
+      fm.triangles_at(store, u, scratch_);
+      for (const FaceTriangleRef& t : scratch_) consider(t);
     }
   }
   std::sort(hits.begin(), hits.end(), [](const FaceTriangleRef& x, const FaceTriangleRef& y) {
@@ -336,6 +359,21 @@ void QualityFaceLevel::inserted(const MeshStore& store, const Insertion& inserti
   // corners were vertices of v's cavity, all new neighbours).
   const Index v = insertion.vertex;
   const Vec3 pv = store.point(v);
+  if (const auto* facets = shared_->facets_of_insertion(store, v)) {
+    // The same triangles from v's cavity (the facets of its tets): a triangle that was a
+    // mesh face either was inside the cavity (destroyed: count 2) or on its boundary, where
+    // only the new apex v can encroach it; a triangle that was not a mesh face is queued.
+    for (const auto& f : *facets) {
+      scratch_.clear();
+      fm.find_triangles(store, f.v[2], f.v[1], f.v[0], scratch_);
+      for (const FaceTriangleRef& t : scratch_) {
+        if (queued_.count(key(t))) continue;
+        if (f.count == 2 || in_circumball(store, fm.corners(t), pv) || fm.on_face(store, v, t.face))
+          push(store, t, false);
+      }
+    }
+    return;
+  }
   const auto& nbs = insertion.new_neighbors;
   for (Index u : nbs) {
     scratch_.clear();
@@ -375,7 +413,8 @@ void TetLevel::consider(const MeshStore& store, std::uint32_t tet) {
   e.ratio = tet_radius_edge_ratio(store, tet);
   if (!(e.ratio > options_.kappa)) return;
   e.tet = tet;
-  queue_.push(e);
+  queue_.push(e.ratio, e);
+  peak_queue_ = std::max<std::uint64_t>(peak_queue_, queue_.size());
 }
 
 bool TetLevel::alive(const MeshStore& store, const Entry& e) const {
@@ -399,8 +438,8 @@ bool TetLevel::exterior(const MeshStore& store, const Entry& e) {
 }
 
 void TetLevel::initialize(const MeshStore& store) {
-  queue_ = {};
-  collar_rejected_ = stale_ = degenerate_ = exterior_skipped_ = recheck_rounds_ = 0;
+  queue_.reset(options_.kappa);
+  collar_rejected_ = stale_ = degenerate_ = exterior_skipped_ = recheck_rounds_ = peak_queue_ = 0;
   rejected_.clear();
   collar_changed_ = false;
   locator_.reset();
@@ -411,7 +450,7 @@ void TetLevel::initialize(const MeshStore& store) {
 std::optional<Refinement> TetLevel::next(const MeshStore& store) {
   if (queue_.empty() && collar_changed_ && !rejected_.empty()) {
     // The collar simplices changed since these were rejected: look at them again.
-    for (const Entry& e : rejected_) queue_.push(e);
+    for (const Entry& e : rejected_) queue_.push(e.ratio, e);
     rejected_.clear();
     collar_changed_ = false;
     ++recheck_rounds_;
@@ -478,7 +517,7 @@ Conflict TetLevel::screen(const MeshStore& store, const Refinement& r) {
   return Conflict::none;
 }
 
-void TetLevel::defer() { queue_.push(last_); }
+void TetLevel::defer() { queue_.push(last_.ratio, last_); }
 
 void TetLevel::inserted(const MeshStore& store, const Insertion& insertion) {
   if (store.vertex(insertion.vertex).kind == VertexKind::collar) collar_changed_ = true;
@@ -490,6 +529,7 @@ void TetLevel::report(StageReport& report) const {
   report.add_counter("rejected: in a collar simplex circumball", collar_rejected_);
   report.add_counter("tets without a usable split point", degenerate_);
   report.add_counter("tet stale pops", stale_);
+  report.add_counter("tet queue peak", peak_queue_);
   report.add_counter("exterior tets skipped", exterior_skipped_);
   report.add_counter("recheck rounds of rejected tets", recheck_rounds_);
 }

@@ -23,8 +23,74 @@ void Stage3Shared::compute(const MeshStore& store, const Vec3& p, Index hint) {
       p, hint == kNoIndex ? Delaunay3::kNoVertex : static_cast<Delaunay3::VertexId>(hint), region);
   neighbors_.assign(region.vertices.begin(), region.vertices.end());
   duplicate_ = region.duplicate_of != Delaunay3::kNoVertex;
+  const Delaunay3& d = store.delaunay();
+  cavity_.clear();
+  for (Delaunay3::TetId t : region.tets) {
+    std::array<Index, 4> q;
+    for (int i = 0; i < 4; ++i) {
+      const Delaunay3::VertexId x = d.tet_vertex(t, i);
+      q[i] = x == Delaunay3::kInfinite ? kNoIndex : static_cast<Index>(x);
+    }
+    cavity_.push_back(q);
+  }
+  facets_valid_ = false;
   point_ = p;
   vertices_ = store.num_vertices();
+}
+
+void Stage3Shared::compute_facets(const MeshStore& store) {
+  facets_.clear();
+  auto on_faces = [&](Index x) {
+    return x != kNoIndex && store.vertex(x).owner.dim != FeatureDim::volume;
+  };
+  for (const auto& q : cavity_) {
+    bool on[4];
+    int n = 0;
+    for (int i = 0; i < 4; ++i) n += (on[i] = on_faces(q[i])) ? 1 : 0;
+    if (n < 3) continue;
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<Index, 3> f;
+      int k = 0;
+      bool ok = true;
+      for (int i = 0; i < 4 && ok; ++i) {
+        if (i == skip) continue;
+        ok = on[i];
+        f[k++] = q[i];
+      }
+      if (!ok) continue;
+      std::sort(f.begin(), f.end());
+      facets_.push_back({f, 1});
+    }
+  }
+  std::sort(facets_.begin(), facets_.end(),
+            [](const CavityFacet& x, const CavityFacet& y) { return x.v < y.v; });
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < facets_.size(); ++i) {
+    if (w > 0 && facets_[w - 1].v == facets_[i].v) {
+      ++facets_[w - 1].count;
+      continue;
+    }
+    facets_[w++] = facets_[i];
+  }
+  facets_.resize(w);
+  facets_valid_ = true;
+}
+
+const std::vector<Stage3Shared::CavityFacet>& Stage3Shared::cavity_face_facets(
+    const MeshStore& store, const Vec3& p, Index hint) {
+  compute(store, p, hint);
+  if (!facets_valid_) compute_facets(store);
+  return facets_;
+}
+
+const std::vector<Stage3Shared::CavityFacet>* Stage3Shared::facets_of_insertion(
+    const MeshStore& store, Index v) {
+  if (vertices_ + 1 != store.num_vertices() || v + 1 != store.num_vertices() ||
+      !(store.point(v) == point_) || duplicate_)
+    return nullptr;
+  // The vertex count is v's, so only v was inserted since the region was computed.
+  if (!facets_valid_) compute_facets(store);
+  return &facets_;
 }
 
 const std::vector<Index>& Stage3Shared::prospective(const MeshStore& store, const Vec3& p,

@@ -19,7 +19,8 @@
 //    levels (Proposition 2: it lies in a protecting disk or encroaches a subsegment) or,
 //    if neither vetoes it, dropped and counted. A tetrahedron circumcenter strictly inside
 //    such a circumball splits the triangle instead.
-//  - TetLevel: tetrahedra with radius-edge ratio > kappa, worst first; circumcenter split,
+//  - TetLevel: tetrahedra with radius-edge ratio > kappa, worst first (by buckets of 1/8
+//    octave of the ratio, oldest first within a bucket); circumcenter split,
 //    rejected when it lies in the circumball of a collar simplex (the paper's rejection
 //    rule), dropped when it is not strictly inside the enclosing box.
 // Establishes Theorem 4: at the end every tetrahedron with ratio > kappa has its
@@ -27,6 +28,7 @@
 // docs/collar.md ("Step 3") gives the candidate sets and why they are complete.
 #pragma once
 
+#include "modules/bucket_queue.hpp"
 #include "modules/options.hpp"
 #include "modules/refinement_stage.hpp"
 #include "modules/regions.hpp"
@@ -54,14 +56,35 @@ struct Stage3Shared {
   const std::vector<Index>& prospective(const MeshStore& store, const Vec3& p, Index hint);
   bool duplicate(const MeshStore& store, const Vec3& p, Index hint);
 
+  // A triangle of p's cavity (the tets whose circumball holds p) with its three corners on
+  // input faces (no volume vertex), as sorted store ids, and how many cavity tets have it
+  // as a facet: 2 = inside the cavity (inserting p destroys it), 1 = on its boundary.
+  struct CavityFacet {
+    std::array<Index, 3> v;
+    int count;
+  };
+  // The cavity facets of p (cached like prospective()). Every face triangle whose
+  // circumball strictly holds p is among them when it is a face of the 3D mesh (nested
+  // caps: that ball lies in the union of the circumballs of its two tets, so one of them
+  // is in the cavity); so is every face triangle that inserting p removes from the mesh.
+  const std::vector<CavityFacet>& cavity_face_facets(const MeshStore& store, const Vec3& p,
+                                                     Index hint);
+  // The cavity facets of the insertion of store vertex v when the last conflict region
+  // computed was that of v's point just before v was inserted; nullptr otherwise.
+  const std::vector<CavityFacet>* facets_of_insertion(const MeshStore& store, Index v);
+
   std::set<std::tuple<Index, double, double, double>> unresolved_face_points;
 
  private:
   void compute(const MeshStore& store, const Vec3& p, Index hint);
+  void compute_facets(const MeshStore& store);
   Vec3 point_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   std::size_t vertices_ = 0;
   std::vector<Index> neighbors_;
   bool duplicate_ = false;
+  std::vector<std::array<Index, 4>> cavity_;  // the cavity's tets (kNoIndex: infinite)
+  std::vector<CavityFacet> facets_;
+  bool facets_valid_ = false;
 };
 }  // namespace detail
 
@@ -269,12 +292,6 @@ class TetLevel : public RefinementLevel {
     std::array<Index, 4> v;  // sorted
     std::uint32_t tet;
   };
-  struct Before {  // worst ratio first, then by vertices
-    bool operator()(const Entry& x, const Entry& y) const {
-      if (x.ratio != y.ratio) return x.ratio < y.ratio;
-      return x.v > y.v;
-    }
-  };
   void consider(const MeshStore& store, std::uint32_t tet);
   bool alive(const MeshStore& store, const Entry& e) const;
   // QualityOptions::skip_exterior: whether e's centroid lies in the exterior or a hole,
@@ -294,10 +311,12 @@ class TetLevel : public RefinementLevel {
   bool collar_changed_ = false;
   std::uint64_t recheck_rounds_ = 0;
   std::shared_ptr<detail::Stage3Shared> shared_;
-  std::priority_queue<Entry, std::vector<Entry>, Before> queue_;
+  // Worst ratio first by buckets of 1/8 octave above kappa, oldest first within a bucket
+  // (modules/bucket_queue.hpp): O(1) per push and per stale pop.
+  BucketQueue<Entry> queue_;
   Entry last_{};
   std::vector<std::uint32_t> tets_;
-  std::uint64_t collar_rejected_ = 0, stale_ = 0, degenerate_ = 0;
+  std::uint64_t collar_rejected_ = 0, stale_ = 0, degenerate_ = 0, peak_queue_ = 0;
 };
 
 // RefinementStage "3": [CollarLevel, UnprotectedSubsegmentLevel, QualityFaceLevel,
