@@ -307,6 +307,7 @@ Conflict QualityFaceLevel::veto(const MeshStore& store, const Refinement& r) {
     // drained, so every face triangle outside the collar is a face of the 3D mesh, and a
     // circumball holding c then has one of its two tets in the cavity (nested caps).
     for (const auto& f : shared_->cavity_face_facets(store, c, p.hint)) {
+      if (!in_circumball(store, f.v, c)) continue;  // the geometry first: it is cheaper
       scratch_.clear();
       fm.find_triangles(store, f.v[2], f.v[1], f.v[0], scratch_);
       for (const FaceTriangleRef& t : scratch_) consider(t);
@@ -363,12 +364,15 @@ void QualityFaceLevel::inserted(const MeshStore& store, const Insertion& inserti
     // The same triangles from v's cavity (the facets of its tets): a triangle that was a
     // mesh face either was inside the cavity (destroyed: count 2) or on its boundary, where
     // only the new apex v can encroach it; a triangle that was not a mesh face is queued.
+    const bool v_in_volume = store.vertex(v).owner.dim == FeatureDim::volume;
     for (const auto& f : *facets) {
+      if (f.count != 2 && v_in_volume && !in_circumball(store, f.v, pv))
+        continue;  // on the boundary, not encroached by v, v on no face: unchanged
       scratch_.clear();
       fm.find_triangles(store, f.v[2], f.v[1], f.v[0], scratch_);
       for (const FaceTriangleRef& t : scratch_) {
         if (queued_.count(key(t))) continue;
-        if (f.count == 2 || in_circumball(store, fm.corners(t), pv) || fm.on_face(store, v, t.face))
+        if (f.count == 2 || in_circumball(store, f.v, pv) || fm.on_face(store, v, t.face))
           push(store, t, false);
       }
     }
