@@ -208,6 +208,45 @@ inline void scale(const Exp<T, N>& e, T b, Exp<T, K>& h) {
   h.n = scale_expansion(e.v, e.n, b, h.v);
 }
 
+// e = e in place with (usually far) fewer components (Shewchuk's COMPRESS, 1997, Sec.
+// 2.8): a pass from the largest component down accumulates with fast two-sums and keeps
+// a partial sum whenever the accumulation leaves a nonzero roundoff; a pass back up
+// renormalises those partial sums, keeping the nonzero roundoffs. The value is
+// unchanged (every step is an exact two-sum), the result is sorted by increasing
+// magnitude, has no zero components and is nonadjacent under round-to-even (hence
+// strongly nonoverlapping: a valid input of every operation here), and its largest
+// component approximates the value within one ulp of itself. Returns the new length.
+template <class T>
+inline int compress_expansion(T* e, int n) {
+  if (n <= 1) return n;
+  int bottom = n - 1;
+  T q = e[n - 1];
+  for (int i = n - 2; i >= 0; --i) {
+    T s, r;
+    fast_two_sum(q, e[i], s, r);
+    if (r != 0) {
+      e[bottom--] = s;  // bottom > i: e[i] and below are still unread
+      q = r;
+    } else {
+      q = s;
+    }
+  }
+  int top = 0;
+  for (int i = bottom + 1; i < n; ++i) {
+    T s, r;
+    fast_two_sum(e[i], q, s, r);
+    q = s;
+    if (r != 0) e[top++] = r;  // top < i: e[top] was read already
+  }
+  if (q != 0) e[top++] = q;
+  return top;
+}
+
+template <class T, int N>
+inline void compress(Exp<T, N>& e) {
+  e.n = compress_expansion(e.v, e.n);
+}
+
 // h = e * f: the sum of e scaled by each component of f.
 template <class T, int N, int M, int K>
 inline void multiply(const Exp<T, N>& e, const Exp<T, M>& f, Exp<T, K>& h) {

@@ -27,6 +27,7 @@
 #include <climits>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "kernels/expansion.hpp"
 
@@ -42,7 +43,7 @@ struct alignas(64) Counter {
   void reset() { value.store(0, std::memory_order_relaxed); }
 };
 Counter g_orient2d_exact, g_orient3d_exact, g_incircle_exact, g_insphere_exact,
-    g_perturbed_ties;
+    g_insphere_expansion, g_perturbed_ties;
 
 // ----------------------------------------------------------------------- bit ranges
 // top: exponent of the highest set bit; low: exponent of the lowest set bit, over all
@@ -153,7 +154,10 @@ struct Minors {
       for (int j = i + 1; j < P; ++j) minor2(p[i], p[j], m[i][j]);
     for (int i = 0; i < P; ++i)
       for (int j = i + 1; j < P; ++j)
-        for (int k = j + 1; k < P; ++k) orient2_from_minors(m[i][j], m[j][k], m[i][k], o[i][j][k]);
+        for (int k = j + 1; k < P; ++k) {
+          orient2_from_minors(m[i][j], m[j][k], m[i][k], o[i][j][k]);
+          detail::compress(o[i][j][k]);
+        }
   }
 };
 
@@ -249,10 +253,13 @@ inline int insphere_raw(const T* a, const T* b, const T* c, const T* d, const T*
     for (int i = 0; i < 5; ++i)
       if (i != skip) idx[m++] = i;
     orient3_from(mn, p, idx[0], idx[1], idx[2], idx[3], o3);
+    detail::compress(o3);
     const T s = (skip % 2 == 0) ? T(-1) : T(1);  // (-1)^((skip+1)+4)
     lift_times<T, 96, 3>(o3, p[skip], s, term);
+    detail::compress(term);
     // acc holds at most skip * 1152 components, so the sum fits in kMax.
     next->n = detail::expansion_sum(acc->v, acc->n, term.v, term.n, next->v);
+    detail::compress(*next);
     std::swap(acc, next);
   }
   return detail::sign_of(*acc);
@@ -414,14 +421,17 @@ inline void insphere_tr_exp(const double (*v)[3], Exp<double, 1152>& det) {
       if (i != skip) idx[n++] = i;
     Exp<double, 24> d, nd;
     det3_exp(m, v, idx[0], idx[1], idx[2], d);
+    detail::compress(d);
     Exp<double, 6> l;
     lift_exp<3>(v[skip], l);
+    detail::compress(l);
     if (skip % 2 == 0) {  // sign (-1)^((skip+1)+4)
       detail::negate(d, nd);
       detail::multiply(nd, l, t[skip]);
     } else {
       detail::multiply(d, l, t[skip]);
     }
+    detail::compress(t[skip]);
   }
   Exp<double, 576> s01, s23;
   detail::sum(t[0], t[1], s01);
@@ -603,8 +613,141 @@ inline int insphere_adaptive(const double (*q)[3]) {
   return decide(bexp, c1, adaptive_coefficient(5, 14) * perm);
 }
 
+// ----------------------------------------------------------------------- compensated
+// insphere's cheap second stage (docs/predicates.md, "Compensated"): the filter's
+// floating-point tree evaluated once more, now with every operation an error-free
+// transformation (two-sum, two-product) whose exact error e is carried, together with
+// the children's corrections, in a floating-point first-order correction c:
+//   leaf v = fl(p - q):  c = t = (p - q) - v (exact, two-diff);
+//   z = x +- y:          (z, e) = two_sum(x, +-y),   c_z = fl(fl(e + c_x) +- c_y);
+//   z = x * y:           (z, e) = two_product(x, y), c_z = fl(fl(e + fl(x c_y)) + fl(y c_x)).
+// With X the exact value of a node, x its computed value and d = X - x, sums give
+// d_z = e + d_x +- d_y exactly and products d_z = e + x d_y + y d_x + d_x d_y, so c_z
+// misses only the second-order d_x d_y and the roundings of c. Bounding, per node,
+// |d| <= g P and |d - c| <= b P (P the node's permanent: leaves |p - q|, sums add,
+// products multiply) gives the recurrences of Bound below (leaves: g = u, b = 0):
+//   sum:     g_z = G + u (1 + G),  b_z = B + gamma_2 (u (1 + G) + G + B)
+//            (G, B the larger of the children's g, b; |e| <= u |x +- y|);
+//   product: g_z = (1 + u)(1 + g_x)(1 + g_y) - 1,
+//            b_z = (1 + g_x) b_y + (1 + g_y) b_x + g_x g_y
+//                  + gamma_3 (u (1 + g_x)(1 + g_y) + (1 + g_x)(g_y + b_y) + (1 + g_y)(g_x + b_x)).
+// The same tree, instantiated with Bound, computes the root's b at compile time (about
+// 4e-30 = 180 u^2 for insphere). Then F = z + c + err with |err| <= b P, and the stage
+// decides if z + c (summed exactly) is farther than E = K P~ from zero, P~ the computed
+// permanent at |v| and K = b (1 + 2^-20) + 2^-300: the factor covers P <= (1 + u)^5 P~ /
+// (1 - u)^17 and the rounding of the compile-time recurrence, the 2^-300 the absolute
+// errors of underflowing correction products, each at most 2^-1075 times the cofactor
+// P_root / P_node <= 2^751 P_root when all nonzero |v|, |t| are at least 2^-150 (the
+// window kWindow5). The main values' two-products are exact in that window (every
+// degree-j value is a multiple of 2^(-202 j) >= 2^-1074, magnitudes below 2^920).
+// It fails only within ~200 u^2 P of zero: exact zeros, and nothing much else.
+struct Compensated {
+  double x, c;  // computed value and first-order correction
+};
+inline Compensated operator+(Compensated a, Compensated b) {
+  Compensated z;
+  double e;
+  detail::two_sum(a.x, b.x, z.x, e);
+  z.c = (e + a.c) + b.c;
+  return z;
+}
+inline Compensated operator-(Compensated a, Compensated b) {
+  Compensated z;
+  double e;
+  detail::two_sum(a.x, -b.x, z.x, e);
+  z.c = (e + a.c) - b.c;
+  return z;
+}
+inline Compensated operator*(Compensated a, Compensated b) {
+  Compensated z;
+  double e;
+  detail::two_product(a.x, b.x, z.x, e);
+  z.c = (e + a.x * b.c) + b.x * a.c;
+  return z;
+}
+
+// The error recurrences, evaluated at compile time. gamma_k is rounded up
+// (k u (1 + 2^-40) > k u / (1 - k u)).
+struct Bound {
+  double g, b;
+};
+constexpr double kU = 0x1p-53;
+constexpr double kGamma2 = detail::filter_coefficient(2);
+constexpr double kGamma3 = detail::filter_coefficient(3);
+constexpr Bound operator+(Bound x, Bound y) {
+  const double G = x.g > y.g ? x.g : y.g, B = x.b > y.b ? x.b : y.b;
+  return {G + kU * (1 + G), B + kGamma2 * (kU * (1 + G) + G + B)};
+}
+constexpr Bound operator-(Bound x, Bound y) { return x + y; }
+constexpr Bound operator*(Bound x, Bound y) {
+  return {(1 + kU) * (1 + x.g) * (1 + y.g) - 1,
+          (1 + x.g) * y.b + (1 + y.g) * x.b + x.g * y.g +
+              kGamma3 * (kU * (1 + x.g) * (1 + y.g) + (1 + x.g) * (y.g + y.b) +
+                         (1 + y.g) * (x.g + x.b))};
+}
+
+// The permanent: the same tree on |v| with subtractions as additions.
+struct Permanent {
+  double p;
+};
+constexpr Permanent operator+(Permanent x, Permanent y) { return {x.p + y.p}; }
+constexpr Permanent operator-(Permanent x, Permanent y) { return {x.p + y.p}; }
+constexpr Permanent operator*(Permanent x, Permanent y) { return {x.p * y.p}; }
+
+// insphere's determinant of the differences v_i = p_i - p_4 (the filter's tree):
+//   (L_3 abc - L_2 dab) + (L_1 cda - L_0 bcd), L_i = (x_i^2 + y_i^2) + z_i^2.
+template <class N>
+constexpr N insphere_tree(const N (&v)[4][3]) {
+  auto minor = [&](int i, int j) { return v[i][0] * v[j][1] - v[j][0] * v[i][1]; };
+  const N ab = minor(0, 1), bc = minor(1, 2), cd = minor(2, 3);
+  const N da = minor(3, 0), ac = minor(0, 2), bd = minor(1, 3);
+  const N abc = (v[0][2] * bc - v[1][2] * ac) + v[2][2] * ab;
+  const N bcd = (v[1][2] * cd - v[2][2] * bd) + v[3][2] * bc;
+  const N cda = (v[2][2] * da + v[3][2] * ac) + v[0][2] * cd;
+  const N dab = (v[3][2] * ab + v[0][2] * bd) + v[1][2] * da;
+  auto lift = [&](int i) { return (v[i][0] * v[i][0] + v[i][1] * v[i][1]) + v[i][2] * v[i][2]; };
+  return (lift(3) * abc - lift(2) * dab) + (lift(1) * cda - lift(0) * bcd);
+}
+
+constexpr Bound insphere_root_bound() {
+  const Bound leaf{kU, 0};
+  const Bound v[4][3] = {{leaf, leaf, leaf}, {leaf, leaf, leaf}, {leaf, leaf, leaf},
+                         {leaf, leaf, leaf}};
+  return insphere_tree(v);
+}
+constexpr double kInsphereCompensated = insphere_root_bound().b * (1 + 0x1p-20) + 0x1p-300;
+static_assert(kInsphereCompensated < 256 * kU * kU);
+
+// +1 / -1 if decided, 0 if not (or if the coordinates do not fit the window).
+inline int insphere_compensated(const double* const* pts) {
+  BitRange r;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 3; ++j) include(r, pts[i][j]);
+  int k = 0;
+  if (r.empty() || !scaling_for(r, kRange5, k)) return 0;
+  double q[5][3];
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 3; ++j) q[i][j] = k == 0 ? pts[i][j] : std::ldexp(pts[i][j], k);
+  Split<5, 3> s(q);
+  if (!s.fit(kWindow5)) return 0;
+  Compensated v[4][3];
+  Permanent a[4][3];
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) {
+      v[i][j] = {s.v[i][j], s.t[i][j]};
+      a[i][j] = {std::fabs(s.v[i][j])};
+    }
+  const Compensated f = insphere_tree(v);
+  const double e = kInsphereCompensated * insphere_tree(a).p;
+  Exp<double, 1> z;
+  z.n = 0;
+  if (f.x != 0) z.v[z.n++] = f.x;
+  return decide(z, f.c, e);
+}
+
 // The translated stages: returns false (and leaves s alone) if some difference is
 // inexact or the differences' range admits no safe scaling.
+// With tr = nullptr only the floating-point formula runs (false if the span is wide).
 template <int P, int Dim, class Fp, class Tr>
 inline bool try_translated(const double* const* pts, DoubleRange ok, int exact_span, Fp&& fp,
                            Tr&& tr, int& s) {
@@ -617,8 +760,16 @@ inline bool try_translated(const double* const* pts, DoubleRange ok, int exact_s
   int k = 0;
   if (!scaling_for(df.range, ok, k)) return false;
   df.scale(k);
-  s = span(df.range) <= exact_span ? fp(df.v) : tr(df.v);
-  return true;
+  if (span(df.range) <= exact_span) {
+    s = fp(df.v);
+    return true;
+  }
+  if constexpr (std::is_null_pointer_v<std::remove_cvref_t<Tr>>) {
+    return false;
+  } else {
+    s = tr(df.v);
+    return true;
+  }
 }
 
 inline Sign to_sign(int s) { return s > 0 ? Sign::positive : s < 0 ? Sign::negative : Sign::zero; }
@@ -725,6 +876,13 @@ Sign insphere_exact(const double* a, const double* b, const double* c, const dou
   int t = 0;
   if (try_translated<5, 3>(
           pts, kRange5, kExactSpan5, [](const double(*v)[3]) { return insphere_fp(v); },
+          nullptr, t))
+    return to_sign(t);
+  t = insphere_compensated(pts);
+  if (t != 0) return to_sign(t);
+  g_insphere_expansion.bump();
+  if (try_translated<5, 3>(
+          pts, kRange5, kExactSpan5, [](const double(*v)[3]) { return insphere_fp(v); },
           [](const double(*v)[3]) { return insphere_tr(v); }, t))
     return to_sign(t);
   return evaluate<5, 3>(
@@ -798,6 +956,7 @@ PredicateCounters predicate_counters() {
   c.orient3d_exact = g_orient3d_exact.get();
   c.incircle_exact = g_incircle_exact.get();
   c.insphere_exact = g_insphere_exact.get();
+  c.insphere_expansion = g_insphere_expansion.get();
   c.perturbed_ties = g_perturbed_ties.get();
   return c;
 }
@@ -807,6 +966,7 @@ void reset_predicate_counters() {
   g_orient3d_exact.reset();
   g_incircle_exact.reset();
   g_insphere_exact.reset();
+  g_insphere_expansion.reset();
   g_perturbed_ties.reset();
 }
 

@@ -627,3 +627,91 @@ TEST_CASE("predicate counters sum the exact calls of all threads") {
   for (int w : wrong) CHECK(w == 0);
   CHECK(sharpmesh::predicate_counters().orient3d_exact == std::uint64_t(kThreads) * kCalls);
 }
+
+TEST_CASE("insphere: the compensated stage decides second-order tangential moves, with tails") {
+  // Four integer points on the sphere |p| = 25 and its pole (0, 0, 25), moved along the
+  // tangent plane by delta: the determinant is -orient3d(a,b,c,d) * delta^2 (up to the
+  // constant), i.e. second order in delta, so for delta = 2^-20..2^-40 it lies far below
+  // the filter's bound but above the compensated stage's ~200 u^2 P; from delta ~ 2^-46
+  // on it is below that and the expansions must decide. A full-mantissa delta makes the
+  // differences inexact (tails), a power of two keeps them exact. Scaled by 2^k and
+  // moved by a dyadic translation; every sign is compared with GMP.
+  Rng rng(31);
+  const P3 base[4] = {{15, 20, 0}, {20, 0, 15}, {0, -15, 20}, {-12, 16, 15}};
+  int compensated = 0, expansion = 0;
+  for (int j = 20; j <= 64; ++j) {
+    for (int variant = 0; variant < 16; ++variant) {
+      const bool full = variant & 1, along_y = variant & 2, negative = variant & 4,
+                 swapped = variant & 8;
+      const double frac = full ? rng.uniform(1.0, 2.0) : 1.0;
+      const double delta = std::ldexp(negative ? -frac : frac, -j);
+      for (const int k : {0, 300, -300, 150}) {
+        for (const bool translate : {false, true}) {
+          const P3 offset = translate ? P3{0.125, -0.75, 0.3125} : P3{0, 0, 0};
+          std::array<P3, 5> p;
+          for (int i = 0; i < 4; ++i)
+            for (int c = 0; c < 3; ++c) p[i][c] = std::ldexp(base[i][c] + offset[c], k);
+          const P3 e = {along_y ? 0 : delta, along_y ? delta : 0, 25};
+          for (int c = 0; c < 3; ++c) p[4][c] = std::ldexp(e[c] + offset[c], k);
+          if (swapped) std::swap(p[0], p[1]);
+          const double *a = p[0].data(), *b = p[1].data(), *c = p[2].data(), *d = p[3].data(),
+                       *x = p[4].data();
+          sharpmesh::reset_predicate_counters();
+          const int got = si(sharpmesh::insphere(a, b, c, d, x));
+          const sharpmesh::PredicateCounters n = sharpmesh::predicate_counters();
+          const int want = ref_insphere(a, b, c, d, x);
+          REQUIRE(got == want);
+          // e moved off the sphere, outside it (the translation may round tiny deltas away)
+          if (!translate || j <= 48) CHECK(want == (swapped ? 1 : -1));
+          CHECK(n.insphere_exact == 1);
+          if (!translate) {
+            // The regimes, measured by the stage counters: compensated up to 2^-40
+            // (the filter fails from ~2^-20), expansions from 2^-50.
+            if (j <= 40) CHECK(n.insphere_expansion == 0);
+            if (j >= 50) CHECK(n.insphere_expansion == 1);
+          }
+          (n.insphere_expansion == 0 ? compensated : expansion)++;
+        }
+      }
+    }
+  }
+  CHECK(compensated > 1000);
+  CHECK(expansion > 1000);
+}
+
+TEST_CASE("insphere: the compensated stage near its bound agrees with exact arithmetic") {
+  // Random spheres with points rounded onto them, then one point replaced by a
+  // combination that is cospherical up to a random second-order amount: the stage
+  // decides or hands over, and either way the sign must be exact.
+  Rng rng(32);
+  int decided = 0, handed_over = 0;
+  for (int it = 0; it < 4000; ++it) {
+    const double s = kScales[it % std::size(kScales)];
+    const P3 ctr = rng.point(s);
+    const double r = s * rng.uniform(0.1, 1.0);
+    std::array<P3, 5> sp;
+    for (auto& p : sp) {
+      const double th = rng.uniform(0, 6.283185307179586), ph = rng.uniform(-1.5, 1.5);
+      p = {ctr[0] + r * std::cos(th) * std::cos(ph), ctr[1] + r * std::sin(th) * std::cos(ph),
+           ctr[2] + r * std::sin(ph)};
+    }
+    // The fifth point: the first moved by t = 2^-(25..62) r along (the rounding of) a
+    // tangent direction w = (p - ctr) x z / |..| of the sphere: the determinant is then
+    // ~ (t/r)^2 P plus first-order terms of the roundings, ~ u (t/r) P.
+    const double nx = sp[0][0] - ctr[0], ny = sp[0][1] - ctr[1];
+    const double nl = std::hypot(nx, ny);
+    if (nl < 1e-3 * r) continue;
+    const double t = std::ldexp(r, -rng.integer(25, 62)) * rng.uniform(-1, 1);
+    sp[4] = {sp[0][0] + t * (ny / nl), sp[0][1] - t * (nx / nl), sp[0][2]};
+    sharpmesh::reset_predicate_counters();
+    const int got = si(sharpmesh::insphere(sp[0].data(), sp[1].data(), sp[2].data(),
+                                           sp[3].data(), sp[4].data()));
+    REQUIRE(got == ref_insphere(sp[0].data(), sp[1].data(), sp[2].data(), sp[3].data(),
+                                sp[4].data()));
+    const auto n = sharpmesh::predicate_counters();
+    if (n.insphere_exact == 1) (n.insphere_expansion == 0 ? decided : handed_over)++;
+  }
+  MESSAGE("compensated decided " << decided << ", handed over " << handed_over);
+  CHECK(decided > 100);
+  CHECK(handed_over > 100);
+}
