@@ -631,16 +631,20 @@ inline int insphere_adaptive(const double (*q)[3]) {
 //   product: g_z = (1 + u)(1 + g_x)(1 + g_y) - 1,
 //            b_z = (1 + g_x) b_y + (1 + g_y) b_x + g_x g_y
 //                  + gamma_3 (u (1 + g_x)(1 + g_y) + (1 + g_x)(g_y + b_y) + (1 + g_y)(g_x + b_x)).
-// The same tree, instantiated with Bound, computes the root's b at compile time (about
-// 4e-30 = 180 u^2 for insphere). Then F = z + c + err with |err| <= b P, and the stage
-// decides if z + c (summed exactly) is farther than E = K P~ from zero, P~ the computed
-// permanent at |v| and K = b (1 + 2^-20) + 2^-300: the factor covers P <= (1 + u)^5 P~ /
-// (1 - u)^17 and the rounding of the compile-time recurrence, the 2^-300 the absolute
-// errors of underflowing correction products, each at most 2^-1075 times the cofactor
-// P_root / P_node <= 2^751 P_root when all nonzero |v|, |t| are at least 2^-150 (the
-// window kWindow5). The main values' two-products are exact in that window (every
-// degree-j value is a multiple of 2^(-202 j) >= 2^-1074, magnitudes below 2^920).
-// It fails only within ~200 u^2 P of zero: exact zeros, and nothing much else.
+// (|d_z| <= |e| + |X_x d_y| + |y d_x| for products; the rounding of c is gamma_2 resp.
+// gamma_3 times the sum of its terms' magnitudes.) The same tree, instantiated with
+// Bound, computes the root's g = 16 u and b = 242 u^2 at compile time. Then
+// F = z + c + err with |err| <= b P, and the stage decides if z + c (summed exactly) is
+// farther than E = fl(K P~) from zero, P~ the permanent computed in floating point at
+// |v| and K = b (1 + 2^-20) + 2^-300: the factor covers P <= P~ / (1 - u)^13 (five
+// leaves |p - q| <= |v| / (1 - u) per monomial, eight roundings in P~), the rounding of
+// E and of the compile-time recurrence; the 2^-300 covers the absolute errors of
+// underflowing correction products, each at most 2^-1075 times its cofactor
+// <= 2 P_root / P_node <= 2^752 P_root, since all nonzero |v|, |t| are at least 2^-150
+// (the window kWindow5) and P_node = 0 means the node and its correction are exactly 0.
+// The main values' two-products are exact in that window (every degree-j value is a
+// multiple of 2^(-202 j) >= 2^-1074, magnitudes stay below 2^920). The stage fails
+// only within ~250 u^2 P of zero: exact zeros, and nothing much else.
 struct Compensated {
   double x, c;  // computed value and first-order correction
 };
@@ -667,23 +671,30 @@ inline Compensated operator*(Compensated a, Compensated b) {
 }
 
 // The error recurrences, evaluated at compile time. gamma_k is rounded up
-// (k u (1 + 2^-40) > k u / (1 - k u)).
+// (k u (1 + 2^-40) > k u / (1 - k u)). Products (1 + a) b are expanded to b + a b: in
+// double, 1 + u would round to 1. All terms are positive, so the compile-time roundings
+// lose at most ~100 u relatively, which the factor 1 + 2^-20 below covers.
 struct Bound {
   double g, b;
 };
 constexpr double kU = 0x1p-53;
 constexpr double kGamma2 = detail::filter_coefficient(2);
 constexpr double kGamma3 = detail::filter_coefficient(3);
+constexpr double one_plus_times(double a, double b) { return b + a * b; }  // (1 + a) b
 constexpr Bound operator+(Bound x, Bound y) {
   const double G = x.g > y.g ? x.g : y.g, B = x.b > y.b ? x.b : y.b;
-  return {G + kU * (1 + G), B + kGamma2 * (kU * (1 + G) + G + B)};
+  const double e = kU + kU * G;  // u (1 + G) bounds |e| / P
+  return {G + e, B + kGamma2 * (e + G + B)};
 }
 constexpr Bound operator-(Bound x, Bound y) { return x + y; }
 constexpr Bound operator*(Bound x, Bound y) {
-  return {(1 + kU) * (1 + x.g) * (1 + y.g) - 1,
-          (1 + x.g) * y.b + (1 + y.g) * x.b + x.g * y.g +
-              kGamma3 * (kU * (1 + x.g) * (1 + y.g) + (1 + x.g) * (y.g + y.b) +
-                         (1 + y.g) * (x.g + x.b))};
+  const double gg = x.g * y.g;
+  const double prod = x.g + y.g + gg;           // (1 + g_x)(1 + g_y) - 1
+  const double e = kU + kU * prod;              // u (1 + g_x)(1 + g_y) bounds |e| / P
+  const double cy = one_plus_times(x.g, y.g + y.b);  // bounds |x c_y| / P
+  const double cx = one_plus_times(y.g, x.g + x.b);  // bounds |y c_x| / P
+  return {prod + e,
+          one_plus_times(x.g, y.b) + one_plus_times(y.g, x.b) + gg + kGamma3 * (e + cy + cx)};
 }
 
 // The permanent: the same tree on |v| with subtractions as additions.
@@ -716,7 +727,7 @@ constexpr Bound insphere_root_bound() {
   return insphere_tree(v);
 }
 constexpr double kInsphereCompensated = insphere_root_bound().b * (1 + 0x1p-20) + 0x1p-300;
-static_assert(kInsphereCompensated < 256 * kU * kU);
+static_assert(kInsphereCompensated > 242 * kU * kU && kInsphereCompensated < 243 * kU * kU);
 
 // +1 / -1 if decided, 0 if not (or if the coordinates do not fit the window).
 inline int insphere_compensated(const double* const* pts) {
