@@ -14,6 +14,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include <tbb/blocked_range.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -1852,34 +1853,92 @@ bool Delaunay3::is_valid(std::string* why) const {
     return fail("infinite vertex's incident tet is not an infinite tet");
   // Stars: every vertex's incident tet contains it, and its star (tets reached around it
   // across faces containing it) holds every tet containing it: the link is connected.
-  std::vector<TetId> star;
-  std::size_t sum_deg = 0, inf_deg = 0;
-  std::vector<VertexId> nb;
-  for (VertexId w = 0; w < num_vertices_; ++w) {
-    const TetId t = vertex_tet_[w];
-    if (t >= num_tet_slots_ || !is_alive(t) || tet_index(t, w) < 0)
+  // One walk per vertex gives its star and its neighbours. Vertices and then tets are
+  // checked in parallel; the failure reported is the one at the smallest vertex (tet)
+  // id, so the verdict and the message do not depend on the number of threads.
+  auto first_failure = [](std::size_t n, auto&& failing) {
+    std::atomic<std::size_t> first{n};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 2048),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                          if (i >= first.load(std::memory_order_relaxed)) return;
+                          if (!failing(i)) continue;
+                          std::size_t cur = first.load();
+                          while (i < cur && !first.compare_exchange_weak(cur, i)) {
+                          }
+                          return;
+                        }
+                      });
+    return first.load();
+  };
+  // 0: fine; 1: the incident tet does not contain w; 2: star size != count. Adds w's
+  // neighbours (the infinite vertex included) to `deg` and 1 to `inf` if it has kInf.
+  auto check_star = [&](VertexId w, std::size_t& deg, std::size_t& inf, std::size_t& star_size) {
+    const TetId t0 = vertex_tet_[w];
+    if (t0 >= num_tet_slots_ || !is_alive(t0) || tet_index(t0, w) < 0) return 1;
+    QueryScratch& s = query_scratch();
+    s.marks.clear();
+    std::vector<TetId>& stack = s.stack;
+    thread_local std::vector<VertexId> nb;
+    nb.clear();
+    stack.clear();
+    stack.push_back(t0);
+    s.marks.set(t0, 1);
+    star_size = 0;
+    while (!stack.empty()) {
+      const TetId t = stack.back();
+      stack.pop_back();
+      ++star_size;
+      const Tet& T = tets_[t];
+      for (int j = 0; j < 4; ++j) {
+        if (T.v[j] == w) continue;
+        nb.push_back(T.v[j]);
+        const TetId u = (T.n[j] & kMask) >> 2;
+        if (s.marks.get(u) != 0) continue;
+        s.marks.set(u, 1);
+        stack.push_back(u);
+      }
+    }
+    if (star_size != count[w]) return 2;
+    std::sort(nb.begin(), nb.end());
+    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+    deg += nb.size();
+    if (nb.back() == kInf) ++inf;  // kInf is the largest id
+    return 0;
+  };
+  std::atomic<std::size_t> sum_deg_all{0}, inf_deg_all{0};
+  const std::size_t bad_vertex = first_failure(num_vertices_, [&](std::size_t i) {
+    std::size_t deg = 0, inf = 0, size = 0;
+    const int e = check_star(static_cast<VertexId>(i), deg, inf, size);
+    sum_deg_all += deg;
+    inf_deg_all += inf;
+    return e != 0;
+  });
+  if (bad_vertex < num_vertices_) {
+    const auto w = static_cast<VertexId>(bad_vertex);
+    std::size_t deg = 0, inf = 0, size = 0;
+    if (check_star(w, deg, inf, size) == 1)
       return fail("vertex " + std::to_string(w) + ": incident tet does not contain it");
-    incident_tets(w, star, true);
-    if (star.size() != count[w])
-      return fail("vertex " + std::to_string(w) + ": star has " + std::to_string(star.size()) +
-                  " tets, " + std::to_string(count[w]) + " contain it");
-    neighbors(w, nb, true);
-    sum_deg += nb.size();
-    if (std::binary_search(nb.begin(), nb.end(), kInf)) ++inf_deg;
+    return fail("vertex " + std::to_string(w) + ": star has " + std::to_string(size) +
+                " tets, " + std::to_string(count[w]) + " contain it");
   }
+  const std::size_t sum_deg = sum_deg_all.load(), inf_deg = inf_deg_all.load();
   // Euler characteristic of the 3-sphere: V - E + F - T = 0 with F = 2T.
   const std::size_t V = num_vertices_ + 1;
   if ((sum_deg + inf_deg) % 2 != 0 || (sum_deg + inf_deg) / 2 != V + alive)
     return fail("Euler characteristic is not that of the 3-sphere");
   // Empty (perturbed) spheres: across every face, the opposite vertex is not in conflict
   // with the tet, by the exact rule insertion uses (hull convexity included).
-  for (TetId t = 0; t < num_tet_slots_; ++t) {
-    if (!is_alive(t)) continue;
+  // 0: fine; 1: a vertex inside the circumsphere; 2: inside the perturbed one; 3: hull not
+  // convex; 4: coplanar hull faces not Delaunay. `at` receives the offending vertex.
+  auto check_spheres = [&](TetId t, VertexId& at) {
+    if (!is_alive(t)) return 0;
     const Tet& T = tets_[t];
     for (int i = 0; i < 4; ++i) {
       const TetId u = tet_neighbor(t, i);
       const VertexId x = tets_[u].v[tet_neighbor_face(t, i)];
       if (x == kInf) continue;  // t finite, u infinite: a hull face (checked from u)
+      at = x;
       const double* px = point_data(x);
       if (T.v[3] != kInf) {
         // Between two finite tets the test is one determinant of the same five points,
@@ -1887,26 +1946,41 @@ bool Delaunay3::is_valid(std::string* why) const {
         if (u < t && tets_[u].v[3] != kInf) continue;
         const Sign s = insphere(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]),
                                 point_data(T.v[3]), px);
-        if (s == Sign::positive)
-          return fail(ts + std::to_string(t) + ": vertex " + std::to_string(x) +
-                      " inside its circumsphere");
+        if (s == Sign::positive) return 1;
         if (s == Sign::zero &&
             insphere_perturbed(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]),
                                point_data(T.v[3]), px) != Sign::negative)
-          return fail(ts + std::to_string(t) + ": vertex " + std::to_string(x) +
-                      " inside its perturbed circumsphere");
+          return 2;
       } else {
         const Sign o = orient3d(point_data(T.v[0]), point_data(T.v[1]), point_data(T.v[2]), px);
-        if (o == Sign::positive)
-          return fail(ts + std::to_string(t) + ": hull not convex at vertex " +
-                      std::to_string(x));
+        if (o == Sign::positive) return 3;
         if (o == Sign::zero) {
           const Tet& U = tets_[tet_neighbor(t, 3)];
           if (insphere_perturbed(point_data(U.v[0]), point_data(U.v[1]), point_data(U.v[2]),
                                  point_data(U.v[3]), px) != Sign::negative)
-            return fail(ts + std::to_string(t) + ": coplanar hull faces not Delaunay");
+            return 4;
         }
       }
+    }
+    return 0;
+  };
+  const std::size_t bad_tet = first_failure(num_tet_slots_, [&](std::size_t i) {
+    VertexId at = 0;
+    return check_spheres(static_cast<TetId>(i), at) != 0;
+  });
+  if (bad_tet < num_tet_slots_) {
+    const auto t = static_cast<TetId>(bad_tet);
+    VertexId x = 0;
+    switch (check_spheres(t, x)) {
+      case 1:
+        return fail(ts + std::to_string(t) + ": vertex " + std::to_string(x) +
+                    " inside its circumsphere");
+      case 2:
+        return fail(ts + std::to_string(t) + ": vertex " + std::to_string(x) +
+                    " inside its perturbed circumsphere");
+      case 3:
+        return fail(ts + std::to_string(t) + ": hull not convex at vertex " + std::to_string(x));
+      default: return fail(ts + std::to_string(t) + ": coplanar hull faces not Delaunay");
     }
   }
   return true;

@@ -222,6 +222,11 @@ class Delaunay3 {
   // property of every face, hull faces included (convexity of the hull, and coplanar hull
   // faces Delaunay within their plane). On failure returns false and says why.
   bool is_valid(std::string* why = nullptr) const;
+  // For tests of is_valid only: moves vertex v to p without touching the tets (the
+  // triangulation is then generally no longer Delaunay, or not even valid).
+  void move_vertex_for_testing(VertexId v, const Vec3& p) {
+    for (int i = 0; i < 3; ++i) points_[3 * static_cast<std::size_t>(v) + i] = p[i];
+  }
 
   MemoryStats memory_stats() const;
 

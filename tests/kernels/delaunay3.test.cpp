@@ -19,6 +19,8 @@
 
 #include "kernels/predicates.hpp"
 
+#include <tbb/task_arena.h>
+
 using sharpmesh::Delaunay3;
 using sharpmesh::Sign;
 using sharpmesh::Vec3;
@@ -533,5 +535,66 @@ TEST_CASE("find_facet finds every face, in both orientations, and no non-face") 
     }
     CHECK(non_faces > 1000);
     CHECK(d.find_facet(0, 0, 1) == Delaunay3::kNoTet);
+  }
+}
+
+TEST_CASE("find_edge finds every edge from either endpoint, and no non-edge") {
+  const std::vector<Vec3> pts = random_points(300, 21);
+  const Delaunay3 d(pts);
+  std::set<std::pair<Delaunay3::VertexId, Delaunay3::VertexId>> edges;
+  d.for_each_finite_tet([&](Delaunay3::TetId t) {
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const auto a = d.tet_vertex(t, i), b = d.tet_vertex(t, j);
+        edges.insert({std::min(a, b), std::max(a, b)});
+      }
+  });
+  for (const auto& [a, b] : edges) {
+    for (const auto& [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
+      const Delaunay3::TetId t = d.find_edge(x, y);
+      REQUIRE(t != Delaunay3::kNoTet);
+      CHECK(d.tet_index(t, x) >= 0);
+      CHECK(d.tet_index(t, y) >= 0);
+    }
+  }
+  std::size_t non_edges = 0;
+  for (Delaunay3::VertexId a = 0; a < 60; ++a)
+    for (Delaunay3::VertexId b = 0; b < 60; ++b) {
+      if (a == b) continue;
+      const bool is_edge = edges.count({std::min(a, b), std::max(a, b)}) != 0;
+      CHECK((d.find_edge(a, b) != Delaunay3::kNoTet) == is_edge);
+      non_edges += is_edge ? 0 : 1;
+    }
+  CHECK(non_edges > 1000);
+  CHECK(d.find_edge(3, 3) == Delaunay3::kNoTet);
+}
+
+TEST_CASE("is_valid catches a vertex moved out of Delaunay position, with the same message on 1 and 2 threads") {
+  const std::vector<Vec3> pts = random_points(2000, 33);
+  std::string first;
+  for (const int threads : {1, 2}) {
+    CAPTURE(threads);
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+      Delaunay3 d(pts);
+      REQUIRE(check_valid(d) == "ok");
+      // A small move keeps the orientations and breaks an empty sphere; a large one
+      // flips a tet.
+      const Delaunay3::VertexId v = 1000;
+      const Vec3 p = d.point(v);
+      std::vector<Delaunay3::VertexId> nb;
+      d.neighbors(v, nb);
+      REQUIRE(!nb.empty());
+      const Vec3 q = d.point(nb.front());
+      d.move_vertex_for_testing(v, p + 0.6 * (q - p));
+      const std::string why = check_valid(d);
+      CHECK(why != "ok");
+      if (threads == 1)
+        first = why;
+      else
+        CHECK(why == first);
+      d.move_vertex_for_testing(v, p);
+      CHECK(check_valid(d) == "ok");
+    });
   }
 }
