@@ -161,8 +161,34 @@ int FaceTriangulation::dimension() const {
 }
 
 FaceTriangulation::VertexId FaceTriangulation::find_vertex(GlobalId id) const {
-  const auto it = by_gid_.find(id);
-  return it == by_gid_.end() ? kNoVertex : it->second;
+  return by_gid_.find(id);
+}
+
+FaceTriangulation::VertexId FaceTriangulation::GidMap::find(GlobalId id) const {
+  if (slots_.empty() || id == kNoGlobalId) return kNoVertex;
+  for (std::size_t i = slot_of(id);; i = (i + 1) & (slots_.size() - 1)) {
+    const std::uint64_t e = slots_[i];
+    if (e == kEmpty) return kNoVertex;
+    if (static_cast<GlobalId>(e >> 32) == id) return static_cast<VertexId>(e & 0xFFFFFFFFu);
+  }
+}
+
+void FaceTriangulation::GidMap::emplace(GlobalId id, VertexId v) {
+  if (id == kNoGlobalId || find(id) != kNoVertex) return;
+  if (2 * (size_ + 1) > slots_.size()) {
+    std::vector<std::uint64_t> old(std::max<std::size_t>(16, 2 * slots_.size()), kEmpty);
+    old.swap(slots_);
+    for (const std::uint64_t e : old) {
+      if (e == kEmpty) continue;
+      std::size_t i = slot_of(static_cast<GlobalId>(e >> 32));
+      while (slots_[i] != kEmpty) i = (i + 1) & (slots_.size() - 1);
+      slots_[i] = e;
+    }
+  }
+  std::size_t i = slot_of(id);
+  while (slots_[i] != kEmpty) i = (i + 1) & (slots_.size() - 1);
+  slots_[i] = (std::uint64_t(id) << 32) | v;
+  ++size_;
 }
 
 TriangleId FaceTriangulation::new_tri(VertexId a, VertexId b, VertexId c) {
@@ -233,7 +259,54 @@ FaceTriangulation::VertexId FaceTriangulation::add_vertex(const Vec2& q, GlobalI
   gid_.push_back(id);
   vtri_.push_back(kNoTriangle);
   if (id != kNoGlobalId) by_gid_.emplace(id, v);
+  grid_add(v);
   return v;
+}
+
+std::size_t FaceTriangulation::grid_cell(const double* q) const {
+  const double fx = (q[0] - grid_x0_) * grid_inv_, fy = (q[1] - grid_y0_) * grid_inv_;
+  // Clamped (points inserted after the rebuild may lie outside its box); NaN-free since
+  // coordinates are finite.
+  const auto clamp = [](double f, std::uint32_t n) {
+    return f <= 0 ? std::uint32_t{0}
+                  : f >= static_cast<double>(n - 1) ? n - 1 : static_cast<std::uint32_t>(f);
+  };
+  return std::size_t(clamp(fy, grid_ny_)) * grid_nx_ + clamp(fx, grid_nx_);
+}
+
+void FaceTriangulation::grid_add(VertexId v) {
+  const std::size_t n = gid_.size();
+  if (n < grid_rebuild_at_) {
+    if (!grid_.empty()) grid_[grid_cell(pt(v))] = v;
+    return;
+  }
+  // Rebuild for about 2 vertices per cell (4 when the count has doubled again).
+  double x0 = xy_[0], x1 = xy_[0], y0 = xy_[1], y1 = xy_[1];
+  for (std::size_t k = 1; k < n; ++k) {
+    x0 = std::min(x0, xy_[2 * k]);
+    x1 = std::max(x1, xy_[2 * k]);
+    y0 = std::min(y0, xy_[2 * k + 1]);
+    y1 = std::max(y1, xy_[2 * k + 1]);
+  }
+  const double w = x1 - x0, h = y1 - y0;
+  const double cells = static_cast<double>(n) / 2;
+  double side = std::sqrt(std::max(w * h, 0.0) / cells);
+  if (!(side > 0)) side = std::max(w, h) / cells;  // (nearly) collinear vertices
+  if (!(side > 0) || !std::isfinite(side)) {
+    grid_.clear();  // all vertices equal in one coordinate pair: nothing to index
+    grid_nx_ = grid_ny_ = 0;
+    grid_rebuild_at_ = 2 * n;
+    return;
+  }
+  constexpr double kMaxSide = 1 << 15;
+  grid_nx_ = static_cast<std::uint32_t>(std::min(kMaxSide, std::floor(w / side) + 1));
+  grid_ny_ = static_cast<std::uint32_t>(std::min(kMaxSide, std::floor(h / side) + 1));
+  grid_x0_ = x0;
+  grid_y0_ = y0;
+  grid_inv_ = 1 / side;
+  grid_.assign(std::size_t(grid_nx_) * grid_ny_, kNoVertex);
+  for (std::size_t k = 0; k < n; ++k) grid_[grid_cell(pt(static_cast<VertexId>(k)))] = static_cast<VertexId>(k);
+  grid_rebuild_at_ = 2 * n;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -245,6 +318,35 @@ TriangleId FaceTriangulation::start_triangle(VertexId hint) const {
   for (TriangleId t = 0; t < tris_.size(); ++t)
     if (tris_[t].v[0] != kDeadMark) return t;
   return kNoTriangle;
+}
+
+TriangleId FaceTriangulation::start_triangle(VertexId hint, const double* q) const {
+  if (hint < vtri_.size() && vtri_[hint] != kNoTriangle) return vtri_[hint];
+  VertexId best = kNoVertex;
+  double best_d2 = 0;
+  auto consider = [&](VertexId v) {
+    if (v >= vtri_.size() || vtri_[v] == kNoTriangle) return;
+    const double dx = pt(v)[0] - q[0], dy = pt(v)[1] - q[1], d2 = dx * dx + dy * dy;
+    if (best == kNoVertex || d2 < best_d2) {
+      best = v;
+      best_d2 = d2;
+    }
+  };
+  if (!grid_.empty()) {
+    // q's cell, else the nearest ring of cells (up to 2) that has a vertex.
+    const std::size_t c = grid_cell(q);
+    consider(grid_[c]);
+    const auto cx = static_cast<std::int64_t>(c % grid_nx_), cy = static_cast<std::int64_t>(c / grid_nx_);
+    for (std::int64_t ring = 1; best == kNoVertex && ring <= 2; ++ring)
+      for (std::int64_t y = cy - ring; y <= cy + ring; ++y)
+        for (std::int64_t x = cx - ring; x <= cx + ring; ++x) {
+          if (x < 0 || y < 0 || x >= grid_nx_ || y >= grid_ny_) continue;
+          if (std::max(std::abs(x - cx), std::abs(y - cy)) != ring) continue;
+          consider(grid_[std::size_t(y) * grid_nx_ + std::size_t(x)]);
+        }
+  }
+  consider(last_vertex_);
+  return best != kNoVertex ? vtri_[best] : start_triangle(kNoVertex);
 }
 
 FaceTriangulation::Location FaceTriangulation::walk(const double* q, TriangleId t) const {
@@ -317,7 +419,7 @@ FaceTriangulation::Location FaceTriangulation::walk(const double* q, TriangleId 
 FaceTriangulation::Location FaceTriangulation::locate(const Vec2& q, VertexId hint) const {
   if (!triangulated_) return {};
   const double p[2] = {q[0] + 0.0, q[1] + 0.0};
-  return walk(p, start_triangle(hint));
+  return walk(p, start_triangle(hint, p));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -538,7 +640,7 @@ FaceTriangulation::InsertResult FaceTriangulation::insert_2d(const Vec2& q0, Glo
     end_changes(changes);
     return res;
   }
-  const Location loc = walk(q, start_triangle(hint));
+  const Location loc = walk(q, start_triangle(hint, q));
   if (loc.type == LocateType::on_vertex) {
     res.status = Status::duplicate;
     res.vertex = tris_[loc.triangle].v[loc.i];
@@ -613,7 +715,7 @@ void FaceTriangulation::conflict_region(const Vec2& q0, VertexId hint, ConflictR
     std::sort(out.vertices.begin(), out.vertices.end());
     return;
   }
-  const Location loc = walk(q, start_triangle(hint));
+  const Location loc = walk(q, start_triangle(hint, q));
   out.location = loc;
   if (loc.type == LocateType::on_vertex) {
     out.status = Status::duplicate;
@@ -899,8 +1001,7 @@ bool FaceTriangulation::is_valid(std::string* why) const {
   for (VertexId v = 0; v < nv; ++v) {
     if (gid_[v] == kNoGlobalId) continue;
     ++with_gid;
-    const auto it = by_gid_.find(gid_[v]);
-    if (it == by_gid_.end() || it->second != v)
+    if (by_gid_.find(gid_[v]) != v)
       return fail("global id map misses vertex " + std::to_string(v));
   }
   if (with_gid != by_gid_.size()) return fail("global id map has extra entries");

@@ -402,7 +402,27 @@ class FaceTriangulation {
   std::vector<double> xy_;        // 2 per vertex
   std::vector<GlobalId> gid_;
   std::vector<TriangleId> vtri_;  // one incident triangle per vertex
-  std::unordered_map<GlobalId, VertexId> by_gid_;
+  // Global id -> vertex: an open-addressing table (linear probing, at most half full;
+  // entries are never removed), one cache line per lookup instead of a node hash map's
+  // bucket and node.
+  class GidMap {
+   public:
+    VertexId find(GlobalId id) const;
+    // Inserts id -> v unless id is present (then nothing changes).
+    void emplace(GlobalId id, VertexId v);
+    std::size_t count(GlobalId id) const { return find(id) != kNoVertex ? 1 : 0; }
+    std::size_t size() const { return size_; }
+
+   private:
+    static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // id kNoGlobalId is never stored
+    std::vector<std::uint64_t> slots_;  // id << 32 | vertex
+    std::size_t size_ = 0;
+    std::size_t slot_of(GlobalId id) const {
+      return static_cast<std::size_t>((std::uint64_t(id) * 0x9E3779B97F4A7C15ULL) >> 32) &
+             (slots_.size() - 1);
+    }
+  };
+  GidMap by_gid_;
 
   std::vector<Tri> tris_;
   TriangleId free_head_ = kNoTriangle;
@@ -417,6 +437,18 @@ class FaceTriangulation {
   VertexId last_vertex_ = kNoVertex;
   bool classification_stale_ = false;
   bool classification_consistent_ = true;
+
+  // Where a walk without a hint starts: a uniform grid over the vertices' bounding box
+  // (rebuilt whenever the vertex count doubles, about 2 to 4 vertices per cell) holding
+  // the last vertex inserted in each cell. Refinement inserts points all over a face in
+  // no spatial order (largest triangle first), so the last inserted vertex is usually far
+  // away; the walk from the point's own cell is a few steps. Only the start changes: the
+  // located position is the same (for a point on an edge or vertex, the triangle that
+  // reports it may be another one), and the triangulations built are unique anyway.
+  std::vector<VertexId> grid_;
+  double grid_x0_ = 0, grid_y0_ = 0, grid_inv_ = 0;
+  std::uint32_t grid_nx_ = 0, grid_ny_ = 0;
+  std::size_t grid_rebuild_at_ = 64;
 
   // Scratch of the mutating operations.
   struct BoundaryEdge {
@@ -449,6 +481,11 @@ class FaceTriangulation {
   bool conflict(TriangleId t, const double* q) const;
   Location walk(const double* q, TriangleId start) const;
   TriangleId start_triangle(VertexId hint) const;
+  // start_triangle(hint) if the hint is a vertex with a triangle, else the start the grid
+  // gives for q (or the last inserted vertex's, whichever vertex is nearer to q).
+  TriangleId start_triangle(VertexId hint, const double* q) const;
+  std::size_t grid_cell(const double* q) const;
+  void grid_add(VertexId v);
   std::uint32_t collect_cavity(const double* q, const Location& loc,
                                std::vector<TriangleId>& cavity) const;
   void reclassify_created();

@@ -3,6 +3,8 @@
 #include "modules/mesh_store.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <span>
 
 namespace sharpmesh {
 
@@ -14,14 +16,65 @@ bool FaceTriangleLevel::encroached(const MeshStore& store, const FaceTriangleRef
   if (!ft.is_inside(t.handle.id)) return false;
   const double r = ft.circumradius(t.handle.id);
   const double limit2 = 4 * r * r;
-  thread_local std::vector<Index> nb;
+  const Delaunay3& dt = store.delaunay();
+  thread_local std::vector<Delaunay3::TetId> tets;
   for (Index q : fm.corners(t)) {
-    store.neighbors(q, nb);
+    // The star of q (finite tets hold every finite neighbour); a neighbour is looked at
+    // once per tet, which is cheaper than sorting them out.
+    dt.incident_tets(static_cast<Delaunay3::VertexId>(q), tets);
     const Vec3 pq = store.point(q);
-    for (Index p : nb)
-      if ((store.point(p) - pq).squaredNorm() < limit2 && !fm.on_face(store, p, t.face))
-        return true;
+    for (const Delaunay3::TetId s : tets)
+      for (int i = 0; i < 4; ++i) {
+        const Index p = dt.tet_vertex(s, i);
+        if (p != q && (store.point(p) - pq).squaredNorm() < limit2 &&
+            !fm.on_face(store, p, t.face))
+          return true;
+      }
   }
+  return false;
+}
+
+double FaceTriangleLevel::NearestOffFace::get(const MeshStore& store, Index q, Index face) {
+  for (const Item& i : items_)
+    if (i.q == q && i.face == face) return i.d2;
+  const FaceMeshes& fm = store.face_meshes();
+  const Vec3 pq = store.point(q);
+  double d2 = std::numeric_limits<double>::infinity();
+  auto consider = [&](Index p) {
+    const double e = (store.point(p) - pq).squaredNorm();
+    if (e < d2 && !fm.on_face(store, p, face)) d2 = e;
+  };
+  if (q == seed_vertex_) {
+    for (Index p : *seed_neighbors_) consider(p);
+  } else {
+    // The star of q, each neighbour seen once per tet (no sorting needed for a minimum).
+    const Delaunay3& dt = store.delaunay();
+    thread_local std::vector<Delaunay3::TetId> tets;
+    dt.incident_tets(static_cast<Delaunay3::VertexId>(q), tets);
+    for (const Delaunay3::TetId t : tets)
+      for (int i = 0; i < 4; ++i) {
+        const Index p = dt.tet_vertex(t, i);
+        if (p != q) consider(p);
+      }
+  }
+  items_.push_back({q, face, d2});
+  return d2;
+}
+
+bool FaceTriangleLevel::encroached(const MeshStore& store, const FaceTriangleRef& t,
+                                   NearestOffFace& nearest) {
+  const FaceMeshes& fm = store.face_meshes();
+  if (!fm.is_alive(t)) return false;
+  const FaceTriangulation& ft = fm.mesh(t.face);
+  if (!ft.is_inside(t.handle.id)) return false;
+  const double r = ft.circumradius(t.handle.id);
+  const double limit2 = 4 * r * r;
+  // The new vertex first: its neighbours are known without a star walk.
+  std::array<Index, 3> corners = fm.corners(t);
+  for (int i = 1; i < 3; ++i)
+    if (corners[i] == nearest.seed_vertex()) std::swap(corners[0], corners[i]);
+  for (Index q : corners)
+    if (nearest.get(store, q, t.face) < limit2) return true;
   return false;
 }
 
@@ -32,9 +85,58 @@ int FaceTriangleLevel::rejection(const MeshStore& store, Index face, const Vec3&
 
 int FaceTriangleLevel::rejection(const MeshStore& store, Index face, const Vec3& c, Index hint,
                                  Rejected& why) {
+  return rejection(store, face, c, hint, why, nullptr);
+}
+
+bool FaceTriangleLevel::SegmentBounds::far_from_segments(const MeshStore& store, Index face,
+                                                         const Vec3& c) {
+  const Plc& plc = store.plc();
+  const PlcFace& f = plc.face(face);
+  if (f.boundary_segments.size() + f.interior_segments.size() > kMaxSegments) return false;
+  if (longest_.empty()) {
+    longest_.assign(plc.num_segments(), 0.0);
+    dirty_.assign(plc.num_segments(), 1);
+    const Vec3 diagonal = plc.box_hi() - plc.box_lo();
+    tolerance_ = 1e-9 * diagonal.norm();
+  }
+  thread_local std::vector<Subsegment> subs;
+  auto far = [&](Index s) {
+    if (dirty_[s]) {
+      store.subsegments(s, subs);
+      double l = 0;
+      for (const Subsegment& x : subs) l = std::max(l, store.length(x));
+      longest_[s] = l;
+      dirty_[s] = 0;
+    }
+    // Distance from c to the segment (its subsegment endpoints lie on it up to rounding,
+    // which the tolerance covers).
+    const Vec3& a = plc.point(plc.segment(s).a);
+    const Vec3 ab = plc.point(plc.segment(s).b) - a, ac = c - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp(ac.dot(ab) / len2, 0.0, 1.0) : 0.0;
+    return (ac - t * ab).norm() - tolerance_ >= longest_[s];
+  };
+  for (Index s : f.boundary_segments)
+    if (!far(s)) return false;
+  for (Index s : f.interior_segments)
+    if (!far(s)) return false;
+  return true;
+}
+
+int FaceTriangleLevel::rejection(const MeshStore& store, Index face, const Vec3& c, Index hint,
+                                 Rejected& why, SegmentBounds* bounds) {
   const FaceMeshes& fm = store.face_meshes();
   why = Rejected{};
-  if (fm.position(face, c) != FaceMeshes::FacePosition::inside) return why.reason = 1;
+  // The walk starts at the hint (a corner of the triangle whose circumcenter c is): c is
+  // within a few triangles of it, while the face's last inserted vertex can be anywhere.
+  const FaceTriangulation& ft = fm.mesh(face);
+  const FaceTriangulation::VertexId local_hint =
+      hint == kNoIndex ? FaceTriangulation::kNoVertex
+                       : ft.find_vertex(static_cast<FaceTriangulation::GlobalId>(hint));
+  if (ft.face_position(c, local_hint) != FaceMeshes::FacePosition::inside) return why.reason = 1;
+  // A subsegment endpoint p of the face with |c - p| < |s| lies within |s| of s's segment:
+  // nothing to find if c is farther than that from every segment of the face.
+  if (bounds != nullptr && bounds->far_from_segments(store, face, c)) return 0;
   thread_local std::vector<Subsegment> subs;
   thread_local Delaunay3::ConflictRegion region;
   const Delaunay3& dt = store.delaunay();
@@ -95,9 +197,27 @@ bool FaceTriangleLevel::still_rejected(const MeshStore& store, const Rejected& r
   return false;
 }
 
-void FaceTriangleLevel::push(const MeshStore& store, const FaceTriangleRef& t, bool known_bad) {
-  if (!known_bad && !encroached(store, t)) return;
-  if (!queued_.insert(Key{t.face, t.handle.id, t.handle.generation}).second) return;
+bool FaceTriangleLevel::is_queued(const FaceTriangleRef& t) const {
+  const auto& marks = queued_[t.face];
+  return t.handle.id < marks.size() && marks[t.handle.id] == std::uint64_t(t.handle.generation) + 1;
+}
+
+void FaceTriangleLevel::set_queued(const FaceTriangleRef& t, bool queued) {
+  auto& marks = queued_[t.face];
+  if (queued) {
+    if (t.handle.id >= marks.size()) marks.resize(std::max<std::size_t>(t.handle.id + 1, 2 * marks.size()), 0);
+    marks[t.handle.id] = std::uint64_t(t.handle.generation) + 1;
+  } else if (is_queued(t)) {
+    marks[t.handle.id] = 0;
+  }
+}
+
+void FaceTriangleLevel::push(const MeshStore& store, const FaceTriangleRef& t, bool known_bad,
+                             NearestOffFace* nearest) {
+  if (is_queued(t)) return;
+  if (!known_bad && !(nearest != nullptr ? encroached(store, t, *nearest) : encroached(store, t)))
+    return;
+  set_queued(t, true);
   const FaceMeshes& fm = store.face_meshes();
   Entry e;
   e.radius = fm.mesh(t.face).circumradius(t.handle.id);
@@ -110,8 +230,9 @@ void FaceTriangleLevel::push(const MeshStore& store, const FaceTriangleRef& t, b
 
 void FaceTriangleLevel::initialize(const MeshStore& store) {
   queue_ = {};
-  queued_.clear();
+  queued_.assign(store.face_meshes().size(), {});
   rejected_.clear();
+  bounds_.clear();
   purge_at_ = 4096;
   outside_ = near_endpoint_ = stale_ = distinct_rejected_ = memo_rejections_ = 0;
   const FaceMeshes& fm = store.face_meshes();
@@ -128,7 +249,7 @@ std::optional<Refinement> FaceTriangleLevel::next(const MeshStore& store) {
     last_ = queue_.top();
     queue_.pop();
     const Key key{last_.face, last_.ref.handle.id, last_.ref.handle.generation};
-    queued_.erase(key);
+    set_queued(last_.ref, false);
     if (!encroached(store, last_.ref)) {
       ++stale_;
       if (!store.face_meshes().is_alive(last_.ref)) rejected_.erase(key);
@@ -153,7 +274,8 @@ Conflict FaceTriangleLevel::screen(const MeshStore& store, const Refinement& r) 
     ++memo_rejections_;
   } else {
     Rejected why;
-    reason = rejection(store, p.owner.id, p.point, last_.corners[0], why);
+    reason = rejection(store, p.owner.id, p.point, last_.corners[0], why,
+                       shortcuts_ ? &bounds_ : nullptr);
     if (reason != 0) {
       if (it == rejected_.end()) {
         ++distinct_rejected_;
@@ -174,26 +296,61 @@ Conflict FaceTriangleLevel::screen(const MeshStore& store, const Refinement& r) 
 }
 
 void FaceTriangleLevel::defer() {
-  if (queued_.insert(Key{last_.face, last_.ref.handle.id, last_.ref.handle.generation}).second) queue_.push(last_);
+  if (is_queued(last_.ref)) return;
+  set_queued(last_.ref, true);
+  queue_.push(last_);
 }
 
 void FaceTriangleLevel::inserted(const MeshStore& store, const Insertion& insertion) {
   const FaceMeshes& fm = store.face_meshes();
-  // The new vertex's own triangles (all created by this insertion).
+  // The new vertex's own triangles (all created by this insertion). They share corners:
+  // each corner's nearest off-face neighbour is found once.
+  nearest_.clear(insertion.vertex, insertion.new_neighbors);
   for (const FaceTriangleRef& t : fm.last_created())
-    if (fm.is_alive(t)) push(store, t, false);
+    if (fm.is_alive(t)) push(store, t, false, shortcuts_ ? &nearest_ : nullptr);
   // A triangle at a new neighbour q of v, whose face meshes did not change, can only have
   // become encroached by v itself (an insertion removes no other Delaunay edge at q that
   // matters: lost neighbours only make triangles less encroached).
   const Index v = insertion.vertex;
   const Vec3 pv = store.point(v);
+  if (shortcuts_ && store.vertex(v).owner.dim == FeatureDim::segment)
+    bounds_.split(store.vertex(v).owner.id);
+  if (!shortcuts_) {
+    for (Index q : insertion.new_neighbors) {
+      const double d = (store.point(q) - pv).norm();
+      scratch_.clear();
+      fm.triangles_at(store, q, scratch_);
+      for (const FaceTriangleRef& t : scratch_)
+        if (d < 2 * fm.mesh(t.face).circumradius(t.handle.id) && !fm.on_face(store, v, t.face))
+          push(store, t, true);
+    }
+    return;
+  }
+  // The same triangles, face by face: only the faces of q that v is not on (for a face
+  // point v and q on the same face, none) are looked at.
+  const Plc& plc = store.plc();
+  thread_local std::vector<FaceTriangulation::TriangleId> tris;
   for (Index q : insertion.new_neighbors) {
-    const double d = (store.point(q) - pv).norm();
-    scratch_.clear();
-    fm.triangles_at(store, q, scratch_);
-    for (const FaceTriangleRef& t : scratch_)
-      if (d < 2 * fm.mesh(t.face).circumradius(t.handle.id) && !fm.on_face(store, v, t.face))
-        push(store, t, true);
+    const FeatureRef o = store.vertex(q).owner;
+    std::span<const Index> faces;
+    Index own = kNoIndex;
+    switch (o.dim) {
+      case FeatureDim::vertex: faces = plc.faces_at(o.id); break;
+      case FeatureDim::segment: faces = plc.faces_of_segment(o.id); break;
+      case FeatureDim::face: own = o.id; faces = std::span<const Index>(&own, 1); break;
+      case FeatureDim::volume: break;
+    }
+    double d = -1;
+    for (Index f : faces) {
+      if (fm.on_face(store, v, f)) continue;
+      const FaceTriangulation& ft = fm.mesh(f);
+      const FaceTriangulation::VertexId lq = ft.find_vertex(static_cast<FaceTriangulation::GlobalId>(q));
+      if (lq == FaceTriangulation::kNoVertex) continue;
+      if (d < 0) d = (store.point(q) - pv).norm();
+      ft.incident_triangles(lq, tris);
+      for (FaceTriangulation::TriangleId t : tris)
+        if (ft.is_inside(t) && d < 2 * ft.circumradius(t)) push(store, {f, ft.handle(t)}, true);
+    }
   }
 }
 

@@ -37,8 +37,13 @@ class FaceTriangleLevel : public RefinementLevel {
 
   // remember_rejections = false decides every rejection with a new conflict region (the
   // reference the memo is tested against; same insertions, same counts, slower).
-  explicit FaceTriangleLevel(bool remember_rejections = true)
-      : remember_rejections_(remember_rejections) {}
+  // shortcuts = false turns off the other shortcuts (reference for the tests; same
+  // insertions, same counts, slower): the nearest off-face neighbour of a corner found
+  // once per insertion, no conflict region for a circumcenter farther from every segment
+  // of its face than the segment's longest subsegment, and a new vertex's neighbours
+  // looked at only on the faces the vertex is not on.
+  explicit FaceTriangleLevel(bool remember_rejections = true, bool shortcuts = true)
+      : remember_rejections_(remember_rejections), shortcuts_(shortcuts) {}
 
   std::string_view name() const override { return "face triangles"; }
   void initialize(const MeshStore& store) override;
@@ -83,6 +88,30 @@ class FaceTriangleLevel : public RefinementLevel {
   static int rejection(const MeshStore& store, Index face, const Vec3& c, Index hint,
                        Rejected& why);
 
+  // Per segment, an upper bound on its subsegments' lengths (the longest, recomputed after
+  // the segment was split), to skip the conflict region of a circumcenter that no
+  // subsegment endpoint of its face can reject.
+  class SegmentBounds {
+   public:
+    // True if c is farther than the longest subsegment of every segment of the face (plus
+    // a tolerance of 1e-9 of the box diagonal for rounding) from that segment: then no
+    // endpoint p of a subsegment s of the face has |c - p| < |s|. False for faces with
+    // more than kMaxSegments segments (not worth it).
+    bool far_from_segments(const MeshStore& store, Index face, const Vec3& c);
+    void split(Index segment) {
+      if (segment < dirty_.size()) dirty_[segment] = 1;
+    }
+    void clear() { longest_.clear(), dirty_.clear(); }
+    static constexpr std::size_t kMaxSegments = 64;
+
+   private:
+    std::vector<double> longest_;
+    std::vector<std::uint8_t> dirty_;
+    double tolerance_ = 0;
+  };
+  static int rejection(const MeshStore& store, Index face, const Vec3& c, Index hint,
+                       Rejected& why, SegmentBounds* bounds);
+
  private:
   struct Entry {
     double radius;
@@ -97,15 +126,48 @@ class FaceTriangleLevel : public RefinementLevel {
       return x.corners > y.corners;
     }
   };
-  // Queues t if it is encroached (known_bad: the caller established it).
-  void push(const MeshStore& store, const FaceTriangleRef& t, bool known_bad);
+  // Per corner q and face f, the squared distance from q to its nearest 3D Delaunay
+  // neighbour not on f (infinity if none), computed once while the mesh does not change
+  // (one inserted() call): t is encroached iff some corner's is < (2 r_t)^2.
+  class NearestOffFace {
+   public:
+    // Forgets everything; v's neighbours are `neighbors` (an insertion's new vertex).
+    void clear(Index v, const std::vector<Index>& neighbors) {
+      items_.clear();
+      seed_vertex_ = v;
+      seed_neighbors_ = &neighbors;
+    }
+    double get(const MeshStore& store, Index q, Index face);
+    Index seed_vertex() const { return seed_vertex_; }
+
+   private:
+    Index seed_vertex_ = kNoIndex;
+    const std::vector<Index>* seed_neighbors_ = nullptr;
+    struct Item {
+      Index q, face;
+      double d2;
+    };
+    std::vector<Item> items_;  // few: the triangles of one insertion share their corners
+  };
+  static bool encroached(const MeshStore& store, const FaceTriangleRef& t,
+                         NearestOffFace& nearest);
+  // Queues t if it is not queued and is encroached (known_bad: the caller established it).
+  void push(const MeshStore& store, const FaceTriangleRef& t, bool known_bad,
+            NearestOffFace* nearest = nullptr);
+  bool is_queued(const FaceTriangleRef& t) const;
+  void set_queued(const FaceTriangleRef& t, bool queued);
 
   std::priority_queue<Entry, std::vector<Entry>, Before> queue_;
   Entry last_{};
   using Key = std::tuple<Index, std::uint32_t, std::uint32_t>;  // face, slot, generation
-  std::set<Key> queued_;  // the triangles in the queue (each queued once)
+  // Per face and triangle slot, 1 + the generation of the slot's triangle in the queue
+  // (0: none). Each triangle is queued at most once.
+  std::vector<std::vector<std::uint64_t>> queued_;
+  NearestOffFace nearest_;
   std::vector<FaceTriangleRef> scratch_;
   bool remember_rejections_ = true;
+  bool shortcuts_ = true;
+  SegmentBounds bounds_;
   std::map<Key, Rejected> rejected_;  // triangles rejected at least once (dead ones purged
   std::size_t purge_at_ = 4096;       // when the map doubles)
   void purge_dead(const MeshStore& store);

@@ -892,6 +892,76 @@ TEST_CASE("handles, incident triangles, circumcenters, locate") {
   CHECK((tilted.to_world(q) - p).norm() == 0);
 }
 
+TEST_CASE("unhinted walks start near the point: same locations, any insertion pattern") {
+  // Without a hint the walk starts from the vertex the location grid keeps for the
+  // point's cell (rebuilt as the vertex count doubles). Points in random order (far from
+  // the last inserted vertex), on a line, on a vertical line, and clustered in a corner
+  // of a wide hull: every located position agrees with an exhaustive search, and the
+  // global id map finds every vertex, and no id that was never given.
+  auto exhaustive = [](const FT& ft, const Vec2& q) {
+    // Finite triangles containing q in their closure, and the closure type.
+    int best = 3;  // 0 in triangle, 1 on edge, 2 on vertex, 3 outside every triangle
+    ft.for_each_triangle([&](TriangleId t) {
+      int o[3], zeros = 0;
+      for (int i = 0; i < 3; ++i) {
+        const Vec2 a = ft.point(ft.vertex(t, (i + 1) % 3)), b = ft.point(ft.vertex(t, (i + 2) % 3));
+        o[i] = static_cast<int>(sharpmesh::orient2d(a.data(), b.data(), q.data()));
+        zeros += o[i] == 0;
+      }
+      if (o[0] < 0 || o[1] < 0 || o[2] < 0) return;
+      best = std::min(best, zeros == 0 ? 0 : zeros == 1 ? 1 : 2);
+    });
+    return best;
+  };
+  auto type_of = [](FT::LocateType t) {
+    switch (t) {
+      case FT::LocateType::in_triangle: return 0;
+      case FT::LocateType::on_edge: return 1;
+      case FT::LocateType::on_vertex: return 2;
+      default: return 3;
+    }
+  };
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int pattern = 0; pattern < 4; ++pattern) {
+    CAPTURE(pattern);
+    FT ft = make_xy();
+    std::vector<Vec2> pts;
+    for (int k = 0; k < 3000; ++k) {
+      if (pattern == 0) pts.push_back(Vec2(u(rng), u(rng)));
+      if (pattern == 1) pts.push_back(Vec2(k == 2999 ? 0.5 : u(rng), k == 2999 ? 0.5 : 0.0));
+      if (pattern == 2) pts.push_back(Vec2(k == 2999 ? 0.5 : 0.0, k == 2999 ? 0.5 : u(rng)));
+      if (pattern == 3)
+        pts.push_back(k < 4 ? Vec2(1000.0 * (k & 1), 1000.0 * (k >> 1))
+                            : Vec2(1e-3 * u(rng), 1e-3 * u(rng)));
+    }
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const auto r = ft.insert_2d(pts[k], static_cast<FT::GlobalId>(7 * k + 3));
+      CHECK(r.inserted());
+    }
+    std::string why;
+    CHECK(ft.is_valid(&why));
+    CAPTURE(why);
+    for (std::size_t k = 0; k < pts.size(); ++k)
+      CHECK(ft.find_vertex(static_cast<FT::GlobalId>(7 * k + 3)) != FT::kNoVertex);
+    CHECK(ft.find_vertex(1) == FT::kNoVertex);
+    CHECK(ft.find_vertex(FT::kNoGlobalId) == FT::kNoVertex);
+    int checked = 0;
+    for (int k = 0; k < 300; ++k) {
+      // Queries: random points (in the unit square, or around the corner cluster), and
+      // vertices and edge midpoints of existing triangles.
+      Vec2 q = pattern == 3 ? Vec2(2e-3 * u(rng), 2e-3 * u(rng)) : Vec2(u(rng), u(rng));
+      if (k % 3 == 1) q = ft.point(static_cast<VertexId>(rng() % ft.num_vertices()));
+      const auto loc = ft.locate(q);
+      const int want = exhaustive(ft, q);
+      CHECK(type_of(loc.type) == want);
+      if (loc.type == FT::LocateType::on_vertex) CHECK(ft.point(ft.vertex(loc.triangle, loc.i)) == q);
+      ++checked;
+    }
+    CHECK(checked == 300);
+  }
+}
+
 // Wall time and this process's CPU time of a step (the machine may be shared).
 struct StepClock {
   std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 using namespace sharpmesh;
 using namespace sharpmesh::test;
@@ -241,4 +242,88 @@ TEST_CASE("2b's remembered rejections decide as a new conflict region would") {
       same_points = with.store().point(v) == without.store().point(v);
     CHECK(same_points);
   }
+}
+
+TEST_CASE("2b's shortcuts decide as the plain level does") {
+  // The shortcuts (nearest off-face neighbour per corner found once per insertion and
+  // seeded with the new vertex's neighbours, no conflict region for a circumcenter far
+  // from every segment of its face, a new vertex's neighbours looked at only on faces it
+  // is not on) change no decision: against the level without them, the same points in
+  // the same order and the same counts. coplanar_squares_1e-2 has wide face interiors
+  // (the far-from-segments case), the pyramid and the L with a hole sharp corners.
+  for (const std::string name : {"generated/pyramid.poly", "generated/lshape_hole.poly",
+                                 "generated/coplanar_squares_1e-2.poly"}) {
+    CAPTURE(name);
+    auto run = [&](bool shortcuts) {
+      MeshOptions o = quiet_options();
+      o.pipeline.check_invariants = false;
+      Pipeline p = make_default_pipeline(load_plc(name, kMargin), o, "2a");
+      std::vector<std::unique_ptr<RefinementLevel>> levels;
+      levels.push_back(std::make_unique<FaceTriangleLevel>(true, shortcuts));
+      levels.push_back(std::make_unique<SubsegmentLevel>(stage2b_level_options()));
+      p.add(std::make_unique<RefinementStage>("2b", std::move(levels)));
+      p.run();
+      return p;
+    };
+    const Pipeline with = run(true), without = run(false);
+    const StageReport &a = with.reports().back(), &b = without.reports().back();
+    CHECK(a.vertices == b.vertices);
+    CHECK(a.counter("face triangles splits") > 0);
+    for (const char* c : {"face triangles splits", "face triangles rejected", "subsegments splits",
+                          "circumcenters outside the face", "circumcenters near a segment endpoint",
+                          "distinct triangles rejected", "rejections known without a conflict region",
+                          "face triangle stale pops", "stale pops"}) {
+      CAPTURE(c);
+      CHECK(a.counter(c) == b.counter(c));
+    }
+    bool same_points = with.store().num_vertices() == without.store().num_vertices();
+    for (Index v = 0; same_points && v < with.store().num_vertices(); ++v)
+      same_points = with.store().point(v) == without.store().point(v);
+    CHECK(same_points);
+  }
+}
+
+TEST_CASE("SegmentBounds: far from every segment means no endpoint can reject") {
+  // Against the definition on a real 2b mesh: wherever far_from_segments says yes, no
+  // subsegment endpoint p of the face has |c - p| < |s| (over all subsegments, not only
+  // prospective neighbours); and near a segment it says no.
+  const Pipeline& p = cached_run("generated/lshape_hole.poly", "2b");
+  const MeshStore& store = p.store();
+  const Plc& plc = store.plc();
+  FaceTriangleLevel::SegmentBounds bounds;
+  std::mt19937_64 rng(7);
+  std::size_t far = 0, near = 0;
+  for (Index f = 0; f < plc.num_faces(); ++f) {
+    const PlcFace& face = plc.face(f);
+    std::vector<Subsegment> subs;
+    for (const std::vector<Index>* list : {&face.boundary_segments, &face.interior_segments})
+      for (Index s : *list) {
+        std::vector<Subsegment> one;
+        store.subsegments(s, one);
+        subs.insert(subs.end(), one.begin(), one.end());
+      }
+    std::uniform_real_distribution<double> u(-0.2, 1.2);
+    for (int k = 0; k < 400; ++k) {
+      // Points in the face's plane (frame coordinates -0.2..1.2), and subsegment midpoints.
+      Vec3 c = face.origin + u(rng) * face.u + u(rng) * face.v;
+      if (k % 4 == 0) {
+        const Subsegment& s = subs[rng() % subs.size()];
+        c = store.point(s.a) + 0.5 * (store.point(s.b) - store.point(s.a));
+      }
+      const bool says_far = bounds.far_from_segments(store, f, c);
+      bool rejectable = false;
+      for (const Subsegment& s : subs)
+        for (Index e : {s.a, s.b})
+          rejectable = rejectable || (store.point(e) - c).norm() < store.length(s);
+      if (says_far) {
+        ++far;
+        CHECK_FALSE(rejectable);
+      } else {
+        ++near;
+      }
+      if (k % 4 == 0) CHECK_FALSE(says_far);
+    }
+  }
+  CHECK(far > 0);
+  CHECK(near > 0);
 }
