@@ -2,10 +2,14 @@
 //
 // An exact fallback runs when the inline filter (predicates.hpp) cannot decide. It tries,
 // in order (docs/predicates.md has the proofs):
+//  0. insphere only: compensated, the filter's tree with error-free transformations
+//     and a first-order correction, with a compile-time O(u^2) error bound; decides
+//     everything but (near-)exact zeros without expansion arithmetic (and replaces
+//     stage 2 for insphere);
 //  1. translated, when every difference p_i - p_last is exact in double (integer, grid,
 //     clustered points): the plain floating-point formula if the differences span so
 //     few bits that it is exact, else the translated determinant in expansions;
-//  2. adaptive, for inexact differences: the exact determinant of the rounded
+//  2. adaptive (orient2d, orient3d, incircle), for inexact differences: the exact determinant of the rounded
 //     differences plus a floating-point first-order tail correction, with a proven
 //     O(u^2) error bound; decides everything but (near-)exact zeros;
 //  3. raw: the determinant of the raw coordinates with expansion arithmetic (all xy 2x2
@@ -27,7 +31,6 @@
 #include <climits>
 #include <cstdint>
 #include <limits>
-#include <type_traits>
 
 #include "kernels/expansion.hpp"
 
@@ -576,43 +579,6 @@ inline int incircle_adaptive(const double (*q)[3]) {
   return decide(bexp, c1, adaptive_coefficient(4, 9) * perm);
 }
 
-// Permanent of det3 rows p, q, r (z expansion), matching det3_fp's monomials.
-inline double det3_perm(const double* p, const double* q, const double* r) {
-  return std::fabs(p[2]) * (std::fabs(q[0] * r[1]) + std::fabs(q[1] * r[0])) +
-         std::fabs(q[2]) * (std::fabs(p[0] * r[1]) + std::fabs(p[1] * r[0])) +
-         std::fabs(r[2]) * (std::fabs(p[0] * q[1]) + std::fabs(p[1] * q[0]));
-}
-
-// insphere: F = -L0 T(1,2,3) + L1 T(0,2,3) - L2 T(0,1,3) + L3 T(0,1,2), T = det3 (depth 5),
-// L = x^2 + y^2 + z^2 (depth 3). term_i = dL_i T_i + L_i dT_i with dT the sum of the three
-// one-row-of-tails determinants (depth 7) and dL = 2 ((x tx + y ty) + z tz) (depth 3), so
-// a term has depth 12 and C1 = (term1 - term0) + (term3 - term2) depth 14.
-inline int insphere_adaptive(const double (*q)[3]) {
-  Split<5, 3> s(q);
-  if (!s.fit(kWindow5)) return 0;
-  const auto& v = s.v;
-  const auto& t = s.t;
-  double term[4], perm = 0;
-  for (int i = 0; i < 4; ++i) {
-    int o[3], n = 0;
-    for (int j = 0; j < 4; ++j)
-      if (j != i) o[n++] = j;
-    const double* p0 = v[o[0]];
-    const double* p1 = v[o[1]];
-    const double* p2 = v[o[2]];
-    const double T = det3_fp(p0, p1, p2);
-    const double dT = (det3_fp(t[o[0]], p1, p2) + det3_fp(p0, t[o[1]], p2)) + det3_fp(p0, p1, t[o[2]]);
-    const double L = (v[i][0] * v[i][0] + v[i][1] * v[i][1]) + v[i][2] * v[i][2];
-    const double dL = 2 * ((v[i][0] * t[i][0] + v[i][1] * t[i][1]) + v[i][2] * t[i][2]);
-    term[i] = dL * T + L * dT;
-    perm += L * det3_perm(p0, p1, p2);
-  }
-  const double c1 = (term[1] - term[0]) + (term[3] - term[2]);
-  Exp<double, 1152> bexp;
-  insphere_tr_exp(s.v, bexp);
-  return decide(bexp, c1, adaptive_coefficient(5, 14) * perm);
-}
-
 // ----------------------------------------------------------------------- compensated
 // insphere's cheap second stage (docs/predicates.md, "Compensated"): the filter's
 // floating-point tree evaluated once more, now with every operation an error-free
@@ -729,26 +695,60 @@ constexpr Bound insphere_root_bound() {
 constexpr double kInsphereCompensated = insphere_root_bound().b * (1 + 0x1p-20) + 0x1p-300;
 static_assert(kInsphereCompensated > 242 * kU * kU && kInsphereCompensated < 243 * kU * kU);
 
+// Largest magnitude and smallest nonzero magnitude of n doubles (inf if all are zero).
+inline void magnitudes(const double* x, int n, double& largest, double& smallest) {
+  largest = 0;
+  smallest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    const double a = std::fabs(x[i]);
+    largest = std::max(largest, a);
+    smallest = a != 0 ? std::min(smallest, a) : smallest;
+  }
+}
+
 // +1 / -1 if decided, 0 if not (or if the coordinates do not fit the window).
 inline int insphere_compensated(const double* const* pts) {
-  BitRange r;
-  for (int i = 0; i < 5; ++i)
-    for (int j = 0; j < 3; ++j) include(r, pts[i][j]);
-  int k = 0;
-  if (r.empty() || !scaling_for(r, kRange5, k)) return 0;
+  // The raw coordinates, scaled into kRange5 like the other stages' (no scaling if every
+  // nonzero magnitude lies in [2^-162, 2^195): then top <= 194 and low >= -162 - 52).
   double q[5][3];
   for (int i = 0; i < 5; ++i)
-    for (int j = 0; j < 3; ++j) q[i][j] = k == 0 ? pts[i][j] : std::ldexp(pts[i][j], k);
-  Split<5, 3> s(q);
-  if (!s.fit(kWindow5)) return 0;
-  Compensated v[4][3];
+    for (int j = 0; j < 3; ++j) q[i][j] = pts[i][j];
+  double largest, smallest;
+  magnitudes(&q[0][0], 15, largest, smallest);
+  if (largest == 0) return 0;
+  if (!(largest < 0x1p195 && smallest >= 0x1p-162)) {
+    BitRange r;
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 3; ++j) include(r, q[i][j]);
+    int k = 0;
+    if (!scaling_for(r, kRange5, k)) return 0;
+    for (auto& p : q)
+      for (double& x : p) x = std::ldexp(x, k);
+  }
+  // Differences and tails, fitted into the window kWindow5 (no scaling if every nonzero
+  // |v|, |t| lies in [2^-150, 2^181)).
+  double v[2][4][3];  // v[0] rounded differences, v[1] tails
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 3; ++j) two_diff(q[i][j], q[4][j], v[0][i][j], v[1][i][j]);
+  magnitudes(&v[0][0][0], 24, largest, smallest);
+  if (!(largest < 0x1p181 && smallest >= 0x1p-150)) {
+    if (largest == 0) return 0;
+    Split<5, 3> s(q);
+    if (!s.fit(kWindow5)) return 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 3; ++j) {
+        v[0][i][j] = s.v[i][j];
+        v[1][i][j] = s.t[i][j];
+      }
+  }
+  Compensated w[4][3];
   Permanent a[4][3];
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 3; ++j) {
-      v[i][j] = {s.v[i][j], s.t[i][j]};
-      a[i][j] = {std::fabs(s.v[i][j])};
+      w[i][j] = {v[0][i][j], v[1][i][j]};
+      a[i][j] = {std::fabs(v[0][i][j])};
     }
-  const Compensated f = insphere_tree(v);
+  const Compensated f = insphere_tree(w);
   const double e = kInsphereCompensated * insphere_tree(a).p;
   Exp<double, 1> z;
   z.n = 0;
@@ -758,7 +758,6 @@ inline int insphere_compensated(const double* const* pts) {
 
 // The translated stages: returns false (and leaves s alone) if some difference is
 // inexact or the differences' range admits no safe scaling.
-// With tr = nullptr only the floating-point formula runs (false if the span is wide).
 template <int P, int Dim, class Fp, class Tr>
 inline bool try_translated(const double* const* pts, DoubleRange ok, int exact_span, Fp&& fp,
                            Tr&& tr, int& s) {
@@ -771,16 +770,8 @@ inline bool try_translated(const double* const* pts, DoubleRange ok, int exact_s
   int k = 0;
   if (!scaling_for(df.range, ok, k)) return false;
   df.scale(k);
-  if (span(df.range) <= exact_span) {
-    s = fp(df.v);
-    return true;
-  }
-  if constexpr (std::is_null_pointer_v<std::remove_cvref_t<Tr>>) {
-    return false;
-  } else {
-    s = tr(df.v);
-    return true;
-  }
+  s = span(df.range) <= exact_span ? fp(df.v) : tr(df.v);
+  return true;
 }
 
 inline Sign to_sign(int s) { return s > 0 ? Sign::positive : s < 0 ? Sign::negative : Sign::zero; }
@@ -884,20 +875,17 @@ Sign insphere_exact(const double* a, const double* b, const double* c, const dou
                     const double* e) {
   g_insphere_exact.bump();
   const double* pts[5] = {a, b, c, d, e};
-  int t = 0;
-  if (try_translated<5, 3>(
-          pts, kRange5, kExactSpan5, [](const double(*v)[3]) { return insphere_fp(v); },
-          nullptr, t))
-    return to_sign(t);
-  t = insphere_compensated(pts);
+  int t = insphere_compensated(pts);
   if (t != 0) return to_sign(t);
   g_insphere_expansion.bump();
   if (try_translated<5, 3>(
           pts, kRange5, kExactSpan5, [](const double(*v)[3]) { return insphere_fp(v); },
           [](const double(*v)[3]) { return insphere_tr(v); }, t))
     return to_sign(t);
+  // No adaptive stage: it would decide only |F| between its ~110 u^2 P and the
+  // compensated stage's 242 u^2 P, and cost an exact F(v) on every exact zero.
   return evaluate<5, 3>(
-      pts, kRange5, [](const double(*q)[3]) { return insphere_adaptive(q); },
+      pts, kRange5, [](const double(*)[3]) { return 0; },
       [](auto& q) { return insphere_raw<double>(q[0], q[1], q[2], q[3], q[4]); },
       [](auto& w) { return insphere_raw<Wide>(w[0], w[1], w[2], w[3], w[4]); });
 }

@@ -76,8 +76,8 @@ struct PredicateCounters {
   std::uint64_t orient3d_exact = 0;
   std::uint64_t incircle_exact = 0;
   std::uint64_t insphere_exact = 0;
-  // insphere_exact calls that the cheap stages (short exact differences, compensated
-  // evaluation) left to expansion arithmetic: (near-)exact zeros.
+  // insphere_exact calls that its cheap compensated stage left to the exact stages
+  // (expansion arithmetic, or the short translated formula): (near-)exact zeros.
   std::uint64_t insphere_expansion = 0;
   std::uint64_t perturbed_ties = 0;  // calls decided by the symbolic perturbation
 };
