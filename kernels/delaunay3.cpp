@@ -864,7 +864,8 @@ constexpr std::uint32_t kLocalStride = 64;        // local ids 0..63; 0 = infini
 }  // namespace
 
 // Bowyer-Watson step: p = point of vertex v, t0 a tet in conflict with p.
-void Delaunay3::insert_existing_vertex(VertexId v, TetId t0, std::vector<VertexId>* neighbors) {
+void Delaunay3::insert_existing_vertex(VertexId v, TetId t0, std::vector<VertexId>* neighbors,
+                                       std::span<const TetId> known) {
   Scratch& s = *scratch_;
   const double* p = point_data(v);
   Tet* tets = tets_;
@@ -883,7 +884,31 @@ void Delaunay3::insert_existing_vertex(VertexId v, TetId t0, std::vector<VertexI
   std::uint32_t* bnd = s.boundary.data();
   std::size_t cap_cav = s.cavity.size(), cap_rej = s.rejected.size(), cap_bnd = s.boundary.size();
   std::size_t ncav = 1, nrej = 0, nb = 0;
-  std::size_t finite_old = tets[t0].v[3] != kInf ? 1 : 0;
+  std::size_t finite_old = 0;
+  if (!known.empty()) {
+    // The caller's conflict region of v's point on this unchanged mesh: exactly the tets
+    // the search below would find. Only the boundary faces are left to list.
+    while (cap_cav < known.size()) {
+      s.cavity.resize(cap_cav *= 2);
+      cav = s.cavity.data();
+    }
+    ncav = known.size();
+    for (std::size_t i = 0; i < ncav; ++i) {
+      cav[i] = known[i];
+      tets[known[i]].n[0] |= kMark;
+      finite_old += tets[known[i]].v[3] != kInf ? 1 : 0;
+    }
+    for (std::size_t i = 0; i < ncav; ++i) {
+      if (nb + 4 > cap_bnd) [[unlikely]] {
+        s.boundary.resize(cap_bnd *= 2);
+        bnd = s.boundary.data();
+      }
+      const TetId c = cav[i];
+      for (std::uint32_t j = 0; j < 4; ++j)
+        if (!(tets[(tets[c].n[j] & kMask) >> 2].n[0] & kMark)) bnd[nb++] = c * 4 + j;
+    }
+  } else {
+  finite_old = tets[t0].v[3] != kInf ? 1 : 0;
   tets[t0].n[0] |= kMark;
   cav[0] = t0;
   for (std::size_t i = 0; i < ncav; ++i) {
@@ -920,6 +945,7 @@ void Delaunay3::insert_existing_vertex(VertexId v, TetId t0, std::vector<VertexI
         bnd[nb++] = c * 4 + j;
       }
     }
+  }
   }
   for (std::size_t i = 0; i < nrej; ++i) tets[rej[i]].n[1] &= kMask;
   const std::uint32_t* const boundary = bnd;
@@ -1074,6 +1100,20 @@ void Delaunay3::insert_existing_vertex(VertexId v, TetId t0, std::vector<VertexI
   for (std::size_t i = 0; i < ncav; ++i) free_tet(cavity[i]);
   num_alive_tets_ += nb - ncav;
   num_finite_tets_ += finite_new - finite_old;
+}
+
+Delaunay3::InsertResult Delaunay3::insert(const Vec3& p, const ConflictRegion& region,
+                                          std::vector<VertexId>* neighbors) {
+  if (num_alive_tets_ == 0 || region.duplicate_of != kNoVertex || region.tets.empty())
+    return insert(p, kNoVertex, neighbors);
+  const double q[3] = {p[0], p[1], p[2]};
+  if (!(std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2])))
+    return insert(p, kNoVertex, neighbors);  // throws
+  if (neighbors != nullptr) neighbors->clear();
+  const VertexId v = add_vertex(q);
+  insert_existing_vertex(v, region.tets.front(), neighbors, region.tets);
+  last_vertex_ = v;
+  return InsertResult{v, true};
 }
 
 Delaunay3::InsertResult Delaunay3::insert_point(const double* p, TetId start,

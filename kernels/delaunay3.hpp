@@ -124,6 +124,12 @@ class Delaunay3 {
   InsertResult insert(const Vec3& p, VertexId hint = kNoVertex,
                       std::vector<VertexId>* neighbors = nullptr);
 
+  // Inserts p whose conflict region (conflict_region(p, ...)) the caller computed on this
+  // very mesh, unchanged since: the cavity is not searched again. Same result as
+  // insert(p).
+  InsertResult insert(const Vec3& p, const ConflictRegion& region,
+                      std::vector<VertexId>* neighbors = nullptr);
+
   // Batch insertion in BRIO/Hilbert order; vertex_of as in the range constructor. Large
   // rounds are inserted by options().threads threads (partitioned along the Hilbert
   // curve, tets locked by atomic ownership, a point whose cavity meets another thread's
@@ -277,7 +283,10 @@ class Delaunay3 {
   TetId start_tet(VertexId hint) const;
   InsertResult insert_point(const double* p, TetId start, std::vector<VertexId>* neighbors);
   InsertResult insert_pending(const double* p, std::vector<VertexId>* neighbors);
-  void insert_existing_vertex(VertexId v, TetId t0, std::vector<VertexId>* neighbors);
+  // known: the conflict region of v's point when the caller has it (conflict_region on
+  // this unchanged mesh); else it is searched from t0.
+  void insert_existing_vertex(VertexId v, TetId t0, std::vector<VertexId>* neighbors,
+                              std::span<const TetId> known = {});
 };
 
 }  // namespace sharpmesh

@@ -220,7 +220,13 @@ void MeshStore::link(Index s, Index v, const SegmentSlot& slot) {
   ++c.count;
 }
 
-Insertion MeshStore::insert(const PointRequest& r) {
+Insertion MeshStore::insert(const PointRequest& r) { return insert_impl(r, nullptr); }
+
+Insertion MeshStore::insert(const PointRequest& r, const Delaunay3::ConflictRegion& region) {
+  return insert_impl(r, &region);
+}
+
+Insertion MeshStore::insert_impl(const PointRequest& r, const Delaunay3::ConflictRegion* region) {
   check_request(r);
   check_limit(1);
   const Vec3 p = request_point(r);
@@ -233,8 +239,12 @@ Insertion MeshStore::insert(const PointRequest& r) {
   }
   Insertion out;
   std::vector<Delaunay3::VertexId> nb;
-  const auto res = delaunay_.insert(
-      p, hint == kNoIndex ? Delaunay3::kNoVertex : static_cast<Delaunay3::VertexId>(hint), &nb);
+  const auto res =
+      region != nullptr
+          ? delaunay_.insert(p, *region, &nb)
+          : delaunay_.insert(
+                p, hint == kNoIndex ? Delaunay3::kNoVertex : static_cast<Delaunay3::VertexId>(hint),
+                &nb);
   if (!res.inserted)
     throw MeshingError("cannot insert " + describe_point(p) + " on " + describe_owner(r.owner) +
                        ": it equals vertex " + std::to_string(res.vertex) + " (on " +

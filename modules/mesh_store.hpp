@@ -138,6 +138,10 @@ class MeshStore {
   // its chain neighbours or rounds onto one of them ("cannot split further in double
   // precision"), or when the point duplicates an existing vertex.
   Insertion insert(const PointRequest& request);
+  // The same, with the request point's conflict region (Delaunay3::conflict_region on the
+  // current mesh, computed by the caller since the last change): the cavity is not
+  // searched again.
+  Insertion insert(const PointRequest& request, const Delaunay3::ConflictRegion& region);
   Insertion insert_on_segment(Index segment, double t, VertexKind kind = VertexKind::steiner,
                               Index hint = kNoIndex) {
     return insert(PointRequest::on_segment(segment, t, kind, hint));
@@ -268,6 +272,7 @@ class MeshStore {
   void check_invariants() const;
 
  private:
+  Insertion insert_impl(const PointRequest& request, const Delaunay3::ConflictRegion* region);
   struct Chain {
     Index first = kNoIndex;  // first vertex strictly inside (kNoIndex: none)
     Index last = kNoIndex;

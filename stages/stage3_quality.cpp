@@ -18,7 +18,7 @@ namespace detail {
 
 void Stage3Shared::compute(const MeshStore& store, const Vec3& p, Index hint) {
   if (vertices_ == store.num_vertices() && p == point_) return;
-  Delaunay3::ConflictRegion region;
+  Delaunay3::ConflictRegion& region = region_;
   store.delaunay().conflict_region(
       p, hint == kNoIndex ? Delaunay3::kNoVertex : static_cast<Delaunay3::VertexId>(hint), region);
   neighbors_.assign(region.vertices.begin(), region.vertices.end());
@@ -81,6 +81,18 @@ const std::vector<Stage3Shared::CavityFacet>& Stage3Shared::cavity_face_facets(
   compute(store, p, hint);
   if (!facets_valid_) compute_facets(store);
   return facets_;
+}
+
+const Delaunay3::ConflictRegion* Stage3Shared::current_region(const MeshStore& store,
+                                                              const Vec3& p) const {
+  if (vertices_ != store.num_vertices() || !(p == point_)) return nullptr;
+  return &region_;
+}
+
+Insertion Stage3Shared::insert(MeshStore& store, const PointRequest& p) const {
+  if (p.owner.dim == FeatureDim::face || p.owner.dim == FeatureDim::volume)
+    if (const Delaunay3::ConflictRegion* r = current_region(store, p.point)) return store.insert(p, *r);
+  return store.insert(p);
 }
 
 const std::vector<Stage3Shared::CavityFacet>* Stage3Shared::facets_of_insertion(

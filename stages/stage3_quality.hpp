@@ -29,6 +29,7 @@
 #pragma once
 
 #include "modules/bucket_queue.hpp"
+#include "modules/mesh_store.hpp"
 #include "modules/options.hpp"
 #include "modules/refinement_stage.hpp"
 #include "modules/regions.hpp"
@@ -69,6 +70,12 @@ struct Stage3Shared {
   // is in the cavity); so is every face triangle that inserting p removes from the mesh.
   const std::vector<CavityFacet>& cavity_face_facets(const MeshStore& store, const Vec3& p,
                                                      Index hint);
+  // The conflict region of p when it is the cached one and the mesh has not changed since
+  // (so MeshStore::insert need not search the cavity again); nullptr otherwise.
+  const Delaunay3::ConflictRegion* current_region(const MeshStore& store, const Vec3& p) const;
+  // Inserts p through the cached conflict region when it is current, else plainly.
+  Insertion insert(MeshStore& store, const PointRequest& p) const;
+
   // The cavity facets of the insertion of store vertex v when the last conflict region
   // computed was that of v's point just before v was inserted; nullptr otherwise.
   const std::vector<CavityFacet>* facets_of_insertion(const MeshStore& store, Index v);
@@ -82,6 +89,7 @@ struct Stage3Shared {
   std::size_t vertices_ = 0;
   std::vector<Index> neighbors_;
   bool duplicate_ = false;
+  Delaunay3::ConflictRegion region_;
   std::vector<std::array<Index, 4>> cavity_;  // the cavity's tets (kNoIndex: infinite)
   std::vector<CavityFacet> facets_;
   bool facets_valid_ = false;
@@ -217,6 +225,10 @@ class QualityFaceLevel : public RefinementLevel {
   // drops a tetrahedron circumcenter that is not strictly inside the enclosing box, or
   // that only encroaches face triangles whose own split was dropped as unresolved.
   Conflict veto(const MeshStore& store, const Refinement& r) override;
+  // Inserts through the conflict region the lower levels' vetoes computed.
+  Insertion apply(MeshStore& store, const PointRequest& p) override {
+    return shared_->insert(store, p);
+  }
   void inserted(const MeshStore& store, const Insertion& insertion) override;
   // Counters: "face splits forced by proposals", "tet circumcenters outside the box",
   // "tet circumcenters at unresolved face triangles", "face triangle stale pops".
@@ -276,6 +288,10 @@ class TetLevel : public RefinementLevel {
   // collar simplex (collar triangle or collared subsegment).
   Conflict screen(const MeshStore& store, const Refinement& r) override;
   void defer() override;
+  // Inserts through the conflict region screen() computed (Stage3Shared::insert).
+  Insertion apply(MeshStore& store, const PointRequest& p) override {
+    return shared_->insert(store, p);
+  }
   void inserted(const MeshStore& store, const Insertion& insertion) override;
   // Counters: "rejected: in a collar simplex circumball", "tets without a usable split
   // point", "tet stale pops".

@@ -598,3 +598,26 @@ TEST_CASE("is_valid catches a vertex moved out of Delaunay position, with the sa
     });
   }
 }
+
+TEST_CASE("insert through a precomputed conflict region gives the same tetrahedralization") {
+  const std::vector<Vec3> base = random_points(500, 41);
+  std::vector<Vec3> more = random_points(300, 42);
+  // Exact ties with existing vertices and cospherical lattice points too.
+  for (int i = 0; i < 20; ++i) more.push_back(base[static_cast<std::size_t>(i) * 7]);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) more.emplace_back(0.25 * i, 0.25 * j, 0.5);
+  Delaunay3 plain(base), reused(base);
+  Delaunay3::ConflictRegion region;
+  std::vector<Delaunay3::VertexId> nb_plain, nb_reused;
+  for (const Vec3& p : more) {
+    const auto a = plain.insert(p, Delaunay3::kNoVertex, &nb_plain);
+    reused.conflict_region(p, Delaunay3::kNoVertex, region);
+    const auto b = reused.insert(p, region, &nb_reused);
+    REQUIRE(a.inserted == b.inserted);
+    REQUIRE(a.vertex == b.vertex);
+    CHECK(nb_plain == nb_reused);
+    if (b.inserted) CHECK(std::vector<Delaunay3::VertexId>(region.vertices.begin(), region.vertices.end()) == nb_reused);
+  }
+  CHECK(check_valid(reused) == "ok");
+  CHECK(tet_set(plain) == tet_set(reused));
+}
