@@ -34,15 +34,23 @@ bool FaceTriangleLevel::encroached(const MeshStore& store, const FaceTriangleRef
   return false;
 }
 
-double FaceTriangleLevel::NearestOffFace::get(const MeshStore& store, Index q, Index face) {
+double FaceTriangleLevel::NearestOffFace::get(const MeshStore& store, Index q, Index face,
+                                              Index* nearest) {
   for (const Item& i : items_)
-    if (i.q == q && i.face == face) return i.d2;
+    if (i.q == q && i.face == face) {
+      if (nearest != nullptr) *nearest = i.p;
+      return i.d2;
+    }
   const FaceMeshes& fm = store.face_meshes();
   const Vec3 pq = store.point(q);
   double d2 = std::numeric_limits<double>::infinity();
+  Index arg = kNoIndex;
   auto consider = [&](Index p) {
     const double e = (store.point(p) - pq).squaredNorm();
-    if (e < d2 && !fm.on_face(store, p, face)) d2 = e;
+    if (e < d2 && !fm.on_face(store, p, face)) {
+      d2 = e;
+      arg = p;
+    }
   };
   if (q == seed_vertex_) {
     for (Index p : *seed_neighbors_) consider(p);
@@ -57,24 +65,30 @@ double FaceTriangleLevel::NearestOffFace::get(const MeshStore& store, Index q, I
         if (p != q) consider(p);
       }
   }
-  items_.push_back({q, face, d2});
+  items_.push_back({q, face, arg, d2});
+  if (nearest != nullptr) *nearest = arg;
   return d2;
 }
 
 bool FaceTriangleLevel::encroached(const MeshStore& store, const FaceTriangleRef& t,
-                                   NearestOffFace& nearest) {
+                                   NearestOffFace& nearest, Witness& witness) {
   const FaceMeshes& fm = store.face_meshes();
   if (!fm.is_alive(t)) return false;
   const FaceTriangulation& ft = fm.mesh(t.face);
   if (!ft.is_inside(t.handle.id)) return false;
-  const double r = ft.circumradius(t.handle.id);
+  const double r = radius(fm, t.face, t.handle.id);
   const double limit2 = 4 * r * r;
   // The new vertex first: its neighbours are known without a star walk.
   std::array<Index, 3> corners = fm.corners(t);
   for (int i = 1; i < 3; ++i)
     if (corners[i] == nearest.seed_vertex()) std::swap(corners[0], corners[i]);
-  for (Index q : corners)
-    if (nearest.get(store, q, t.face) < limit2) return true;
+  for (Index q : corners) {
+    Index p = kNoIndex;
+    if (nearest.get(store, q, t.face, &p) < limit2) {
+      witness = {q, p};
+      return true;
+    }
+  }
   return false;
 }
 
@@ -197,6 +211,28 @@ bool FaceTriangleLevel::still_rejected(const MeshStore& store, const Rejected& r
   return false;
 }
 
+double FaceTriangleLevel::radius(const FaceMeshes& fm, Index face, FaceTriangulation::TriangleId t) {
+  const FaceTriangulation& ft = fm.mesh(face);
+  if (!shortcuts_) return ft.circumradius(t);
+  auto& cache = radii_[face];
+  if (t >= cache.size()) cache.resize(std::max<std::size_t>(t + 1, 2 * cache.size()));
+  const std::uint64_t key = std::uint64_t(ft.handle(t).generation) + 1;
+  if (cache[t].first != key) cache[t] = {key, ft.circumradius(t)};
+  return cache[t].second;
+}
+
+bool FaceTriangleLevel::still_encroached(const MeshStore& store, const Entry& e) {
+  // The corner q and its neighbour p (not on the face, |p - q| < 2 r) that made the
+  // triangle encroached when it was queued: if p is still a neighbour of q, it still is.
+  const FaceMeshes& fm = store.face_meshes();
+  if (e.witness.q == kNoIndex || !fm.is_alive(e.ref) || !fm.mesh(e.face).is_inside(e.ref.handle.id))
+    return false;
+  const auto [a, b] = std::minmax(e.witness.q, e.witness.p);
+  // The newer vertex usually has the smaller star.
+  return store.delaunay().find_edge(static_cast<Delaunay3::VertexId>(b),
+                                    static_cast<Delaunay3::VertexId>(a)) != Delaunay3::kNoTet;
+}
+
 bool FaceTriangleLevel::is_queued(const FaceTriangleRef& t) const {
   const auto& marks = queued_[t.face];
   return t.handle.id < marks.size() && marks[t.handle.id] == std::uint64_t(t.handle.generation) + 1;
@@ -213,14 +249,16 @@ void FaceTriangleLevel::set_queued(const FaceTriangleRef& t, bool queued) {
 }
 
 void FaceTriangleLevel::push(const MeshStore& store, const FaceTriangleRef& t, bool known_bad,
-                             NearestOffFace* nearest) {
+                             NearestOffFace* nearest, Witness witness) {
   if (is_queued(t)) return;
-  if (!known_bad && !(nearest != nullptr ? encroached(store, t, *nearest) : encroached(store, t)))
+  if (!known_bad &&
+      !(nearest != nullptr ? encroached(store, t, *nearest, witness) : encroached(store, t)))
     return;
   set_queued(t, true);
   const FaceMeshes& fm = store.face_meshes();
   Entry e;
-  e.radius = fm.mesh(t.face).circumradius(t.handle.id);
+  e.witness = witness;
+  e.radius = radius(fm, t.face, t.handle.id);
   e.face = t.face;
   e.corners = fm.corners(t);
   std::sort(e.corners.begin(), e.corners.end());
@@ -231,6 +269,7 @@ void FaceTriangleLevel::push(const MeshStore& store, const FaceTriangleRef& t, b
 void FaceTriangleLevel::initialize(const MeshStore& store) {
   queue_ = {};
   queued_.assign(store.face_meshes().size(), {});
+  radii_.assign(store.face_meshes().size(), {});
   rejected_.clear();
   bounds_.clear();
   purge_at_ = 4096;
@@ -239,7 +278,7 @@ void FaceTriangleLevel::initialize(const MeshStore& store) {
   for (Index f = 0; f < fm.size(); ++f) {
     const FaceTriangulation& ft = fm.mesh(f);
     ft.for_each_inside_triangle([&](FaceTriangulation::TriangleId t) {
-      push(store, {f, ft.handle(t)}, false);
+      push(store, {f, ft.handle(t)}, false, nullptr, Witness{});
     });
   }
 }
@@ -250,7 +289,7 @@ std::optional<Refinement> FaceTriangleLevel::next(const MeshStore& store) {
     queue_.pop();
     const Key key{last_.face, last_.ref.handle.id, last_.ref.handle.generation};
     set_queued(last_.ref, false);
-    if (!encroached(store, last_.ref)) {
+    if (!(shortcuts_ && still_encroached(store, last_)) && !encroached(store, last_.ref)) {
       ++stale_;
       if (!store.face_meshes().is_alive(last_.ref)) rejected_.erase(key);
       continue;
@@ -307,7 +346,7 @@ void FaceTriangleLevel::inserted(const MeshStore& store, const Insertion& insert
   // each corner's nearest off-face neighbour is found once.
   nearest_.clear(insertion.vertex, insertion.new_neighbors);
   for (const FaceTriangleRef& t : fm.last_created())
-    if (fm.is_alive(t)) push(store, t, false, shortcuts_ ? &nearest_ : nullptr);
+    if (fm.is_alive(t)) push(store, t, false, shortcuts_ ? &nearest_ : nullptr, Witness{});
   // A triangle at a new neighbour q of v, whose face meshes did not change, can only have
   // become encroached by v itself (an insertion removes no other Delaunay edge at q that
   // matters: lost neighbours only make triangles less encroached).
@@ -322,7 +361,7 @@ void FaceTriangleLevel::inserted(const MeshStore& store, const Insertion& insert
       fm.triangles_at(store, q, scratch_);
       for (const FaceTriangleRef& t : scratch_)
         if (d < 2 * fm.mesh(t.face).circumradius(t.handle.id) && !fm.on_face(store, v, t.face))
-          push(store, t, true);
+          push(store, t, true, nullptr, Witness{});
     }
     return;
   }
@@ -349,7 +388,8 @@ void FaceTriangleLevel::inserted(const MeshStore& store, const Insertion& insert
       if (d < 0) d = (store.point(q) - pv).norm();
       ft.incident_triangles(lq, tris);
       for (FaceTriangulation::TriangleId t : tris)
-        if (ft.is_inside(t) && d < 2 * ft.circumradius(t)) push(store, {f, ft.handle(t)}, true);
+        if (ft.is_inside(t) && d < 2 * radius(fm, f, t))
+          push(store, {f, ft.handle(t)}, true, nullptr, {q, v});
     }
   }
 }

@@ -113,12 +113,20 @@ class FaceTriangleLevel : public RefinementLevel {
                        Rejected& why, SegmentBounds* bounds);
 
  private:
+  // A corner q of a queued triangle and the neighbour p of q that encroached it.
+  struct Witness {
+    Index q = kNoIndex, p = kNoIndex;
+  };
   struct Entry {
     double radius;
     Index face;
     std::array<Index, 3> corners;  // sorted store ids: a deterministic tie-break
     FaceTriangleRef ref;
+    Witness witness;  // kNoIndex q if not recorded
   };
+  // True if e's triangle is alive and its witness is still a Delaunay edge (then it is
+  // still encroached); false says nothing.
+  static bool still_encroached(const MeshStore& store, const Entry& e);
   struct Before {  // largest circumradius first, then by face and corners
     bool operator()(const Entry& x, const Entry& y) const {
       if (x.radius != y.radius) return x.radius < y.radius;
@@ -137,23 +145,29 @@ class FaceTriangleLevel : public RefinementLevel {
       seed_vertex_ = v;
       seed_neighbors_ = &neighbors;
     }
-    double get(const MeshStore& store, Index q, Index face);
+    // (nearest: that neighbour, kNoIndex if none.)
+    double get(const MeshStore& store, Index q, Index face, Index* nearest = nullptr);
     Index seed_vertex() const { return seed_vertex_; }
 
    private:
     Index seed_vertex_ = kNoIndex;
     const std::vector<Index>* seed_neighbors_ = nullptr;
     struct Item {
-      Index q, face;
+      Index q, face, p;
       double d2;
     };
     std::vector<Item> items_;  // few: the triangles of one insertion share their corners
   };
-  static bool encroached(const MeshStore& store, const FaceTriangleRef& t,
-                         NearestOffFace& nearest);
-  // Queues t if it is not queued and is encroached (known_bad: the caller established it).
+  bool encroached(const MeshStore& store, const FaceTriangleRef& t, NearestOffFace& nearest,
+                  Witness& witness);
+  // Circumradius of live triangle t of face `face` (per slot and generation, computed once
+  // when shortcuts are on; the same double as FaceTriangulation::circumradius).
+  double radius(const FaceMeshes& fm, Index face, FaceTriangulation::TriangleId t);
+  std::vector<std::vector<std::pair<std::uint64_t, double>>> radii_;  // (generation + 1, r)
+  // Queues t if it is not queued and is encroached (known_bad: the caller established it,
+  // with `witness` if known).
   void push(const MeshStore& store, const FaceTriangleRef& t, bool known_bad,
-            NearestOffFace* nearest = nullptr);
+            NearestOffFace* nearest, Witness witness);
   bool is_queued(const FaceTriangleRef& t) const;
   void set_queued(const FaceTriangleRef& t, bool queued);
 
