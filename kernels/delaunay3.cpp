@@ -15,6 +15,7 @@
 #include <utility>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -1913,17 +1914,21 @@ bool Delaunay3::is_valid(std::string* why) const {
   };
   // 0: fine; 1: the incident tet does not contain w; 2: star size != count. Adds w's
   // neighbours (the infinite vertex included) to `deg` and 1 to `inf` if it has kInf.
+  // Visited marks: per thread, one stamp per tet slot (w + 1 while walking w's star), so
+  // nothing needs clearing between walks.
+  tbb::enumerable_thread_specific<std::vector<std::uint32_t>> stamps(
+      [this] { return std::vector<std::uint32_t>(num_tet_slots_, 0); });
   auto check_star = [&](VertexId w, std::size_t& deg, std::size_t& inf, std::size_t& star_size) {
     const TetId t0 = vertex_tet_[w];
     if (t0 >= num_tet_slots_ || !is_alive(t0) || tet_index(t0, w) < 0) return 1;
-    QueryScratch& s = query_scratch();
-    s.marks.clear();
-    std::vector<TetId>& stack = s.stack;
+    std::uint32_t* const mark = stamps.local().data();
+    const std::uint32_t stamp = w + 1;
+    thread_local std::vector<TetId> stack;
     thread_local std::vector<VertexId> nb;
     nb.clear();
     stack.clear();
     stack.push_back(t0);
-    s.marks.set(t0, 1);
+    mark[t0] = stamp;
     star_size = 0;
     while (!stack.empty()) {
       const TetId t = stack.back();
@@ -1934,8 +1939,8 @@ bool Delaunay3::is_valid(std::string* why) const {
         if (T.v[j] == w) continue;
         nb.push_back(T.v[j]);
         const TetId u = (T.n[j] & kMask) >> 2;
-        if (s.marks.get(u) != 0) continue;
-        s.marks.set(u, 1);
+        if (mark[u] == stamp) continue;
+        mark[u] = stamp;
         stack.push_back(u);
       }
     }
