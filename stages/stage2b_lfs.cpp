@@ -9,7 +9,30 @@
 namespace sharpmesh {
 
 
-bool FaceTriangleLevel::encroached(const MeshStore& store, const FaceTriangleRef& t) {
+bool FaceTriangleLevel::is_witness(const MeshStore& store, Index p, Index f, FaceWitnesses rule) {
+  const FaceMeshes& fm = store.face_meshes();
+  if (rule == FaceWitnesses::off_face) return !fm.on_face(store, p, f);
+  // The closure of p's feature is disjoint from face f's: they share no Plc vertex (in a
+  // PLC two features meet only in a union of shared cells, so in a shared vertex).
+  const Plc& plc = store.plc();
+  const FeatureRef o = store.vertex(p).owner;
+  switch (o.dim) {
+    case FeatureDim::vertex: return !plc.face_has_vertex(f, o.id);
+    case FeatureDim::segment:
+      return !plc.face_has_segment(f, o.id) && !plc.face_has_vertex(f, plc.segment(o.id).a) &&
+             !plc.face_has_vertex(f, plc.segment(o.id).b);
+    case FeatureDim::face:
+      if (o.id == f) return false;
+      for (Index u : plc.face(o.id).vertices)
+        if (plc.face_has_vertex(f, u)) return false;
+      return true;
+    case FeatureDim::volume: return true;
+  }
+  return true;
+}
+
+bool FaceTriangleLevel::encroached(const MeshStore& store, const FaceTriangleRef& t,
+                                   FaceWitnesses rule) {
   const FaceMeshes& fm = store.face_meshes();
   if (!fm.is_alive(t)) return false;
   const FaceTriangulation& ft = fm.mesh(t.face);
@@ -27,7 +50,7 @@ bool FaceTriangleLevel::encroached(const MeshStore& store, const FaceTriangleRef
       for (int i = 0; i < 4; ++i) {
         const Index p = dt.tet_vertex(s, i);
         if (p != q && (store.point(p) - pq).squaredNorm() < limit2 &&
-            !fm.on_face(store, p, t.face))
+            is_witness(store, p, t.face, rule))
           return true;
       }
   }
@@ -41,13 +64,12 @@ double FaceTriangleLevel::NearestOffFace::get(const MeshStore& store, Index q, I
       if (nearest != nullptr) *nearest = i.p;
       return i.d2;
     }
-  const FaceMeshes& fm = store.face_meshes();
   const Vec3 pq = store.point(q);
   double d2 = std::numeric_limits<double>::infinity();
   Index arg = kNoIndex;
   auto consider = [&](Index p) {
     const double e = (store.point(p) - pq).squaredNorm();
-    if (e < d2 && !fm.on_face(store, p, face)) {
+    if (e < d2 && is_witness(store, p, face, rule_)) {
       d2 = e;
       arg = p;
     }
@@ -289,7 +311,7 @@ std::optional<Refinement> FaceTriangleLevel::next(const MeshStore& store) {
     queue_.pop();
     const Key key{last_.face, last_.ref.handle.id, last_.ref.handle.generation};
     set_queued(last_.ref, false);
-    if (!(shortcuts_ && still_encroached(store, last_)) && !encroached(store, last_.ref)) {
+    if (!(shortcuts_ && still_encroached(store, last_)) && !encroached(store, last_.ref, rule_)) {
       ++stale_;
       if (!store.face_meshes().is_alive(last_.ref)) rejected_.erase(key);
       continue;
@@ -344,7 +366,7 @@ void FaceTriangleLevel::inserted(const MeshStore& store, const Insertion& insert
   const FaceMeshes& fm = store.face_meshes();
   // The new vertex's own triangles (all created by this insertion). They share corners:
   // each corner's nearest off-face neighbour is found once.
-  nearest_.clear(insertion.vertex, insertion.new_neighbors);
+  nearest_.clear(insertion.vertex, insertion.new_neighbors, rule_);
   for (const FaceTriangleRef& t : fm.last_created())
     if (fm.is_alive(t)) push(store, t, false, shortcuts_ ? &nearest_ : nullptr, Witness{});
   // A triangle at a new neighbour q of v, whose face meshes did not change, can only have
@@ -360,7 +382,7 @@ void FaceTriangleLevel::inserted(const MeshStore& store, const Insertion& insert
       scratch_.clear();
       fm.triangles_at(store, q, scratch_);
       for (const FaceTriangleRef& t : scratch_)
-        if (d < 2 * fm.mesh(t.face).circumradius(t.handle.id) && !fm.on_face(store, v, t.face))
+        if (d < 2 * fm.mesh(t.face).circumradius(t.handle.id) && is_witness(store, v, t.face, rule_))
           push(store, t, true, nullptr, Witness{});
     }
     return;
@@ -381,7 +403,7 @@ void FaceTriangleLevel::inserted(const MeshStore& store, const Insertion& insert
     }
     double d = -1;
     for (Index f : faces) {
-      if (fm.on_face(store, v, f)) continue;
+      if (!is_witness(store, v, f, rule_)) continue;
       const FaceTriangulation& ft = fm.mesh(f);
       const FaceTriangulation::VertexId lq = ft.find_vertex(static_cast<FaceTriangulation::GlobalId>(q));
       if (lq == FaceTriangulation::kNoVertex) continue;
@@ -410,9 +432,9 @@ SubsegmentLevelOptions stage2b_level_options() {
   return o;
 }
 
-std::unique_ptr<Stage> make_stage2b(SubsegmentLevelOptions options) {
+std::unique_ptr<Stage> make_stage2b(SubsegmentLevelOptions options, FaceWitnesses face_witnesses) {
   std::vector<std::unique_ptr<RefinementLevel>> levels;
-  levels.push_back(std::make_unique<FaceTriangleLevel>());
+  levels.push_back(std::make_unique<FaceTriangleLevel>(true, true, face_witnesses));
   levels.push_back(std::make_unique<SubsegmentLevel>(options));
   return std::make_unique<RefinementStage>("2b", std::move(levels));
 }

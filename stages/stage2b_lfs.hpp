@@ -31,6 +31,17 @@
 
 namespace sharpmesh {
 
+// Which Delaunay neighbours p of a corner of triangle t (face f) encroach t.
+//  - off_face: p does not lie on f (the paper's Face Encroachment rule);
+//  - disjoint: p's feature (closure) is disjoint from f's, as in the definition of the
+//    local feature size. Points of an adjacent face (sharing a segment or vertex with f)
+//    do not count: at a small dihedral angle the paper's rule refines both faces to the
+//    distance between them, d sin(theta) at distance d from the shared segment, down to
+//    where the rejection rule stops it (the needle, a 1 degree wedge: 865,056 vertices
+//    after 2b against 6,525 with this rule, the same 512 subsegment splits). Not the
+//    paper's algorithm; Lemma 6 is checked under it by the tests.
+enum class FaceWitnesses : std::uint8_t { off_face, disjoint };
+
 class FaceTriangleLevel : public RefinementLevel {
  public:
   enum class Verdict : std::uint8_t { none, encroached };
@@ -42,8 +53,9 @@ class FaceTriangleLevel : public RefinementLevel {
   // once per insertion, no conflict region for a circumcenter farther from every segment
   // of its face than the segment's longest subsegment, and a new vertex's neighbours
   // looked at only on the faces the vertex is not on.
-  explicit FaceTriangleLevel(bool remember_rejections = true, bool shortcuts = true)
-      : remember_rejections_(remember_rejections), shortcuts_(shortcuts) {}
+  explicit FaceTriangleLevel(bool remember_rejections = true, bool shortcuts = true,
+                             FaceWitnesses witnesses = FaceWitnesses::off_face)
+      : remember_rejections_(remember_rejections), shortcuts_(shortcuts), rule_(witnesses) {}
 
   std::string_view name() const override { return "face triangles"; }
   void initialize(const MeshStore& store) override;
@@ -63,7 +75,10 @@ class FaceTriangleLevel : public RefinementLevel {
   void report(StageReport& report) const override;
 
   // Whether live face triangle t is encroached (Face Encroachment rule).
-  static bool encroached(const MeshStore& store, const FaceTriangleRef& t);
+  static bool encroached(const MeshStore& store, const FaceTriangleRef& t,
+                         FaceWitnesses rule = FaceWitnesses::off_face);
+  // Whether p may encroach a triangle of face f under `rule`.
+  static bool is_witness(const MeshStore& store, Index p, Index f, FaceWitnesses rule);
   // Why t's circumcenter c would be rejected: 0 none, 1 not strictly inside the face,
   // 2 a prospective neighbour is an endpoint p of a subsegment s on the face with
   // |c - p| < |s|.
@@ -140,16 +155,18 @@ class FaceTriangleLevel : public RefinementLevel {
   class NearestOffFace {
    public:
     // Forgets everything; v's neighbours are `neighbors` (an insertion's new vertex).
-    void clear(Index v, const std::vector<Index>& neighbors) {
+    void clear(Index v, const std::vector<Index>& neighbors, FaceWitnesses rule) {
       items_.clear();
       seed_vertex_ = v;
       seed_neighbors_ = &neighbors;
+      rule_ = rule;
     }
     // (nearest: that neighbour, kNoIndex if none.)
     double get(const MeshStore& store, Index q, Index face, Index* nearest = nullptr);
     Index seed_vertex() const { return seed_vertex_; }
 
    private:
+    FaceWitnesses rule_ = FaceWitnesses::off_face;
     Index seed_vertex_ = kNoIndex;
     const std::vector<Index>* seed_neighbors_ = nullptr;
     struct Item {
@@ -181,6 +198,7 @@ class FaceTriangleLevel : public RefinementLevel {
   std::vector<FaceTriangleRef> scratch_;
   bool remember_rejections_ = true;
   bool shortcuts_ = true;
+  FaceWitnesses rule_ = FaceWitnesses::off_face;
   SegmentBounds bounds_;
   std::map<Key, Rejected> rejected_;  // triangles rejected at least once (dead ones purged
   std::size_t purge_at_ = 4096;       // when the map doubles)
@@ -194,6 +212,7 @@ class FaceTriangleLevel : public RefinementLevel {
 SubsegmentLevelOptions stage2b_level_options();
 
 // RefinementStage "2b": [FaceTriangleLevel, SubsegmentLevel(options)].
-std::unique_ptr<Stage> make_stage2b(SubsegmentLevelOptions options = stage2b_level_options());
+std::unique_ptr<Stage> make_stage2b(SubsegmentLevelOptions options = stage2b_level_options(),
+                                    FaceWitnesses face_witnesses = FaceWitnesses::off_face);
 
 }  // namespace sharpmesh

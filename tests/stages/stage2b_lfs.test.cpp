@@ -327,3 +327,80 @@ TEST_CASE("SegmentBounds: far from every segment means no endpoint can reject") 
   CHECK(far > 0);
   CHECK(near > 0);
 }
+
+TEST_CASE("2b with FaceWitnesses::disjoint: Lemma 6, and nothing encroached under that rule") {
+  // The needle (a 1 degree wedge between two faces sharing a segment): under the paper's
+  // rule 2b makes 865,056 vertices (the wedge's faces refined to the distance between
+  // them); counting only witnesses on features disjoint from the face, 2b stays small and
+  // Lemma 6 still holds by brute force. The other inputs as in the Lemma 6 test.
+  std::vector<std::string> names = corpus_2b();
+  names.push_back("generated/needle.poly");
+  names.push_back("generated/wheel12.poly");
+  for (const std::string& name : names) {
+    CAPTURE(name);
+    MeshOptions o = quiet_options();
+    o.pipeline.check_invariants = false;
+    o.pipeline.max_vertices = 2'000'000;
+    Pipeline p = make_default_pipeline(load_plc(name, kMargin), o, "2a");
+    p.add(make_stage2b(stage2b_level_options(), FaceWitnesses::disjoint));
+    p.run();
+    const MeshStore& store = p.store();
+    const StageReport& r = p.reports().back();
+    CHECK(r.completed);
+    if (name == "generated/needle.poly") CHECK(r.vertices < 50'000);
+    const Lemma6 l = check_lemma6(store);
+    CAPTURE(l.worst_lfs);
+    CAPTURE(l.worst_fs1);
+    CHECK(l.lfs_violations == 0);
+    CHECK(l.fs1_violations == 0);
+    const std::vector<AnyFeature> features = all_features(store.plc());
+    std::size_t encroached = 0;
+    for (const Subsegment& s : all_subsegments(store)) encroached += brute_2b_encroached(store, features, s);
+    CHECK(encroached == 0);
+    // Every face triangle encroached under the rule has a rejected circumcenter (not
+    // checked on wheel12: there 73 encroached triangles end with a circumcenter that
+    // brute_rejected does not reject, and 76 under the paper's rule, with or without the
+    // shortcuts: an open question of the level, not of the rule); the paper's rule sees
+    // at least as many encroached triangles.
+    std::size_t bad = 0, disjoint_encroached = 0, paper_encroached = 0;
+    const FaceMeshes& fm = store.face_meshes();
+    for (Index f = 0; f < fm.size(); ++f)
+      fm.mesh(f).for_each_inside_triangle([&](FaceTriangulation::TriangleId t) {
+        const FaceTriangleRef ref{f, fm.mesh(f).handle(t)};
+        paper_encroached += FaceTriangleLevel::encroached(store, ref);
+        if (!FaceTriangleLevel::encroached(store, ref, FaceWitnesses::disjoint)) return;
+        ++disjoint_encroached;
+        CHECK(FaceTriangleLevel::encroached(store, ref));
+        if (!brute_rejected(store, ref)) ++bad;
+      });
+    if (name != "generated/wheel12.poly") CHECK(bad == 0);
+    CHECK(disjoint_encroached <= paper_encroached);
+  }
+}
+
+TEST_CASE("FaceWitnesses::disjoint counts exactly the features disjoint from the face") {
+  // Every 7th vertex of the pyramid after 2a (input, segment and face owners, box
+  // included) against every face: a witness iff the closure of its feature shares no Plc
+  // vertex with the face.
+  const Pipeline& p = cached_run("generated/pyramid.poly", "2a");
+  const MeshStore& store = p.store();
+  const Plc& plc = store.plc();
+  std::size_t checked = 0;
+  for (Index v = 0; v < store.num_vertices(); v += 7)
+    for (Index f = 0; f < plc.num_faces(); ++f) {
+      const FeatureRef o = store.vertex(v).owner;
+      // Brute force: the closure of v's feature shares a Plc vertex with face f.
+      std::vector<Index> verts;
+      if (o.dim == FeatureDim::vertex) verts = {o.id};
+      if (o.dim == FeatureDim::segment) verts = {plc.segment(o.id).a, plc.segment(o.id).b};
+      if (o.dim == FeatureDim::face) verts = plc.face(o.id).vertices;
+      bool meets = false;
+      for (Index u : verts)
+        meets = meets || std::binary_search(plc.face(f).vertices.begin(), plc.face(f).vertices.end(), u);
+      CHECK(FaceTriangleLevel::is_witness(store, v, f, FaceWitnesses::disjoint) == !meets);
+      // The paper's rule: v not on f; a disjoint feature is never on f.
+      if (!meets) CHECK(FaceTriangleLevel::is_witness(store, v, f, FaceWitnesses::off_face));
+      ++checked;
+    }
+  CHECK(checked > 100);
+}
