@@ -14,19 +14,7 @@ using namespace sharpmesh::tool_test;
 
 namespace {
 
-Result run_bench(const std::string& args) {
-  static int counter = 0;
-  const fs::path out = scratch() / ("bench.stdout." + std::to_string(counter));
-  const fs::path err = scratch() / ("bench.stderr." + std::to_string(counter++));
-  const std::string cmd = quote(SHARPMESH_BENCH) + " " + args + " >" + quote(out.string()) +
-                          " 2>" + quote(err.string());
-  const int status = std::system(cmd.c_str());
-  Result r;
-  if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+Result run_bench(const std::string& args) { return run_program(SHARPMESH_BENCH, args); }
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;

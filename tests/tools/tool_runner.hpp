@@ -70,13 +70,13 @@ struct Result {
   }
 };
 
-// Runs `sharpmesh ARGS` (ARGS already shell-quoted where needed).
-inline Result run(const std::string& args) {
+// Runs `EXECUTABLE ARGS` (ARGS already shell-quoted where needed).
+inline Result run_program(const std::string& executable, const std::string& args) {
   static int counter = 0;
   const fs::path out = scratch() / ("stdout." + std::to_string(counter));
   const fs::path err = scratch() / ("stderr." + std::to_string(counter++));
   const std::string cmd =
-      quote(SHARPMESH_TOOL) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string());
+      quote(executable) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string());
   const int status = std::system(cmd.c_str());
   Result r;
   if (status != -1 && WIFEXITED(status)) r.code = WEXITSTATUS(status);
@@ -84,6 +84,9 @@ inline Result run(const std::string& args) {
   r.err = slurp(err);
   return r;
 }
+
+// Runs `sharpmesh ARGS`.
+inline Result run(const std::string& args) { return run_program(SHARPMESH_TOOL, args); }
 
 // A file of the shared test corpus.
 inline std::string corpus(const std::string& rel) {
