@@ -181,14 +181,24 @@ QualityFaceLevel::QualityFaceLevel(std::shared_ptr<detail::Stage3Shared> shared)
     : shared_(or_new(std::move(shared))) {}
 
 bool QualityFaceLevel::is_mesh_face(const MeshStore& store, const std::array<Index, 3>& t,
-                                    std::array<Index, 2>* apex) {
+                                    std::array<Index, 2>* apex, const Star* star) {
   const Delaunay3& d = store.delaunay();
-  // Start from the newest corner: input vertices (the oldest ids) can have thousands of
-  // tetrahedra around a sharp vertex; newer vertices have few. find_facet walks that star
-  // only up to the edge to the second newest corner, then the ring around that edge.
-  std::array<Index, 3> by_age = t;
-  std::sort(by_age.begin(), by_age.end());
-  const Delaunay3::TetId k = d.find_facet(by_age[2], by_age[1], by_age[0]);
+  Delaunay3::TetId k = Delaunay3::kNoTet;
+  if (star != nullptr && std::find(t.begin(), t.end(), star->vertex) != t.end()) {
+    // A tet around the corner star->vertex holding the other two corners has the face.
+    for (std::uint32_t x : star->tets)
+      if (d.tet_index(x, t[0]) >= 0 && d.tet_index(x, t[1]) >= 0 && d.tet_index(x, t[2]) >= 0) {
+        k = x;
+        break;
+      }
+  } else {
+    // Start from the newest corner: input vertices (the oldest ids) can have thousands of
+    // tetrahedra around a sharp vertex; newer vertices have few. find_facet walks that star
+    // only up to the edge to the second newest corner, then the ring around that edge.
+    std::array<Index, 3> by_age = t;
+    std::sort(by_age.begin(), by_age.end());
+    k = d.find_facet(by_age[2], by_age[1], by_age[0]);
+  }
   if (k != Delaunay3::kNoTet) {
     if (apex) {
       int i = 0;
@@ -208,12 +218,18 @@ bool QualityFaceLevel::is_mesh_face(const MeshStore& store, const std::array<Ind
 }
 
 bool QualityFaceLevel::encroached(const MeshStore& store, const FaceTriangleRef& t) {
+  static const Star none;
+  return encroached(store, t, none);
+}
+
+bool QualityFaceLevel::encroached(const MeshStore& store, const FaceTriangleRef& t,
+                                  const Star& star) {
   const FaceMeshes& fm = store.face_meshes();
   if (!fm.is_alive(t) || !fm.mesh(t.face).is_inside(t.handle.id)) return false;
   const std::array<Index, 3> c = fm.corners(t);
   if (store.collar().collar_triangle_piece(c[0], c[1], c[2]) != kNoIndex) return false;
   std::array<Index, 2> apex{kNoIndex, kNoIndex};
-  if (!is_mesh_face(store, c, &apex)) return true;
+  if (!is_mesh_face(store, c, &apex, star.vertex == kNoIndex ? nullptr : &star)) return true;
   // Nested caps (docs/collar.md): the circumball of a mesh face lies in the union of the
   // circumballs of its two tetrahedra, so it holds a vertex iff it holds one of the apexes.
   for (Index q : apex) {
@@ -227,14 +243,23 @@ bool QualityFaceLevel::encroached(const MeshStore& store, const FaceTriangleRef&
   return false;
 }
 
-void QualityFaceLevel::push(const MeshStore& store, const FaceTriangleRef& t, bool forced) {
+void QualityFaceLevel::push(const MeshStore& store, const FaceTriangleRef& t, bool forced,
+                            bool destroyed, const Star* star) {
   const Key k = key(t);
   if (queued_.count(k)) {
     if (forced) forced_.insert(k);
     return;
   }
-  if (!forced && !encroached(store, t)) return;
   const FaceMeshes& fm = store.face_meshes();
+  if (destroyed && !forced) {
+    // Not a mesh face: encroached when it is a live triangle inside its face outside the
+    // collar (encroached() would walk a star to find that out).
+    if (!fm.is_alive(t) || !fm.mesh(t.face).is_inside(t.handle.id)) return;
+    const std::array<Index, 3> c = fm.corners(t);
+    if (store.collar().collar_triangle_piece(c[0], c[1], c[2]) != kNoIndex) return;
+  } else if (!forced && !(star != nullptr ? encroached(store, t, *star) : encroached(store, t))) {
+    return;
+  }
   Entry e;
   e.radius = fm.mesh(t.face).circumradius(t.handle.id);
   e.face = t.face;
@@ -353,8 +378,14 @@ Conflict QualityFaceLevel::veto(const MeshStore& store, const Refinement& r) {
 
 void QualityFaceLevel::inserted(const MeshStore& store, const Insertion& insertion) {
   const FaceMeshes& fm = store.face_meshes();
-  for (const FaceTriangleRef& t : fm.last_created())
-    if (fm.is_alive(t)) push(store, t, false);
+  if (!fm.last_created().empty()) {
+    // The new triangles are at the new vertex: scan its star once rather than walking it
+    // for each of them.
+    star_.vertex = insertion.vertex;
+    store.delaunay().incident_tets(insertion.vertex, star_.tets, /*include_infinite=*/true);
+    for (const FaceTriangleRef& t : fm.last_created())
+      if (fm.is_alive(t)) push(store, t, false, false, &star_);
+  }
   // An older triangle became encroached only if v lies in its circumball (then one of its
   // corners is a new neighbour of v) or it stopped being a mesh face (then its three
   // corners were vertices of v's cavity, all new neighbours).
@@ -372,7 +403,9 @@ void QualityFaceLevel::inserted(const MeshStore& store, const Insertion& inserti
       fm.find_triangles(store, f.v[2], f.v[1], f.v[0], scratch_);
       for (const FaceTriangleRef& t : scratch_) {
         if (queued_.count(key(t))) continue;
-        if (f.count == 2 || in_circumball(store, f.v, pv) || fm.on_face(store, v, t.face))
+        if (f.count == 2)
+          push(store, t, false, /*destroyed=*/true);
+        else if (in_circumball(store, f.v, pv) || fm.on_face(store, v, t.face))
           push(store, t, false);
       }
     }

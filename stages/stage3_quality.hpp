@@ -239,10 +239,19 @@ class QualityFaceLevel : public RefinementLevel {
   // suffice: docs/collar.md, nested caps), or that is a face of a tetrahedron lying flat in
   // the face (an apex on the face).
   static bool encroached(const MeshStore& store, const FaceTriangleRef& t);
+
+  // The tets around vertex v (infinite ones included), for is_mesh_face on triangles at v.
+  struct Star {
+    Index vertex = kNoIndex;
+    std::vector<std::uint32_t> tets;
+  };
+  // encroached(), with the 3D face test of a triangle at star.vertex done by scanning the
+  // star instead of walking it.
+  static bool encroached(const MeshStore& store, const FaceTriangleRef& t, const Star& star);
   // Whether corners (a, b, c) form a face of the 3D mesh; if so its (up to two) finite
   // apexes are written to apex (kNoIndex for the infinite side).
   static bool is_mesh_face(const MeshStore& store, const std::array<Index, 3>& t,
-                           std::array<Index, 2>* apex = nullptr);
+                           std::array<Index, 2>* apex = nullptr, const Star* star = nullptr);
 
  private:
   struct Entry {
@@ -260,8 +269,11 @@ class QualityFaceLevel : public RefinementLevel {
   };
   using Key = std::tuple<Index, std::uint32_t, std::uint32_t>;  // face, slot, generation
   static Key key(const FaceTriangleRef& t) { return {t.face, t.handle.id, t.handle.generation}; }
-  // Queues t (if not queued); checks encroachment first unless `forced`.
-  void push(const MeshStore& store, const FaceTriangleRef& t, bool forced);
+  // Queues t (if not queued); checks encroachment first unless `forced`. `destroyed`: t is
+  // known not to be a face of the 3D mesh (it was inside the last insertion's cavity), so
+  // only its being a live, inside, non-collar triangle is checked.
+  void push(const MeshStore& store, const FaceTriangleRef& t, bool forced, bool destroyed = false,
+            const Star* star = nullptr);
 
   std::shared_ptr<detail::Stage3Shared> shared_;
   std::priority_queue<Entry, std::vector<Entry>, Before> queue_;
@@ -269,6 +281,7 @@ class QualityFaceLevel : public RefinementLevel {
   Entry last_{};
   bool last_forced_ = false;
   std::vector<FaceTriangleRef> scratch_;
+  Star star_;  // of the last inserted vertex, for its new triangles
   std::uint64_t forced_splits_ = 0, outside_box_ = 0, at_unresolved_ = 0, stale_ = 0;
 };
 
