@@ -79,13 +79,28 @@ struct DisjointSets {
 // coordinates) and a uniform grid over their 2D bounding boxes in the face's frame.
 class FaceGeometry {
  public:
-  FaceGeometry(const Plc& plc, Index f, double tol) : tol_(tol) {
+  FaceGeometry(const Plc& plc, Index f, double tol) {
     const PlcFace& face = plc.face(f);
     origin_ = face.origin;
     u_ = face.u;
     v_ = face.v;
     normal_ = face.normal;
     const auto tris = plc.face_triangles(f);
+    // A face accepted as planar within the input's planarity tolerance is a band of
+    // width w along its normal: its triangles follow its vertices, while a mesher puts
+    // Steiner points on one plane in that band, up to w off the triangles. The face's
+    // own w is added to the rounding tolerance (0 for an exactly planar face).
+    {
+      double hmin = std::numeric_limits<double>::infinity(), hmax = -hmin;
+      for (const auto& t : tris)
+        for (int k = 0; k < 3; ++k) {
+          const double h = height(plc.point(t[k]));
+          hmin = std::min(hmin, h);
+          hmax = std::max(hmax, h);
+        }
+      if (hmax > hmin) tol += hmax - hmin;
+    }
+    tol_ = tol;
     lo_ = Vec3::Constant(std::numeric_limits<double>::infinity());
     hi_ = -lo_;
     Vec2 lo2 = Vec2::Constant(std::numeric_limits<double>::infinity()), hi2 = -lo2;

@@ -178,3 +178,29 @@ TEST_CASE("TetGen's own output (Debian tetgen -pq, where installed): (a) and (c)
     CHECK(contains(r.last_line(), "\"delaunay\":{\"passed\":true") == (r.code == 0));
   }
 }
+
+TEST_CASE("a face planar only within the input tolerance: sharpmesh's mesh of it passes check") {
+  // A unit cube whose top quad has one corner raised by 1e-7 (accepted: the planarity
+  // tolerance is 1e-5 of the diagonal). Steiner points on the top face lie on one plane,
+  // up to ~1e-7 off the quad's two triangles: far beyond the rounding tolerance, within
+  // the face's own band, which check adds to its tolerance for that face.
+  const fs::path p = scratch() / "bent_cube.poly";
+  write_file(p,
+             "8 3 0 0\n"
+             "1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n"
+             "5 0 0 1\n6 1 0 1\n7 1 1 1.0000001\n8 0 1 1\n"
+             "6 0\n"
+             "1\n4 1 2 3 4\n1\n4 5 6 7 8\n1\n4 1 2 6 5\n"
+             "1\n4 2 3 7 6\n1\n4 3 4 8 7\n1\n4 4 1 5 8\n"
+             "0\n0\n");
+  const std::string prefix = (scratch() / "bent_cube").string();
+  const Result m = run("-q mesh " + quote(p.string()) + " -o " + quote(prefix) + " --kappa 2");
+  INFO(m.err);
+  REQUIRE(m.code == 0);
+  const Result r = check_json(p.string(), prefix);
+  INFO(r.last_line());
+  CHECK(r.code == 0);
+  CHECK(contains(r.last_line(), "\"conformity\":{\"passed\":true"));
+  CHECK(contains(r.last_line(), "\"uncovered_faces\":{\"count\":0"));
+  CHECK(contains(r.last_line(), "\"crossing_edges\":{\"count\":0"));
+}
