@@ -95,6 +95,12 @@ struct MeshOptions {
   // Step 2a: every subsegment is split into this many equal parts. 4 is the paper's
   // algorithm (Lemma 5); 2 is the practical variant of its Section 5. Only 2 and 4.
   int split_parts = 4;
+  // Step 2b: which mesh vertices count as witnesses of Face Encroachment. false: every
+  // vertex off the face (the paper's rule); true: only vertices on features disjoint
+  // from the face, as in the local feature size (not the paper's rule; it stops 2b from
+  // refining two faces that meet at a tiny dihedral angle against each other; Lemma 6
+  // still holds, checked by brute force in tests/stages/stage2b_lfs.test.cpp).
+  bool face_witnesses_disjoint = false;
   CollarOptions collar;
   QualityOptions quality;
   PipelineOptions pipeline;

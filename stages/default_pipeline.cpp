@@ -34,7 +34,10 @@ void add_default_stages(Pipeline& pipeline, const MeshOptions& options, std::str
     else if (n == "1a") pipeline.add(make_stage1a());
     else if (n == "1b") pipeline.add(make_stage1b());
     else if (n == "2a") pipeline.add(make_stage2a(options.split_parts));
-    else if (n == "2b") pipeline.add(make_stage2b());
+    else if (n == "2b")
+      pipeline.add(make_stage2b(stage2b_level_options(), options.face_witnesses_disjoint
+                                                             ? FaceWitnesses::disjoint
+                                                             : FaceWitnesses::off_face));
     else if (n == "2c") pipeline.add(make_stage2c(options.collar));
     else if (n == "3") pipeline.add(make_stage3(options.quality));
   }

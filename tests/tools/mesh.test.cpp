@@ -174,7 +174,7 @@ TEST_CASE(
   const std::string json = slurp(stats);
   CHECK(contains(json,
                  "\"kappa\": 3.5, \"collar\": \"everywhere\", \"keep_2b_mesh\": true, "
-                 "\"drop_exterior\": false"));
+                 "\"face_witnesses\": \"off-face\", \"drop_exterior\": false"));
   for (const char* policy : {"where-needed", "none"})
     CHECK_MESSAGE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 0 -o " +
                       quote(prefix.string()) + " --collar " + policy)
@@ -373,6 +373,25 @@ TEST_CASE("--kappa, --collar and --keep-2b-mesh change the result") {
   CHECK(vertices(pyramid + " --until 2c --collar none") <
         vertices(pyramid + " --until 2c --collar everywhere"));
   CHECK(vertices(pyramid + " --until 2c --keep-2b-mesh") > vertices(pyramid + " --until 2c"));
+}
+
+TEST_CASE("--face-witnesses disjoint: Step 2b on the 1 degree needle stays small") {
+  // Under the paper's rule (off-face) Step 2b refines the two faces meeting at 1 degree
+  // against each other: 865,056 vertices (docs/results.md); counting only witnesses on
+  // disjoint features it ends with about 6,500. The vertex limit makes a regression fail
+  // fast instead of running for a minute.
+  const fs::path prefix = scratch() / "needle";
+  const fs::path stats = scratch() / "needle.json";
+  const Result r = run("mesh " + quote(corpus("generated/needle.poly")) + " --until 2b -o " +
+                       quote(prefix.string()) + " --face-witnesses disjoint --max-vertices 50000" +
+                       " --stats " + quote(stats.string()));
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(node_count(prefix.string() + ".node") < 20000);
+  CHECK(contains(slurp(stats), "\"face_witnesses\": \"disjoint\""));
+  CHECK(run("mesh " + quote(corpus("generated/needle.poly")) + " --until 0 -o " +
+            quote(prefix.string()) + " --face-witnesses nearest")
+            .code == 2);
 }
 
 TEST_CASE("--figures shades the collar simplices from Step 2c on") {

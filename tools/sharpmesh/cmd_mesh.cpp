@@ -1,5 +1,6 @@
 // `sharpmesh mesh INPUT [-o PREFIX] [--kappa K] [--until STAGE] [--split-parts 2|4]
-//  [--collar everywhere|where-needed|none] [--keep-2b-mesh] [--drop-exterior] [--threads N]
+//  [--collar everywhere|where-needed|none] [--keep-2b-mesh] [--face-witnesses off-face|disjoint]
+//  [--drop-exterior] [--threads N]
 //  [--max-vertices N] [--box-margin M] [--format node,vtu,mesh,msh] [--stats FILE.json]
 //  [--snapshots DIR] [--figures DIR [--figure-faces LIST]] [--check]`
 //
@@ -56,6 +57,7 @@ struct MeshCommandOptions {
   double kappa = QualityOptions{}.kappa;
   std::string collar = "where-needed";
   bool keep_2b_mesh = false;
+  std::string face_witnesses = "off-face";
   bool drop_exterior = false;
   bool check = false;
   std::vector<std::string> formats;
@@ -243,6 +245,7 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
      << ", \"max_vertices\": " << o.max_vertices << ", \"box_margin\": " << o.box_margin
      << ", \"kappa\": " << o.kappa << ", \"collar\": " << json_string(o.collar)
      << ", \"keep_2b_mesh\": " << json_bool(o.keep_2b_mesh)
+     << ", \"face_witnesses\": " << json_string(o.face_witnesses)
      << ", \"drop_exterior\": " << json_bool(o.drop_exterior) << "},\n";
   os << "  \"stages\": [";
   bool first = true;
@@ -314,6 +317,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   options.quality.skip_exterior = o.drop_exterior;
   options.collar.policy = collar_policy(o.collar);
   options.collar.rebuild = !o.keep_2b_mesh;
+  options.face_witnesses_disjoint = o.face_witnesses == "disjoint";
   validate(options);
 
   const PlcInput input = read_input(o.input);
@@ -522,6 +526,12 @@ void add_mesh_command(CLI::App& app, Context& context) {
                   "Step 2c: where to put a collar (everywhere: the paper's analysis; "
                   "where-needed: its Section 5; none)")
       ->check(CLI::IsMember({"everywhere", "where-needed", "none"}))
+      ->capture_default_str();
+  cmd->add_option("--face-witnesses", o->face_witnesses,
+                  "Step 2b: vertices that encroach a face triangle (off-face: every vertex "
+                  "off the face, the paper's rule; disjoint: only vertices on features "
+                  "disjoint from the face, as the local feature size counts them)")
+      ->check(CLI::IsMember({"off-face", "disjoint"}))
       ->capture_default_str();
   cmd->add_flag("--keep-2b-mesh", o->keep_2b_mesh,
                 "Step 2c: keep the Step 2b mesh instead of rebuilding from the PLC and the "
