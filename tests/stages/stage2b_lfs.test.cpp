@@ -211,23 +211,27 @@ TEST_CASE("2b on a hand-made PLC: a square above a near disjoint segment") {
   CHECK(p.reports().back().inserted > 0);
 }
 
+// Steps 0-2a, then a 2b stage whose face level has the given memo and shortcut settings
+// (the references the fast level is compared with).
+static Pipeline run_2b_with(const std::string& name, bool remember, bool shortcuts) {
+  MeshOptions o = quiet_options();
+  o.pipeline.check_invariants = false;
+  Pipeline p = make_default_pipeline(load_plc(name, kMargin), o, "2a");
+  std::vector<std::unique_ptr<RefinementLevel>> levels;
+  levels.push_back(std::make_unique<FaceTriangleLevel>(remember, shortcuts));
+  levels.push_back(std::make_unique<SubsegmentLevel>(stage2b_level_options()));
+  p.add(std::make_unique<RefinementStage>("2b", std::move(levels)));
+  p.run();
+  return p;
+}
+
 TEST_CASE("2b's remembered rejections decide as a new conflict region would") {
   // A triangle rejected before comes back whenever a new vertex encroaches it; the level
   // reuses its verdict while the rejecting endpoint is still a prospective neighbour.
   // Against the level that recomputes every time: the same points and the same counts.
   for (const std::string name : {"generated/pyramid.poly", "generated/lshape_hole.poly"}) {
     CAPTURE(name);
-    auto run = [&](bool remember) {
-      MeshOptions o = quiet_options();
-      o.pipeline.check_invariants = false;
-      Pipeline p = make_default_pipeline(load_plc(name, kMargin), o, "2a");
-      std::vector<std::unique_ptr<RefinementLevel>> levels;
-      levels.push_back(std::make_unique<FaceTriangleLevel>(remember));
-      levels.push_back(std::make_unique<SubsegmentLevel>(stage2b_level_options()));
-      p.add(std::make_unique<RefinementStage>("2b", std::move(levels)));
-      p.run();
-      return p;
-    };
+    auto run = [&](bool remember) { return run_2b_with(name, remember, true); };
     const Pipeline with = run(true), without = run(false);
     const StageReport &a = with.reports().back(), &b = without.reports().back();
     CHECK(a.vertices == b.vertices);
@@ -254,17 +258,7 @@ TEST_CASE("2b's shortcuts decide as the plain level does") {
   for (const std::string name : {"generated/pyramid.poly", "generated/lshape_hole.poly",
                                  "generated/coplanar_squares_1e-2.poly"}) {
     CAPTURE(name);
-    auto run = [&](bool shortcuts) {
-      MeshOptions o = quiet_options();
-      o.pipeline.check_invariants = false;
-      Pipeline p = make_default_pipeline(load_plc(name, kMargin), o, "2a");
-      std::vector<std::unique_ptr<RefinementLevel>> levels;
-      levels.push_back(std::make_unique<FaceTriangleLevel>(true, shortcuts));
-      levels.push_back(std::make_unique<SubsegmentLevel>(stage2b_level_options()));
-      p.add(std::make_unique<RefinementStage>("2b", std::move(levels)));
-      p.run();
-      return p;
-    };
+    auto run = [&](bool shortcuts) { return run_2b_with(name, true, shortcuts); };
     const Pipeline with = run(true), without = run(false);
     const StageReport &a = with.reports().back(), &b = without.reports().back();
     CHECK(a.vertices == b.vertices);
