@@ -1707,10 +1707,11 @@ void Delaunay3::conflict_region(const Vec3& p, VertexId hint, ConflictRegion& ou
   out.vertices.erase(std::unique(out.vertices.begin(), out.vertices.end()), out.vertices.end());
 }
 
-void Delaunay3::incident_tets(VertexId v, std::vector<TetId>& out, bool include_infinite) const {
-  out.clear();
+template <class F>
+Delaunay3::TetId Delaunay3::walk_star(VertexId v, F&& visit) const {
   const TetId t0 = incident_tet(v);
-  if (t0 == kNoTet) return;
+  if (t0 == kNoTet) return kNoTet;
+  // Depth-first across the faces that contain v.
   QueryScratch& s = query_scratch();
   s.marks.clear();
   std::vector<TetId>& stack = s.stack;
@@ -1720,7 +1721,7 @@ void Delaunay3::incident_tets(VertexId v, std::vector<TetId>& out, bool include_
   while (!stack.empty()) {
     const TetId t = stack.back();
     stack.pop_back();
-    if (include_infinite || !is_infinite(t)) out.push_back(t);
+    if (visit(t)) return t;
     const Tet& T = tets_[t];
     for (int j = 0; j < 4; ++j) {
       if (T.v[j] == v) continue;  // the face opposite v does not contain v
@@ -1730,32 +1731,20 @@ void Delaunay3::incident_tets(VertexId v, std::vector<TetId>& out, bool include_
       stack.push_back(u);
     }
   }
+  return kNoTet;
+}
+
+void Delaunay3::incident_tets(VertexId v, std::vector<TetId>& out, bool include_infinite) const {
+  out.clear();
+  walk_star(v, [&](TetId t) {
+    if (include_infinite || !is_infinite(t)) out.push_back(t);
+    return false;
+  });
 }
 
 Delaunay3::TetId Delaunay3::find_edge(VertexId a, VertexId b) const {
-  const TetId t0 = incident_tet(a);
-  if (t0 == kNoTet || a == b) return kNoTet;
-  // Depth-first over a's star until a tet containing b turns up.
-  QueryScratch& s = query_scratch();
-  s.marks.clear();
-  std::vector<TetId>& stack = s.stack;
-  stack.clear();
-  stack.push_back(t0);
-  s.marks.set(t0, 1);
-  while (!stack.empty()) {
-    const TetId t = stack.back();
-    stack.pop_back();
-    const Tet& T = tets_[t];
-    if (T.v[0] == b || T.v[1] == b || T.v[2] == b || T.v[3] == b) return t;
-    for (int j = 0; j < 4; ++j) {
-      if (T.v[j] == a) continue;
-      const TetId u = (T.n[j] & kMask) >> 2;
-      if (s.marks.get(u) != 0) continue;
-      s.marks.set(u, 1);
-      stack.push_back(u);
-    }
-  }
-  return kNoTet;
+  if (a == b) return kNoTet;
+  return walk_star(a, [&](TetId t) { return tet_index(t, b) >= 0; });
 }
 
 Delaunay3::TetId Delaunay3::find_facet(VertexId a, VertexId b, VertexId c) const {
@@ -1800,27 +1789,12 @@ Delaunay3::TetId Delaunay3::find_facet(VertexId a, VertexId b, VertexId c) const
 
 void Delaunay3::neighbors(VertexId v, std::vector<VertexId>& out, bool include_infinite) const {
   out.clear();
-  const TetId t0 = incident_tet(v);
-  if (t0 == kNoTet) return;
-  QueryScratch& s = query_scratch();
-  s.marks.clear();
-  std::vector<TetId>& stack = s.stack;
-  stack.clear();
-  stack.push_back(t0);
-  s.marks.set(t0, 1);
-  while (!stack.empty()) {
-    const TetId t = stack.back();
-    stack.pop_back();
+  walk_star(v, [&](TetId t) {
     const Tet& T = tets_[t];
-    for (int j = 0; j < 4; ++j) {
-      if (T.v[j] == v) continue;
-      if (T.v[j] != kInf || include_infinite) out.push_back(T.v[j]);
-      const TetId u = (T.n[j] & kMask) >> 2;
-      if (s.marks.get(u) != 0) continue;
-      s.marks.set(u, 1);
-      stack.push_back(u);
-    }
-  }
+    for (int j = 0; j < 4; ++j)
+      if (T.v[j] != v && (T.v[j] != kInf || include_infinite)) out.push_back(T.v[j]);
+    return false;
+  });
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
 }

@@ -283,6 +283,10 @@ class Delaunay3 {
   TetId start_tet(VertexId hint) const;
   InsertResult insert_point(const double* p, TetId start, std::vector<VertexId>* neighbors);
   InsertResult insert_pending(const double* p, std::vector<VertexId>* neighbors);
+  // Visits the tets around v (infinite ones included) until visit(t) returns true; returns
+  // that tet, or kNoTet. Defined (and instantiated) in delaunay3.cpp.
+  template <class F>
+  TetId walk_star(VertexId v, F&& visit) const;
   // known: the conflict region of v's point when the caller has it (conflict_region on
   // this unchanged mesh); else it is searched from t0.
   void insert_existing_vertex(VertexId v, TetId t0, std::vector<VertexId>* neighbors,
