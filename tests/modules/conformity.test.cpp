@@ -14,22 +14,9 @@
 
 using namespace sharpmesh;
 using sharpmesh::test::bipyramid;
+using sharpmesh::test::unit_cube;
 
 namespace {
-
-PlcInput cube() {
-  PlcInput in;
-  in.source = "cube";
-  in.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-               {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  for (const auto& q : std::vector<std::vector<std::uint32_t>>{
-           {0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}) {
-    PlcInput::Facet f;
-    f.polygons = {q};
-    in.facets.push_back(f);
-  }
-  return in;
-}
 
 Pipeline run(const PlcInput& in, const std::string& until, double margin = 2) {
   MeshOptions o;
@@ -43,7 +30,7 @@ Pipeline run(const PlcInput& in, const std::string& until, double margin = 2) {
 }  // namespace
 
 TEST_CASE("conforming stores pass") {
-  for (const PlcInput& in : {bipyramid(2), cube()}) {
+  for (const PlcInput& in : {bipyramid(2), unit_cube()}) {
     CAPTURE(in.source);
     Pipeline p = run(in, "0");
     const ConformityReport r = check_conformity(p.store());
@@ -106,7 +93,7 @@ std::size_t direct_missing(const MeshStore& store) {
 }  // namespace
 
 TEST_CASE("without the validity check the report says so") {
-  Pipeline p = run(cube(), "0");
+  Pipeline p = run(unit_cube(), "0");
   ConformityOptions o;
   o.check_mesh_validity = false;
   const ConformityReport r = check_conformity(p.store(), o);
@@ -119,7 +106,7 @@ TEST_CASE("missing subsegments are counted as a direct look at the mesh finds th
   // With the default box margin (0.1) box points lie in the tall bipyramid's circumspheres;
   // on the cube after Step 2b, faces are refined but conformity needs Step 3.
   for (const char* until : {"0", "2b"}) {
-    for (const PlcInput& in : {bipyramid(2), cube()}) {
+    for (const PlcInput& in : {bipyramid(2), unit_cube()}) {
       CAPTURE(until);
       CAPTURE(in.source);
       Pipeline p = run(in, until, 0.1);

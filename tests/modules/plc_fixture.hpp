@@ -7,6 +7,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <initializer_list>
 #include <numbers>
 #include <string>
@@ -32,6 +33,21 @@ inline PlcInput bipyramid(double h) {
   for (const auto& t : tris) {
     PlcInput::Facet f;
     f.polygons = {t};
+    in.facets.push_back(f);
+  }
+  return in;
+}
+
+// The unit cube [0, 1]^3, one quadrilateral facet per side (outward counterclockwise).
+inline PlcInput unit_cube() {
+  PlcInput in;
+  in.source = "cube";
+  in.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+               {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  for (const auto& q : std::vector<std::vector<std::uint32_t>>{
+           {0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}) {
+    PlcInput::Facet f;
+    f.polygons = {q};
     in.facets.push_back(f);
   }
   return in;

@@ -13,6 +13,7 @@
 
 using namespace sharpmesh;
 using sharpmesh::test::bipyramid;
+using sharpmesh::test::unit_cube;
 
 namespace {
 
@@ -210,20 +211,6 @@ TEST_CASE("RegionLocator on a non-conforming mesh: tets touching an input face a
 }
 
 namespace {
-
-PlcInput unit_cube() {
-  PlcInput in;
-  in.source = "cube";
-  in.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-               {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  for (const auto& q : std::vector<std::vector<std::uint32_t>>{
-           {0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}) {
-    PlcInput::Facet f;
-    f.polygons = {q};
-    in.facets.push_back(f);
-  }
-  return in;
-}
 
 Pipeline run_cube(const PlcInput& in, const std::string& until) {
   MeshOptions o;
