@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace sharpmesh {
 
@@ -21,7 +22,6 @@ void Stage3Shared::compute(const MeshStore& store, const Vec3& p, Index hint) {
   Delaunay3::ConflictRegion& region = region_;
   store.delaunay().conflict_region(
       p, hint == kNoIndex ? Delaunay3::kNoVertex : static_cast<Delaunay3::VertexId>(hint), region);
-  neighbors_.assign(region.vertices.begin(), region.vertices.end());
   duplicate_ = region.duplicate_of != Delaunay3::kNoVertex;
   const Delaunay3& d = store.delaunay();
   cavity_.clear();
@@ -107,8 +107,9 @@ const std::vector<Stage3Shared::CavityFacet>* Stage3Shared::facets_of_insertion(
 
 const std::vector<Index>& Stage3Shared::prospective(const MeshStore& store, const Vec3& p,
                                                     Index hint) {
+  static_assert(std::is_same_v<Index, Delaunay3::VertexId>);
   compute(store, p, hint);
-  return neighbors_;
+  return region_.vertices;
 }
 
 bool Stage3Shared::duplicate(const MeshStore& store, const Vec3& p, Index hint) {

@@ -87,9 +87,8 @@ struct Stage3Shared {
   void compute_facets(const MeshStore& store);
   Vec3 point_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   std::size_t vertices_ = 0;
-  std::vector<Index> neighbors_;
   bool duplicate_ = false;
-  Delaunay3::ConflictRegion region_;
+  Delaunay3::ConflictRegion region_;  // its vertices are the prospective neighbours
   std::vector<std::array<Index, 4>> cavity_;  // the cavity's tets (kNoIndex: infinite)
   std::vector<CavityFacet> facets_;
   bool facets_valid_ = false;
