@@ -6,15 +6,18 @@
 #
 #   tools/bench/run_corpus.sh [-b BUILD_DIR] [-c CORPUS_DIR] [-o OUT_DIR] [-t SECONDS]
 #                             [-m MAX_VERTICES] [-p "where-needed everywhere"]
-#                             [-s "4 2"] [-k "2 4 8"] [-x] [FILE ...]
+#                             [-s "4 2"] [-k "2 4 8"] [-T THREADS] [-x] [FILE ...]
 #
 # Prints one JSON line per run (input, policy, split_parts, kappa, exit code, vertices,
 # seconds, peak RSS, conformity, Theorem 4 counts) and writes them to OUT_DIR/runs.jsonl,
 # with each run's --stats file and log in OUT_DIR. A run that exceeds SECONDS (default
 # 600) is killed and recorded with exit code 124; MAX_VERTICES (default 3000000) is the
-# vertex limit (exit code 1, "vertex limit" in the error). With -x, an input whose run
-# timed out skips its remaining settings (recorded with exit code "skipped"). FILEs (paths
-# relative to the corpus directory) restrict the inputs.
+# vertex limit (exit code 1, "vertex limit" in the error). THREADS is passed to --threads
+# (default 0: all cores). With -x, a run that timed out skips the remaining kappas of the
+# same input, policy and split parts (recorded with exit code "skipped"); list the kappas
+# from largest to smallest (-k "8 4 2") so that only settings which refine more than one
+# that already timed out are skipped. FILEs (paths relative to the corpus directory)
+# restrict the inputs.
 set -uo pipefail
 
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -27,7 +30,8 @@ policies="where-needed everywhere"
 parts_list="4 2"
 kappas="2 4 8"
 skip_after_timeout=0
-while getopts "b:c:o:t:m:p:s:k:xh" opt; do
+threads=0
+while getopts "b:c:o:t:m:p:s:k:T:xh" opt; do
   case $opt in
     b) build=$(cd "$OPTARG" && pwd) ;;
     c) corpus=$(cd "$OPTARG" && pwd) ;;
@@ -37,9 +41,10 @@ while getopts "b:c:o:t:m:p:s:k:xh" opt; do
     p) policies=$OPTARG ;;
     s) parts_list=$OPTARG ;;
     k) kappas=$OPTARG ;;
+    T) threads=$OPTARG ;;
     x) skip_after_timeout=1 ;;
-    h) sed -n '2,17p' "$0"; exit 0 ;;
-    *) sed -n '2,17p' "$0" >&2; exit 2 ;;
+    h) sed -n '2,20p' "$0"; exit 0 ;;
+    *) sed -n '2,20p' "$0" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -67,9 +72,9 @@ for rel in "${inputs[@]}"; do
       '{input: $input, step: "convert", exit: $exit, error: $error}' | tee -a "$runs"
     continue
   fi
-  timed_out=0
   for policy in $policies; do
     for parts in $parts_list; do
+      timed_out=0
       for kappa in $kappas; do
         if [[ $timed_out -eq 1 ]]; then
           jq -cn --arg input "$rel" --arg policy "$policy" --argjson parts "$parts" \
@@ -84,7 +89,7 @@ for rel in "${inputs[@]}"; do
         start=$(date +%s.%N)
         /usr/bin/time -f "%M" -o "$out/$tag.rss" timeout "$limit_s" "$tool" mesh "$poly" \
           -o "$out/$tag" --collar "$policy" --split-parts "$parts" --kappa "$kappa" \
-          --max-vertices "$max_vertices" --stats "$stats" > "$out/$tag.log" 2>&1
+          --max-vertices "$max_vertices" --threads "$threads" --stats "$stats" > "$out/$tag.log" 2>&1
         code=$?
         [[ $code -eq 124 && $skip_after_timeout -eq 1 ]] && timed_out=1
         end=$(date +%s.%N)
