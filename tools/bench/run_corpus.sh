@@ -6,13 +6,15 @@
 #
 #   tools/bench/run_corpus.sh [-b BUILD_DIR] [-c CORPUS_DIR] [-o OUT_DIR] [-t SECONDS]
 #                             [-m MAX_VERTICES] [-p "where-needed everywhere"]
-#                             [-s "4 2"] [-k "2 4 8"] [-T THREADS] [-x] [FILE ...]
+#                             [-s "4 2"] [-k "2 4 8"] [-T THREADS] [-C] [-x] [FILE ...]
 #
 # Prints one JSON line per run (input, policy, split_parts, kappa, exit code, vertices,
 # seconds, peak RSS, conformity, Theorem 4 counts) and writes them to OUT_DIR/runs.jsonl,
 # with each run's --stats file and log in OUT_DIR. A run that exceeds SECONDS (default
 # 600) is killed and recorded with exit code 124; MAX_VERTICES (default 3000000) is the
-# vertex limit (exit code 1, "vertex limit" in the error). THREADS is passed to --threads
+# vertex limit (exit code 1, "vertex limit" in the error). With -C, SECONDS limits CPU
+# time instead (ulimit -t; wall time is still capped at 4 x SECONDS), so that a loaded
+# machine does not turn a finishing run into a timeout. THREADS is passed to --threads
 # (default 0: all cores). With -x, a run that timed out skips the remaining kappas of the
 # same input, policy and split parts (recorded with exit code "skipped"); list the kappas
 # from largest to smallest (-k "8 4 2") so that only settings which refine more than one
@@ -31,7 +33,8 @@ parts_list="4 2"
 kappas="2 4 8"
 skip_after_timeout=0
 threads=0
-while getopts "b:c:o:t:m:p:s:k:T:xh" opt; do
+cpu_limit=0
+while getopts "b:c:o:t:m:p:s:k:T:Cxh" opt; do
   case $opt in
     b) build=$(cd "$OPTARG" && pwd) ;;
     c) corpus=$(cd "$OPTARG" && pwd) ;;
@@ -42,9 +45,10 @@ while getopts "b:c:o:t:m:p:s:k:T:xh" opt; do
     s) parts_list=$OPTARG ;;
     k) kappas=$OPTARG ;;
     T) threads=$OPTARG ;;
+    C) cpu_limit=1 ;;
     x) skip_after_timeout=1 ;;
-    h) sed -n '2,20p' "$0"; exit 0 ;;
-    *) sed -n '2,20p' "$0" >&2; exit 2 ;;
+    h) sed -n '2,23p' "$0"; exit 0 ;;
+    *) sed -n '2,23p' "$0" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -87,10 +91,21 @@ for rel in "${inputs[@]}"; do
         stats="$out/$tag.json"
         rm -f "$stats"
         start=$(date +%s.%N)
-        /usr/bin/time -f "%M" -o "$out/$tag.rss" timeout "$limit_s" "$tool" mesh "$poly" \
-          -o "$out/$tag" --collar "$policy" --split-parts "$parts" --kappa "$kappa" \
-          --max-vertices "$max_vertices" --threads "$threads" --stats "$stats" > "$out/$tag.log" 2>&1
-        code=$?
+        if [[ $cpu_limit -eq 1 ]]; then
+          (ulimit -S -t "$limit_s"; ulimit -H -t $((limit_s + 5))
+           exec /usr/bin/time -f "%M" -o "$out/$tag.rss" timeout $((4 * limit_s)) "$tool" mesh \
+             "$poly" -o "$out/$tag" --collar "$policy" --split-parts "$parts" --kappa "$kappa" \
+             --max-vertices "$max_vertices" --threads "$threads" --stats "$stats") \
+            > "$out/$tag.log" 2>&1
+          code=$?
+          # SIGXCPU (152) or SIGKILL at the hard limit (137): the CPU limit was reached.
+          [[ $code -eq 152 || $code -eq 137 ]] && code=124
+        else
+          /usr/bin/time -f "%M" -o "$out/$tag.rss" timeout "$limit_s" "$tool" mesh "$poly" \
+            -o "$out/$tag" --collar "$policy" --split-parts "$parts" --kappa "$kappa" \
+            --max-vertices "$max_vertices" --threads "$threads" --stats "$stats" > "$out/$tag.log" 2>&1
+          code=$?
+        fi
         [[ $code -eq 124 && $skip_after_timeout -eq 1 ]] && timed_out=1
         end=$(date +%s.%N)
         wall=$(echo "$end - $start" | bc)
@@ -110,6 +125,10 @@ for rel in "${inputs[@]}"; do
               error: (.error // null)}' "$stats" | tee -a "$runs"
         else
           msg=$(grep -m1 "error" "$out/$tag.log" || tail -n 1 "$out/$tag.log")
+          if [[ $code -eq 124 ]]; then
+            kind=wall; [[ $cpu_limit -eq 1 ]] && kind=CPU
+            msg="time limit ($limit_s s $kind); last log line: $msg"
+          fi
           jq -cn --arg input "$rel" --arg policy "$policy" --argjson parts "$parts" \
             --argjson kappa "$kappa" --argjson exit "$code" --argjson wall "$wall" \
             --arg error "$msg" \

@@ -13,7 +13,7 @@ set -uo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build="$root/build/release"
 out="table1-run"
-limit_s=1800
+limit_s=1800  # CPU seconds per run (run_corpus.sh -C)
 policies="where-needed"
 while getopts "b:o:t:p:h" opt; do
   case $opt in
@@ -31,7 +31,7 @@ mkdir -p "$out/inputs"
 for kind in pyramid wheel multiwheel; do
   "$tool" gen "$kind" -o "$out/inputs/$kind.poly" > /dev/null || exit 1
 done
-"$root/tools/bench/run_corpus.sh" -b "$build" -c "$out/inputs" -o "$out" -t "$limit_s" \
+"$root/tools/bench/run_corpus.sh" -b "$build" -c "$out/inputs" -o "$out" -t "$limit_s" -C \
   -p "$policies" -s "4 2" -k "2 4 8" pyramid.poly wheel.poly multiwheel.poly > /dev/null
 echo "# paper (multiwheel, split parts 4): 0 1582 | 1a 5850 | 1b 13590 | 2a 26628 | 2b 105781 | 2c 13695 | 3 (2) 76522 | 3 (4) 54392 | 3 (8) 46776"
 jq -r '[.input, .policy, "parts=\(.split_parts)", "kappa=\(.kappa)", "exit=\(.exit)"]
