@@ -255,6 +255,21 @@ class TetMarks {
       h = (h + 1) & mask_;
     }
   }
+  // Marks t with `state` if it is unseen; returns whether it was (one probe sequence).
+  bool set_if_unseen(TetId t, int state) {
+    if (2 * (count_ + 1) > slots_.size()) grow();
+    std::size_t h = hash(t);
+    for (;;) {
+      Slot& s = slots_[h];
+      if (s.stamp != stamp_) {
+        s = Slot{t, stamp_, state};
+        ++count_;
+        return true;
+      }
+      if (s.tet == t) return false;
+      h = (h + 1) & mask_;
+    }
+  }
   void clear() {
     count_ = 0;
     if (++stamp_ == 0) {  // wrapped: really clear
@@ -292,6 +307,7 @@ class TetMarks {
 
 struct QueryScratch {
   TetMarks marks;
+  TetMarks vertex_marks;  // keyed by vertex id (conflict_region's neighbour set)
   std::vector<TetId> stack;
 };
 
@@ -1695,16 +1711,20 @@ void Delaunay3::conflict_region(const Vec3& p, VertexId hint, ConflictRegion& ou
       }
     }
   }
+  // Each vertex of the region is in several of its tets: drop the repeats with a mark set
+  // first, so that only the distinct vertices (a few times fewer) are sorted. On large
+  // regions (kappa = 8 in Step 3) sorting all 4 |tets| entries took ~9% of the run.
+  s.vertex_marks.clear();
   for (TetId c : out.tets)
     for (int k = 0; k < 4; ++k) {
       const VertexId w = tets_[c].v[k];
-      if (w == kInf)
+      if (w == kInf) {
         out.on_hull = true;
-      else
+      } else if (s.vertex_marks.set_if_unseen(w, 1)) {
         out.vertices.push_back(w);
+      }
     }
   std::sort(out.vertices.begin(), out.vertices.end());
-  out.vertices.erase(std::unique(out.vertices.begin(), out.vertices.end()), out.vertices.end());
 }
 
 template <class F>
