@@ -15,6 +15,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <span>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -78,6 +79,11 @@ struct PlannedPiece {
   // each chain vertex from e1, counterclockwise (increasing along the chain).
   Vec3 center = Vec3::Zero(), e1 = Vec3::Zero(), e2 = Vec3::Zero();
   std::vector<double> angles;
+  // Sectors: whether the first (last) chain edge (q1, p(q1)) is the end side of a strip
+  // (the bounding segment is collared). The arc of such an edge is never split: every
+  // point of the circle between q1 and p(q1) lies inside the strip (the arc bulges past
+  // the chord), see refine_sectors.
+  bool strip_at_first = false, strip_at_last = false;
 };
 
 struct FacePlan {
@@ -304,6 +310,8 @@ class FacePlanner {
       p2 = ends_.at({s2, side2, q0});
       a1 = angle_of(plan_.points[p2].point);
     }
+    piece.strip_at_first = p1 != kNoIndex;
+    piece.strip_at_last = p2 != kNoIndex;
     const double span = a1 - a0;
     if (!(span > 0))
       throw MeshingError(where() + ": around input point " + std::to_string(q0) +
@@ -398,30 +406,122 @@ Aabb ball_box(const Vec3& c, double r) { return {c - Vec3::Constant(r), c + Vec3
 // Rule 3 keeps every arc below 90 degrees, which makes the sector's collar triangles
 // (q0, c_i, c_i+1) empty within the face; Lemma 7 (iii) needs their circumballs empty in 3D,
 // and where features of other faces pass near q0 (the sphere of triangle (q0, c, c') reaches
-// r / cos(half the arc) from q0) a vertex on them can lie inside. Such an arc is split at
-// its midpoint (a point of the same circle), round after round until no sector triangle's
-// ball holds a vertex (collar points planned in every face included). Returns the points
-// added; `rounds` receives the number of rounds that split something.
-std::uint64_t refine_sectors(const MeshStore& store, std::vector<FacePlan>& plans,
-                             std::uint64_t& rounds) {
+// r / cos(half the arc) from q0) a vertex on them can lie inside. Such an arc is split,
+// round after round until no sector triangle's ball holds a vertex (collar points planned
+// in every face included):
+//  - at the MIRROR of each circle point Y of another face g inside the ball, when f and g
+//    share a segment A at q0: the rotation about A's line that takes Y's half-plane of g
+//    to the sector's half-plane of f (the point of f's circle at Y's angle from A). Two
+//    sectors that share A thus get matching points, and matching points stay out of each
+//    other's balls for every dihedral angle (docs/collar.md, "Sectors that share a
+//    segment": a point X of f's plane outside or on the circle of f's arc, rotated about
+//    A by any angle, is outside the arc's ball when the ball's centre lies on X's side of
+//    A);
+//  - otherwise at the arc's midpoint (a point of the same circle).
+// The arc (q1, p(q1)) next to a strip is never split: the circle between q1 and p(q1)
+// bulges past the chord, into the strip, so a point there would leave the strip without
+// collar triangles and meet its collar segment at 90 - theta + (arc)/2 degrees (theta the
+// angle of p(q1) from the segment: 76 degrees on cube_slit2deg before this rule). A vertex in
+// such an arc's ball is counted in `blocked` (the final round's count) and logged, not
+// split. Returns the points added; `rounds` receives the number of rounds that split
+// something, `mirrored` the points placed as mirrors.
+struct SectorRefinement {
+  std::uint64_t added = 0, mirrored = 0, rounds = 0, blocked = 0;
+};
+
+// Relative tolerance of "Y lies on the circle about q0" (the collar points are rounded
+// constructions, the end lengths at q0 are equal up to rounding: kEndLengthSlack).
+constexpr double kCircleSlack = 1e-9;
+
+// Where a point of the halving's obstacle set comes from: a collar point planned in a face,
+// or a store vertex on a segment (q1 on a segment of several faces); kNoIndex otherwise.
+struct ObstacleOwner {
+  Index face = kNoIndex;
+  Index segment = kNoIndex;
+};
+
+// The mirror of Y into sector `piece` of face f, inside its arc (lo, hi) (angles of the
+// piece's frame), as an angle; false when Y is not a point of the sector's circle on a face
+// g != f sharing a segment at q0 with f, or its mirror is not strictly inside the arc.
+bool mirror_angle(const Plc& plc, Index f, Index q0, const PlannedPiece& piece,
+                  const ObstacleOwner& owner, const Vec3& Y, double lo, double hi, double& out) {
+  const Vec3& c = piece.center;
+  const double r = piece.radius;
+  if (!(std::abs((Y - c).norm() - r) <= kCircleSlack * r)) return false;
+  std::span<const Index> faces;
+  Index single[1];
+  if (owner.face != kNoIndex) {
+    single[0] = owner.face;
+    faces = std::span<const Index>(single, 1);
+  } else if (owner.segment != kNoIndex) {
+    faces = plc.faces_of_segment(owner.segment);
+  } else {
+    return false;
+  }
+  const Vec3& N = plc.face(f).normal;
+  const double mid = 0.5 * (lo + hi);
+  const Vec3 towards = std::cos(mid) * piece.e1 + std::sin(mid) * piece.e2;
+  const double margin = std::max(kMinArc, 1e-6 * (hi - lo));
+  for (Index g : faces) {
+    if (g == f) continue;
+    for (Index s : plc.segments_at(q0)) {
+      if (!plc.face_has_segment(f, s) || !plc.face_has_segment(g, s)) continue;
+      const Vec3 d = (plc.point(other_end(plc.segment(s), q0)) - plc.point(q0)).normalized();
+      Vec3 n = N.cross(d).normalized();
+      if (n.dot(towards) < 0) n = -n;  // the arc's side of A in f
+      const double a = (Y - c).dot(d);
+      const Vec3 w = (Y - c) - a * d;
+      if (!(w.dot(n) > 0)) continue;  // Y's half-plane is more than 90 degrees away
+      const Vec3 x = a * d + w.norm() * n;
+      double ang = std::atan2(x.dot(piece.e2), x.dot(piece.e1));
+      if (ang < 0) ang += 2 * kPi;
+      if (ang < lo && ang + 2 * kPi < hi) ang += 2 * kPi;
+      if (ang > lo + margin && ang < hi - margin) {
+        out = ang;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+SectorRefinement refine_sectors(const MeshStore& store, std::vector<FacePlan>& plans) {
+  const Plc& plc = store.plc();
   const Index nf = static_cast<Index>(plans.size());
-  std::uint64_t added = 0;
-  rounds = 0;
+  SectorRefinement res;
   bool sectors = false;
   for (const FacePlan& p : plans)
     for (const PlannedPiece& piece : p.pieces) sectors |= piece.kind == CollarPieceKind::sector;
-  if (!sectors) return 0;
+  if (!sectors) return res;
+  struct Split {
+    std::size_t piece, edge;
+    std::vector<double> angles;  // increasing, strictly inside the arc
+    bool mirror;
+  };
+  struct Blocked {
+    std::size_t piece, edge;
+    std::size_t obstacle;
+  };
   for (;;) {
     std::vector<Vec3> pts;
-    for (Index v = 0; v < store.num_vertices(); ++v)
-      if (obstacle(store, v)) pts.push_back(store.point(v));
-    for (const FacePlan& p : plans)
-      for (const PointRequest& r : p.points) pts.push_back(r.point);
+    std::vector<ObstacleOwner> owners;
+    for (Index v = 0; v < store.num_vertices(); ++v) {
+      if (!obstacle(store, v)) continue;
+      pts.push_back(store.point(v));
+      const FeatureRef o = store.vertex(v).owner;
+      owners.push_back({kNoIndex, o.dim == FeatureDim::segment ? o.id : kNoIndex});
+    }
+    for (Index f = 0; f < nf; ++f)
+      for (const PointRequest& r : plans[f].points) {
+        pts.push_back(r.point);
+        owners.push_back({f, kNoIndex});
+      }
     std::vector<Aabb> boxes(pts.size());
     for (std::size_t i = 0; i < pts.size(); ++i) boxes[i] = Aabb::of_point(pts[i]);
     const AabbTree tree(boxes);
 
-    std::vector<std::vector<std::pair<std::size_t, std::size_t>>> splits(nf);
+    std::vector<std::vector<Split>> splits(nf);
+    std::vector<std::vector<Blocked>> blocked(nf);
     tbb::parallel_for(
         tbb::blocked_range<Index>(0, nf), [&](const tbb::blocked_range<Index>& range) {
           for (Index f = range.begin(); f != range.end(); ++f) {
@@ -433,52 +533,93 @@ std::uint64_t refine_sectors(const MeshStore& store, std::vector<FacePlan>& plan
               const PlannedPiece& piece = plan.pieces[pi];
               if (piece.kind != CollarPieceKind::sector) continue;
               const Vec3 q0 = store.point(piece.base_a);
+              const Index q0p = store.vertex(piece.base_a).owner.id;
+              const std::size_t last = piece.chain.size() - 2;
               for (std::size_t e = 0; e + 1 < piece.chain.size(); ++e) {
                 const Vec3 a = pos(piece.chain[e]), b = pos(piece.chain[e + 1]);
                 const Vec3 o = circumcenter(q0, a, b);
                 if (!o.allFinite()) continue;
                 const double R = std::max({(q0 - o).norm(), (a - o).norm(), (b - o).norm()});
-                bool hit = false;
+                const double lo = piece.angles[e], hi = piece.angles[e + 1];
+                std::vector<std::size_t> hits;
                 tree.query(ball_box(o, R), [&](std::size_t i) {
                   const Vec3& x = pts[i];
-                  if (hit || x == q0 || x == a || x == b) return;
-                  hit = (x - o).norm() < R * (1 - kBallMargin);
+                  if (x == q0 || x == a || x == b) return;
+                  if ((x - o).norm() < R * (1 - kBallMargin)) hits.push_back(i);
                 });
-                if (hit) splits[f].emplace_back(pi, e);
+                if (hits.empty()) continue;
+                std::sort(hits.begin(), hits.end());  // the tree's order is not the ids'
+                if ((e == 0 && piece.strip_at_first) || (e == last && piece.strip_at_last)) {
+                  blocked[f].push_back({pi, e, hits.front()});
+                  continue;
+                }
+                Split sp{pi, e, {}, true};
+                for (std::size_t i : hits) {
+                  double ang = 0;
+                  if (mirror_angle(plc, f, q0p, piece, owners[i], pts[i], lo, hi, ang))
+                    sp.angles.push_back(ang);
+                }
+                std::sort(sp.angles.begin(), sp.angles.end());
+                // Mirrors closer than the minimum arc to each other are one point.
+                std::vector<double> kept;
+                for (double x : sp.angles)
+                  if (kept.empty() || x - kept.back() > kMinArc) kept.push_back(x);
+                sp.angles = std::move(kept);
+                if (sp.angles.empty()) {
+                  sp.mirror = false;
+                  sp.angles.push_back(0.5 * (lo + hi));
+                }
+                splits[f].push_back(std::move(sp));
               }
             }
           }
         });
     bool any = false;
     for (const auto& s : splits) any |= !s.empty();
-    if (!any) return added;
-    ++rounds;
+    if (!any) {
+      for (Index f = 0; f < nf; ++f)
+        for (const Blocked& b : blocked[f]) {
+          ++res.blocked;
+          logger()->warn(
+              "stage 2c: face {}, around input point {}: the circumball of the collar triangle "
+              "at the end of the sector next to a strip holds a point ({}, {}, {}); its arc is "
+              "not split (the split point would lie inside the strip): Lemma 7 (iii) fails there",
+              f, store.vertex(plans[f].pieces[b.piece].base_a).owner.id, pts[b.obstacle].x(),
+              pts[b.obstacle].y(), pts[b.obstacle].z());
+        }
+      return res;
+    }
+    ++res.rounds;
     for (Index f = 0; f < nf; ++f) {
       for (auto it = splits[f].rbegin(); it != splits[f].rend(); ++it) {
-        PlannedPiece& piece = plans[f].pieces[it->first];
-        const std::size_t e = it->second;
+        PlannedPiece& piece = plans[f].pieces[it->piece];
+        const std::size_t e = it->edge;
         const Index q0 = store.vertex(piece.base_a).owner.id;
         const double arc = piece.angles[e + 1] - piece.angles[e];
-        if (rounds > kMaxSectorRounds || !(arc > 2 * kMinArc))
+        if (res.rounds > kMaxSectorRounds || !(arc > 2 * kMinArc))
           throw MeshingError(
               "stage 2c: face " + std::to_string(f) + ", around input point " + std::to_string(q0) +
               ": a collar triangle's circumball still holds "
               "a vertex after splitting its arc to " +
-              std::to_string(arc * kDeg) + " degrees (" + std::to_string(rounds) + " rounds)");
-        const double a = 0.5 * (piece.angles[e] + piece.angles[e + 1]);
-        const Vec3 p =
-            piece.center + piece.radius * (std::cos(a) * piece.e1 + std::sin(a) * piece.e2);
-        if (store.face_meshes().position(f, p) != FaceMeshes::FacePosition::inside)
-          throw MeshingError("stage 2c: face " + std::to_string(f) +
-                             ": an arc point around input "
-                             "point " +
-                             std::to_string(q0) + " does not lie strictly inside the face");
-        plans[f].points.push_back(PointRequest::on_face(f, p, VertexKind::collar, piece.base_a));
-        piece.chain.insert(piece.chain.begin() + static_cast<std::ptrdiff_t>(e + 1),
-                           ChainRef{static_cast<Index>(plans[f].points.size() - 1), true});
-        piece.angles.insert(piece.angles.begin() + static_cast<std::ptrdiff_t>(e + 1), a);
-        ++plans[f].arc;
-        ++added;
+              std::to_string(arc * kDeg) + " degrees (" + std::to_string(res.rounds) + " rounds)");
+        std::size_t at = e + 1;
+        for (const double a : it->angles) {
+          const Vec3 p =
+              piece.center + piece.radius * (std::cos(a) * piece.e1 + std::sin(a) * piece.e2);
+          if (store.face_meshes().position(f, p) != FaceMeshes::FacePosition::inside)
+            throw MeshingError("stage 2c: face " + std::to_string(f) +
+                               ": an arc point around input "
+                               "point " +
+                               std::to_string(q0) + " does not lie strictly inside the face");
+          plans[f].points.push_back(PointRequest::on_face(f, p, VertexKind::collar, piece.base_a));
+          piece.chain.insert(piece.chain.begin() + static_cast<std::ptrdiff_t>(at),
+                             ChainRef{static_cast<Index>(plans[f].points.size() - 1), true});
+          piece.angles.insert(piece.angles.begin() + static_cast<std::ptrdiff_t>(at), a);
+          ++at;
+          ++plans[f].arc;
+          ++res.added;
+          if (it->mirror) ++res.mirrored;
+        }
       }
     }
   }
@@ -681,8 +822,7 @@ StageReport Stage2cCollar::run(MeshStore& store, const RunContext& context) {
   });
   for (const FacePlan& p : plans)
     if (!p.error.empty()) throw MeshingError(p.error);  // the first face's, whatever the threads
-  std::uint64_t sector_rounds = 0;
-  const std::uint64_t sector_points = refine_sectors(store, plans, sector_rounds);
+  const SectorRefinement refined = refine_sectors(store, plans);
 
   std::vector<PointRequest> batch;
   std::vector<std::size_t> offset(nf + 1, 0);
@@ -731,8 +871,10 @@ StageReport Stage2cCollar::run(MeshStore& store, const RunContext& context) {
   rep.add_counter("rule 1 points", rule1);
   rep.add_counter("rule 2 points", rule2);
   rep.add_counter("arc points", arc);
-  rep.add_counter("arc points for empty circumballs", sector_points);
-  rep.add_counter("arc refinement rounds", sector_rounds);
+  rep.add_counter("arc points for empty circumballs", refined.added);
+  rep.add_counter("arc points mirrored across a shared segment", refined.mirrored);
+  rep.add_counter("arc refinement rounds", refined.rounds);
+  rep.add_counter("sector end arcs left with a vertex in their ball", refined.blocked);
   rep.add_counter("strips", strips);
   rep.add_counter("sectors", sectors);
   rep.add_counter("collar segments", collar_segments);

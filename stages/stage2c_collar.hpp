@@ -23,7 +23,12 @@
 //            strictly below 90 degrees; then (our addition, for Lemma 7 (iii) in 3D) every
 //            arc whose collar triangle (q0, c, c') has a vertex strictly inside its
 //            circumball -- a vertex on another face or segment through q0, or a collar
-//            point planned there -- is halved, round after round until none has.
+//            point planned there -- is split, round after round until none has: at the
+//            mirror of the intruding point (its rotation about a segment at q0 shared with
+//            its face, onto this face's circle) when it is a circle point of such a face,
+//            else at the midpoint; the arc (q1, p(q1)) next to a strip is never split
+//            (its points would lie inside the strip; docs/collar.md, "Sectors that share
+//            a segment").
 // 5. The pieces (modules/collar.hpp): a strip per non-end subsegment of a collared segment,
 //    per side of it in each face containing it, chain [p(base_a), p(base_b)]; a sector per
 //    wedge at a collared vertex, chain [q1, (rule-2 point of the first segment if it is
@@ -87,9 +92,11 @@ class Stage2cCollar : public Stage {
   // Counters: "2b points discarded", "halving points on input segments", "halving points
   // on box segments", "collared segments", "collared vertices", "faces with a collar",
   // "collar points" (= rule 1 + rule 2 + arc points), "rule 1 points", "rule 2 points",
-  // "arc points", "arc points for empty circumballs" (those of the halving rounds, included
-  // in "arc points"), "arc refinement rounds", "strips", "sectors", "collar segments",
-  // "vertices with unequal end lengths".
+  // "arc points", "arc points for empty circumballs" (those of the splitting rounds,
+  // included in "arc points"), "arc points mirrored across a shared segment" (of those,
+  // the mirrors), "arc refinement rounds", "sector end arcs left with a vertex in their
+  // ball" (arcs next to a strip, not split; Lemma 7 (iii) fails there; logged), "strips",
+  // "sectors", "collar segments", "vertices with unequal end lengths".
   // Throws MeshingError naming the segment when a segment has fewer than 3 subsegments
   // (Step 1a gives every segment at least 3), and naming the face and vertex when a collar
   // point would not lie strictly inside its face or two rule-2 points cross in a wedge (by

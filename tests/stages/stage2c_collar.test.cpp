@@ -291,6 +291,9 @@ TEST_CASE("after 2c Lemma 7 holds (both policies, split parts 4 and 2, rebuild o
           CHECK(r.counter("strips") + r.counter("sectors") == store.collar().num_pieces());
           CHECK(r.counter("collar segments") == store.collar().num_collar_segments());
           CHECK(r.counter("vertices with unequal end lengths") == 0);
+          CHECK(r.counter("sector end arcs left with a vertex in their ball") == 0);
+          CHECK(r.counter("arc points mirrored across a shared segment") <=
+                r.counter("arc points for empty circumballs"));
           if (placement.num_segments() > 0) CHECK(r.counter("collar points") > 0);
           CHECK(r.counter("collar points") == store_collar_points(store));
           if (policy == CollarPolicy::everywhere) {  // every input face has a segment here
@@ -306,7 +309,9 @@ TEST_CASE("after 2c Lemma 7 holds (both policies, split parts 4 and 2, rebuild o
                          << r.counter("collar points") << " (rule 1 " << r.counter("rule 1 points")
                          << ", rule 2 " << r.counter("rule 2 points") << ", arc "
                          << r.counter("arc points") << ", of which for empty circumballs "
-                         << r.counter("arc points for empty circumballs") << "); strips "
+                         << r.counter("arc points for empty circumballs") << ", mirrored "
+                         << r.counter("arc points mirrored across a shared segment")
+                         << "); strips "
                          << r.counter("strips") << ", sectors " << r.counter("sectors")
                          << ", collar segments " << r.counter("collar segments")
                          << "; 2b points discarded " << r.counter("2b points discarded"));
@@ -512,4 +517,99 @@ TEST_CASE("2c on a hand-made face with a lone interior segment and an isolated p
   const Pipeline none = run_2c(plc, collar_options(CollarPolicy::where_needed));
   CHECK(none.store().collar().empty());
   CHECK(none.reports().back().counter("collar points") == 0);
+}
+
+namespace {
+
+// Every sector whose bounding segment is collared keeps (q1, p(q1)) as one chain edge: no
+// circle point between q1 and the rule-2 point, which is the end of a strip of that face
+// (the circle there bulges past the chord into the strip).
+std::size_t sector_ends_split(const MeshStore& store) {
+  const CollarRecords& collar = store.collar();
+  std::size_t bad = 0;
+  for (const CollarPiece& sector : collar.pieces()) {
+    if (sector.kind != CollarPieceKind::sector || sector.chain.front() == sector.chain.back())
+      continue;
+    for (const bool first : {true, false}) {
+      const Index q1 = first ? sector.chain.front() : sector.chain.back();
+      const Index next = first ? sector.chain[1] : sector.chain[sector.chain.size() - 2];
+      const Index s = store.vertex(q1).owner.id;
+      REQUIRE(store.vertex(q1).owner.dim == FeatureDim::segment);
+      if (!collar.segment_collared(s)) continue;
+      bool strip_end = false;
+      for (const CollarPiece& strip : collar.pieces())
+        strip_end |= strip.kind == CollarPieceKind::strip && strip.face == sector.face &&
+                     strip.segment == s &&
+                     ((strip.base_a == q1 && strip.chain.front() == next) ||
+                      (strip.base_b == q1 && strip.chain.back() == next));
+      bad += strip_end ? 0 : 1;
+    }
+  }
+  return bad;
+}
+
+// A square bottom face with an interior segment A from (0.3, 0.2, 0) to (0.3, 0.8, 0) and a
+// 0.5 x 0.6 flap hinged on A, rising at `dihedral` degrees (cube_slit2deg without the cube).
+Plc hinge_plc(double dihedral) {
+  const double c = 0.5 * std::cos(dihedral / kDeg), s = 0.5 * std::sin(dihedral / kDeg);
+  PlcInput in;
+  in.source = "hinge";
+  in.points = {{0, 0, 0},     {1, 0, 0},     {1, 1, 0},           {0, 1, 0},
+               {0.3, 0.2, 0}, {0.3, 0.8, 0}, {0.3 + c, 0.8, s}, {0.3 + c, 0.2, s}};
+  in.facets.push_back({{{0, 1, 2, 3}, {4, 5}}, {}, 0, 0});
+  in.facets.push_back({{{4, 5, 6, 7}}, {}, 0, 0});
+  return Plc::build(in, {});
+}
+
+}  // namespace
+
+TEST_CASE("2c at a hinge of a few degrees: Lemma 7 with arcs mirrored across the shared segment") {
+  // cube_slit2deg: the 0.6 x 0.5 slit face meets the bottom at 2 degrees along segment A.
+  // Before the mirror rule the halving for Lemma 7 (iii) split the slit sector's arc between
+  // q1 (on the slit's side 1-4) and p(q1) into 4 (140 arc points in all): the points fell
+  // inside the strip next to it (no collar triangle left there) and the strip's collar
+  // segment met the chord back to them at 76.03 degrees (Lemma 7 (i) and (ii) failed at the
+  // slit's two corners on A, collar everywhere). Step 2c sees 2b only through the segment
+  // vertices (the rebuild drops 2b's face points), and on this input 2b with the
+  // disjoint-witness rule leaves the same subsegments (2882) and gives the same Step 2c
+  // result as the paper's rule, in 0.3 s instead of 5 s.
+  struct Case {
+    std::string name;
+    Plc plc;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"cube_slit2deg", load_plc("generated/cube_slit2deg.poly")});
+  for (const double d : {2.0, 10.0, 45.0})
+    cases.push_back({"hinge " + std::to_string(d), hinge_plc(d)});
+  for (const Case& c : cases) {
+    for (const CollarPolicy policy : {CollarPolicy::everywhere, CollarPolicy::where_needed}) {
+      CAPTURE(c.name);
+      CAPTURE(policy_name(policy));
+      MeshOptions o = quiet_options(4);
+      o.collar = collar_options(policy);
+      o.face_witnesses_disjoint = true;
+      Pipeline p = make_default_pipeline(c.plc, o, "2b");
+      p.add(make_stage2c(o.collar));
+      p.run();
+      const MeshStore& store = p.store();
+      const StageReport& r = p.reports().back();
+      REQUIRE(r.completed);
+      check_collar_result(store);
+      CHECK(sector_ends_split(store) == 0);
+      CHECK(r.counter("sector end arcs left with a vertex in their ball") == 0);
+      MESSAGE(c.name << " " << policy_name(policy) << ": collar points "
+                     << r.counter("collar points") << " (rule 1 " << r.counter("rule 1 points")
+                     << ", rule 2 " << r.counter("rule 2 points") << ", arc "
+                     << r.counter("arc points") << ", for empty circumballs "
+                     << r.counter("arc points for empty circumballs") << ", mirrored "
+                     << r.counter("arc points mirrored across a shared segment") << ", rounds "
+                     << r.counter("arc refinement rounds") << ")");
+      if (c.name == "cube_slit2deg") {
+        // The sectors at the hinge's ends need the halving, and it is done by mirrors only.
+        CHECK(r.counter("arc points mirrored across a shared segment") > 0);
+        CHECK(r.counter("arc points mirrored across a shared segment") ==
+              r.counter("arc points for empty circumballs"));
+      }
+    }
+  }
 }
