@@ -18,8 +18,9 @@
 # (default 0: all cores). With -x, a run that timed out skips the remaining kappas of the
 # same input, policy and split parts (recorded with exit code "skipped"); list the kappas
 # from largest to smallest (-k "8 4 2") so that only settings which refine more than one
-# that already timed out are skipped. FILEs (paths relative to the corpus directory)
-# restrict the inputs.
+# that already timed out are skipped. A run that timed out before Step 2c also skips the
+# other policies and kappas with the same split parts: Steps 0 to 2b depend on neither.
+# FILEs (paths relative to the corpus directory) restrict the inputs.
 set -uo pipefail
 
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -47,8 +48,8 @@ while getopts "b:c:o:t:m:p:s:k:T:Cxh" opt; do
     T) threads=$OPTARG ;;
     C) cpu_limit=1 ;;
     x) skip_after_timeout=1 ;;
-    h) sed -n '2,23p' "$0"; exit 0 ;;
-    *) sed -n '2,23p' "$0" >&2; exit 2 ;;
+    h) sed -n '2,25p' "$0"; exit 0 ;;
+    *) sed -n '2,25p' "$0" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -69,22 +70,27 @@ fi
 for rel in "${inputs[@]}"; do
   name=$(echo "$rel" | tr '/.' '__')
   poly="$out/$name.poly"
-  if ! "$tool" convert "$corpus/$rel" -o "$poly" > "$out/$name.convert.log" 2>&1; then
-    code=$?
+  "$tool" convert "$corpus/$rel" -o "$poly" > "$out/$name.convert.log" 2>&1
+  code=$?
+  if [[ $code -ne 0 ]]; then
     msg=$(tail -n 1 "$out/$name.convert.log")
     jq -cn --arg input "$rel" --argjson exit "$code" --arg error "$msg" \
       '{input: $input, step: "convert", exit: $exit, error: $error}' | tee -a "$runs"
     continue
   fi
+  declare -A early_timeout=()
   for policy in $policies; do
     for parts in $parts_list; do
       timed_out=0
       for kappa in $kappas; do
-        if [[ $timed_out -eq 1 ]]; then
+        if [[ $timed_out -eq 1 || ${early_timeout[$parts]:-0} -eq 1 ]]; then
+          why="a larger kappa timed out"
+          [[ ${early_timeout[$parts]:-0} -eq 1 ]] &&
+            why="stages 0-2b timed out with these split parts (they depend on neither policy nor kappa)"
           jq -cn --arg input "$rel" --arg policy "$policy" --argjson parts "$parts" \
-            --argjson kappa "$kappa" \
-            '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, exit: "skipped"}' |
-            tee -a "$runs"
+            --argjson kappa "$kappa" --arg why "$why" \
+            '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, exit: "skipped",
+              why: $why}' | tee -a "$runs"
           continue
         fi
         tag="$name.$policy.p$parts.k$kappa"
@@ -93,7 +99,7 @@ for rel in "${inputs[@]}"; do
         start=$(date +%s.%N)
         if [[ $cpu_limit -eq 1 ]]; then
           (ulimit -S -t "$limit_s"; ulimit -H -t $((limit_s + 5))
-           exec /usr/bin/time -f "%M" -o "$out/$tag.rss" timeout $((4 * limit_s)) "$tool" mesh \
+           exec /usr/bin/time -f "%M %U %S" -o "$out/$tag.rss" timeout $((4 * limit_s)) "$tool" mesh \
              "$poly" -o "$out/$tag" --collar "$policy" --split-parts "$parts" --kappa "$kappa" \
              --max-vertices "$max_vertices" --threads "$threads" --stats "$stats") \
             > "$out/$tag.log" 2>&1
@@ -101,7 +107,7 @@ for rel in "${inputs[@]}"; do
           # SIGXCPU (152) or SIGKILL at the hard limit (137): the CPU limit was reached.
           [[ $code -eq 152 || $code -eq 137 ]] && code=124
         else
-          /usr/bin/time -f "%M" -o "$out/$tag.rss" timeout "$limit_s" "$tool" mesh "$poly" \
+          /usr/bin/time -f "%M %U %S" -o "$out/$tag.rss" timeout "$limit_s" "$tool" mesh "$poly" \
             -o "$out/$tag" --collar "$policy" --split-parts "$parts" --kappa "$kappa" \
             --max-vertices "$max_vertices" --threads "$threads" --stats "$stats" > "$out/$tag.log" 2>&1
           code=$?
@@ -109,13 +115,20 @@ for rel in "${inputs[@]}"; do
         [[ $code -eq 124 && $skip_after_timeout -eq 1 ]] && timed_out=1
         end=$(date +%s.%N)
         wall=$(echo "$end - $start" | bc)
-        rss_kb=$(tail -n 1 "$out/$tag.rss" 2> /dev/null | tr -dc '0-9')
+        read -r rss_kb user_s sys_s < <(tail -n 1 "$out/$tag.rss" 2> /dev/null)
+        [[ $rss_kb =~ ^[0-9]+$ ]] || rss_kb=0
+        cpu=$(echo "${user_s:-0} + ${sys_s:-0}" | bc)
+        # The stage the run was in when it stopped (its last progress or summary line).
+        stopped_in=$(grep -o "stage [0-9][a-c]*:" "$out/$tag.log" | tail -n 1 | sed 's/stage \(.*\):/\1/')
+        if [[ $code -eq 124 && $skip_after_timeout -eq 1 ]]; then
+          case $stopped_in in 0 | 1a | 1b | 2a | 2b) early_timeout[$parts]=1 ;; esac
+        fi
         if [[ -s "$stats" ]]; then
           jq -c --arg input "$rel" --arg policy "$policy" --argjson parts "$parts" \
             --argjson kappa "$kappa" --argjson exit "$code" --argjson wall "$wall" \
-            --argjson rss "${rss_kb:-0}" \
+            --argjson rss "$rss_kb" --argjson cpu "$cpu" \
             '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, exit: $exit,
-              wall_seconds: $wall, peak_rss_kb: $rss, vertices, tets,
+              wall_seconds: $wall, cpu_seconds: $cpu, peak_rss_kb: $rss, vertices, tets,
               stages: [.stages[] | {stage, vertices, seconds}],
               conforms: (.conformity.conforms // null),
               flat_tets_on_faces: (.conformity.flat_tets_on_faces // null),
@@ -131,9 +144,10 @@ for rel in "${inputs[@]}"; do
           fi
           jq -cn --arg input "$rel" --arg policy "$policy" --argjson parts "$parts" \
             --argjson kappa "$kappa" --argjson exit "$code" --argjson wall "$wall" \
-            --arg error "$msg" \
+            --argjson cpu "$cpu" --arg stopped_in "$stopped_in" --arg error "$msg" \
             '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, exit: $exit,
-              wall_seconds: $wall, error: $error}' | tee -a "$runs"
+              wall_seconds: $wall, cpu_seconds: $cpu, stopped_in: $stopped_in,
+              error: $error}' | tee -a "$runs"
         fi
       done
     done
