@@ -36,9 +36,9 @@ cat "$@" | jq -rs --argjson ks "$ks" '
     elif .exit == 1 and ((.error // "") | test("vertex limit")) then "vertex limit"
     else "exit \(.exit)" end;
   [.[] | select(.policy != null)]
-  | group_by([.input, .policy, .split_parts])
+  | group_by([.input, .policy, .split_parts, (.extra // "")])
   | sort_by(.[0].input, (if .[0].policy == "where-needed" then 0 else 1 end), - .[0].split_parts)
   | .[]
   | . as $g
-  | "| \($g[0].input) | \($g[0].policy) | \($g[0].split_parts) | "
+  | "| \($g[0].input) | \($g[0].policy)\(if ($g[0].extra // "") != "" then " `\($g[0].extra)`" else "" end) | \($g[0].split_parts) | "
     + ([$ks[] as $k | ($g | map(select(.kappa == $k)) | .[0]) | cell] | join(" | ")) + " |"'

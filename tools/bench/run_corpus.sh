@@ -6,7 +6,8 @@
 #
 #   tools/bench/run_corpus.sh [-b BUILD_DIR] [-c CORPUS_DIR] [-o OUT_DIR] [-t SECONDS]
 #                             [-m MAX_VERTICES] [-p "where-needed everywhere"]
-#                             [-s "4 2"] [-k "2 4 8"] [-T THREADS] [-C] [-x] [FILE ...]
+#                             [-s "4 2"] [-k "2 4 8"] [-T THREADS] [-C] [-x]
+#                             [-e "EXTRA MESH OPTIONS"] [FILE ...]
 #
 # Prints one JSON line per run (input, policy, split_parts, kappa, exit code, vertices,
 # seconds, peak RSS, conformity, Theorem 4 counts) and writes them to OUT_DIR/runs.jsonl,
@@ -20,7 +21,9 @@
 # from largest to smallest (-k "8 4 2") so that only settings which refine more than one
 # that already timed out are skipped. A run that timed out before Step 2c also skips the
 # other policies and kappas with the same split parts: Steps 0 to 2b depend on neither.
-# FILEs (paths relative to the corpus directory) restrict the inputs.
+# EXTRA options are passed to every `sharpmesh mesh` (e.g. -e "--face-witnesses disjoint")
+# and recorded in each line. FILEs (paths relative to the corpus directory) restrict the
+# inputs.
 set -uo pipefail
 
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -35,7 +38,8 @@ kappas="2 4 8"
 skip_after_timeout=0
 threads=0
 cpu_limit=0
-while getopts "b:c:o:t:m:p:s:k:T:Cxh" opt; do
+extra=""
+while getopts "b:c:o:t:m:p:s:k:T:Ce:xh" opt; do
   case $opt in
     b) build=$(cd "$OPTARG" && pwd) ;;
     c) corpus=$(cd "$OPTARG" && pwd) ;;
@@ -47,9 +51,10 @@ while getopts "b:c:o:t:m:p:s:k:T:Cxh" opt; do
     k) kappas=$OPTARG ;;
     T) threads=$OPTARG ;;
     C) cpu_limit=1 ;;
+    e) extra=$OPTARG ;;
     x) skip_after_timeout=1 ;;
-    h) sed -n '2,25p' "$0"; exit 0 ;;
-    *) sed -n '2,25p' "$0" >&2; exit 2 ;;
+    h) sed -n '2,29p' "$0"; exit 0 ;;
+    *) sed -n '2,29p' "$0" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -101,7 +106,7 @@ for rel in "${inputs[@]}"; do
           (ulimit -S -t "$limit_s"; ulimit -H -t $((limit_s + 5))
            exec /usr/bin/time -f "%M %U %S" -o "$out/$tag.rss" timeout $((4 * limit_s)) "$tool" mesh \
              "$poly" -o "$out/$tag" --collar "$policy" --split-parts "$parts" --kappa "$kappa" \
-             --max-vertices "$max_vertices" --threads "$threads" --stats "$stats") \
+             --max-vertices "$max_vertices" --threads "$threads" --stats "$stats" $extra) \
             > "$out/$tag.log" 2>&1
           code=$?
           # SIGXCPU (152) or SIGKILL at the hard limit (137): the CPU limit was reached.
@@ -109,7 +114,7 @@ for rel in "${inputs[@]}"; do
         else
           /usr/bin/time -f "%M %U %S" -o "$out/$tag.rss" timeout "$limit_s" "$tool" mesh "$poly" \
             -o "$out/$tag" --collar "$policy" --split-parts "$parts" --kappa "$kappa" \
-            --max-vertices "$max_vertices" --threads "$threads" --stats "$stats" > "$out/$tag.log" 2>&1
+            --max-vertices "$max_vertices" --threads "$threads" --stats "$stats" $extra > "$out/$tag.log" 2>&1
           code=$?
         fi
         [[ $code -eq 124 && $skip_after_timeout -eq 1 ]] && timed_out=1
@@ -126,8 +131,8 @@ for rel in "${inputs[@]}"; do
         if [[ -s "$stats" ]]; then
           jq -c --arg input "$rel" --arg policy "$policy" --argjson parts "$parts" \
             --argjson kappa "$kappa" --argjson exit "$code" --argjson wall "$wall" \
-            --argjson rss "$rss_kb" --argjson cpu "$cpu" \
-            '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, exit: $exit,
+            --argjson rss "$rss_kb" --argjson cpu "$cpu" --arg extra "$extra" \
+            '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, extra: $extra, exit: $exit,
               wall_seconds: $wall, cpu_seconds: $cpu, peak_rss_kb: $rss, vertices, tets,
               stages: [.stages[] | {stage, vertices, seconds}],
               conforms: (.conformity.conforms // null),
@@ -145,7 +150,9 @@ for rel in "${inputs[@]}"; do
           jq -cn --arg input "$rel" --arg policy "$policy" --argjson parts "$parts" \
             --argjson kappa "$kappa" --argjson exit "$code" --argjson wall "$wall" \
             --argjson cpu "$cpu" --arg stopped_in "$stopped_in" --arg error "$msg" \
-            '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, exit: $exit,
+            --arg extra "$extra" \
+            '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, extra: $extra,
+              exit: $exit,
               wall_seconds: $wall, cpu_seconds: $cpu, stopped_in: $stopped_in,
               error: $error}' | tee -a "$runs"
         fi
