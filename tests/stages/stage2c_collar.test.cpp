@@ -588,6 +588,7 @@ TEST_CASE("2c at a hinge of a few degrees: Lemma 7 with arcs mirrored across the
       MeshOptions o = quiet_options(4);
       o.collar = collar_options(policy);
       o.face_witnesses_disjoint = true;
+      o.pipeline.threads = 2;
       Pipeline p = make_default_pipeline(c.plc, o, "2b");
       p.add(make_stage2c(o.collar));
       p.run();
@@ -609,6 +610,21 @@ TEST_CASE("2c at a hinge of a few degrees: Lemma 7 with arcs mirrored across the
         CHECK(r.counter("arc points mirrored across a shared segment") > 0);
         CHECK(r.counter("arc points mirrored across a shared segment") ==
               r.counter("arc points for empty circumballs"));
+        // The mirrors do not depend on the thread count (the splits are planned per face in
+        // parallel).
+        o.pipeline.threads = 1;
+        Pipeline one = make_default_pipeline(c.plc, o, "2b");
+        one.add(make_stage2c(o.collar));
+        one.run();
+        REQUIRE(one.store().num_vertices() == store.num_vertices());
+        std::size_t differ = 0;
+        for (Index v = 0; v < store.num_vertices(); ++v)
+          differ += one.store().point(v) != store.point(v);
+        CHECK(differ == 0);
+        REQUIRE(one.store().collar().num_pieces() == store.collar().num_pieces());
+        for (Index i = 0; i < store.collar().num_pieces(); ++i)
+          differ += one.store().collar().piece(i).chain != store.collar().piece(i).chain;
+        CHECK(differ == 0);
       }
     }
   }
