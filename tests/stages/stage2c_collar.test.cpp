@@ -598,6 +598,33 @@ TEST_CASE("2c at a hinge of a few degrees: Lemma 7 with arcs mirrored across the
       check_collar_result(store);
       CHECK(sector_ends_split(store) == 0);
       CHECK(r.counter("sector end arcs left with a vertex in their ball") == 0);
+      // Collar simplices in the 3D mesh: every subsegment, and every sector triangle (q0 is
+      // the centre of the chain's circle: no cocircular tie; a uniform strip's four corners
+      // are cocircular, so its diagonal may differ between the face mesh and the 3D mesh,
+      // see docs/collar.md "Cospherical collars").
+      std::size_t missing_sub = 0, missing_sector = 0, sector_tris = 0, missing_strip = 0;
+      for (const CollarSimplex& x : collar_simplices(store)) {
+        std::array<Index, 3> v = x.vertices;
+        if (x.dim == 1) {
+          missing_sub += store.delaunay().find_edge(std::max(v[0], v[1]), std::min(v[0], v[1])) ==
+                         Delaunay3::kNoTet;
+          continue;
+        }
+        std::sort(v.begin(), v.end());
+        const bool missing = store.delaunay().find_facet(v[2], v[1], v[0]) == Delaunay3::kNoTet;
+        if (store.collar().piece(x.piece).kind == CollarPieceKind::sector) {
+          ++sector_tris;
+          missing_sector += missing;
+        } else {
+          missing_strip += missing;
+        }
+      }
+      MESSAGE("collar simplices not in the 3D mesh: subsegments " << missing_sub
+              << ", sector triangles " << missing_sector << " of " << sector_tris
+              << ", strip triangles " << missing_strip);
+      CHECK(missing_sub == 0);
+      CHECK(missing_sector == 0);
+      CHECK(sector_tris > 0);
       MESSAGE(c.name << " " << policy_name(policy) << ": collar points "
                      << r.counter("collar points") << " (rule 1 " << r.counter("rule 1 points")
                      << ", rule 2 " << r.counter("rule 2 points") << ", arc "
