@@ -15,8 +15,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <span>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -403,28 +403,8 @@ constexpr double kMinArc = 1e-9;  // radians
 
 Aabb ball_box(const Vec3& c, double r) { return {c - Vec3::Constant(r), c + Vec3::Constant(r)}; }
 
-// Rule 3 keeps every arc below 90 degrees, which makes the sector's collar triangles
-// (q0, c_i, c_i+1) empty within the face; Lemma 7 (iii) needs their circumballs empty in 3D,
-// and where features of other faces pass near q0 (the sphere of triangle (q0, c, c') reaches
-// r / cos(half the arc) from q0) a vertex on them can lie inside. Such an arc is split,
-// round after round until no sector triangle's ball holds a vertex (collar points planned
-// in every face included):
-//  - at the MIRROR of each circle point Y of another face g inside the ball, when f and g
-//    share a segment A at q0: the rotation about A's line that takes Y's half-plane of g
-//    to the sector's half-plane of f (the point of f's circle at Y's angle from A). Two
-//    sectors that share A thus get matching points, and matching points stay out of each
-//    other's balls for every dihedral angle (docs/collar.md, "Sectors that share a
-//    segment": a point X of f's plane outside or on the circle of f's arc, rotated about
-//    A by any angle, is outside the arc's ball when the ball's centre lies on X's side of
-//    A);
-//  - otherwise at the arc's midpoint (a point of the same circle).
-// The arc (q1, p(q1)) next to a strip is never split: the circle between q1 and p(q1)
-// bulges past the chord, into the strip, so a point there would leave the strip without
-// collar triangles and meet its collar segment at 90 - theta + (arc)/2 degrees (theta the
-// angle of p(q1) from the segment: 76 degrees on cube_slit2deg before this rule). A vertex in
-// such an arc's ball is counted in `blocked` (the final round's count) and logged, not
-// split. Returns the points added; `rounds` receives the number of rounds that split
-// something, `mirrored` the points placed as mirrors.
+// What refine_sectors did: points added (of them `mirrored` placed as mirrors), rounds that
+// split something, end arcs next to a strip left with a vertex in their ball (final round).
 struct SectorRefinement {
   std::uint64_t added = 0, mirrored = 0, rounds = 0, blocked = 0;
 };
@@ -485,6 +465,26 @@ bool mirror_angle(const Plc& plc, Index f, Index q0, const PlannedPiece& piece,
   return false;
 }
 
+// Rule 3 keeps every arc below 90 degrees, which makes the sector's collar triangles
+// (q0, c_i, c_i+1) empty within the face; Lemma 7 (iii) needs their circumballs empty in 3D,
+// and where features of other faces pass near q0 (the sphere of triangle (q0, c, c') reaches
+// r / cos(half the arc) from q0) a vertex on them can lie inside. Such an arc is split,
+// round after round until no sector triangle's ball holds a vertex (collar points planned
+// in every face included):
+//  - at the MIRROR of each circle point Y of another face g inside the ball, when f and g
+//    share a segment A at q0: the rotation about A's line that takes Y's half-plane of g
+//    to the sector's half-plane of f (the point of f's circle at Y's angle from A). Two
+//    sectors that share A thus get matching points, and matching points stay out of each
+//    other's balls for every dihedral angle (docs/collar.md, "Sectors that share a
+//    segment": a point X of f's plane outside or on the circle of f's arc, rotated about
+//    A by any angle, is outside the arc's ball when the ball's centre lies on X's side of
+//    A);
+//  - otherwise at the arc's midpoint (a point of the same circle).
+// The arc (q1, p(q1)) next to a strip is never split: the circle between q1 and p(q1)
+// bulges past the chord, into the strip, so a point there would leave the strip without
+// collar triangles and meet its collar segment at 90 - theta + (arc)/2 degrees (theta the
+// angle of p(q1) from the segment: 76 degrees on cube_slit2deg before this rule). A vertex in
+// such an arc's ball is counted in `blocked` and logged, not split.
 SectorRefinement refine_sectors(const MeshStore& store, std::vector<FacePlan>& plans) {
   const Plc& plc = store.plc();
   const Index nf = static_cast<Index>(plans.size());
