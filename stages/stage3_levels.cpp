@@ -65,7 +65,7 @@ void UnprotectedSubsegmentLevel::push(const MeshStore& store, const Subsegment& 
 void UnprotectedSubsegmentLevel::initialize(const MeshStore& store) {
   queue_ = {};
   forced_.clear();
-  forced_splits_ = unresolved_ = stale_ = 0;
+  forced_splits_ = unresolved_ = in_collar_ = stale_ = 0;
   for (Index s = 0; s < store.plc().num_segments(); ++s) {
     if (store.segment_start(s) == kNoIndex) continue;
     store.subsegments(s, scratch_);
@@ -122,12 +122,23 @@ Conflict UnprotectedSubsegmentLevel::veto(const MeshStore& store, const Refineme
       if (forced_.insert({s.segment, s.a, s.b}).second) push(store, s);
     return Conflict::retry;
   }
-  if (p.owner.dim == FeatureDim::face &&
-      (shared_->duplicate(store, c, p.hint) ||
-       store.face_meshes().position(p.owner.id, c) != FaceMeshes::FacePosition::inside)) {
+  if (p.owner.dim != FeatureDim::face) return Conflict::none;
+  if (shared_->duplicate(store, c, p.hint) ||
+      store.face_meshes().position(p.owner.id, c) != FaceMeshes::FacePosition::inside) {
     // Proposition 2 says a circumcenter outside its face lies in a protecting disk or
     // encroaches a boundary subsegment; neither level took it, so it is not inserted.
     ++unresolved_;
+    shared_->unresolved_face_points.insert({p.owner.id, c.x(), c.y(), c.z()});
+    return Conflict::drop;
+  }
+  if (shared_->in_collar_region(store, p.owner.id, c, p.hint)) {
+    // The circumcenter of a triangle outside the collar simplices lies outside the collar
+    // region or in a protecting disk (Proposition 2) when the face mesh respects the
+    // pieces; a triangle across the (unconstrained) common side of two pieces does not
+    // (docs/collar.md, "Triangles across two pieces"). A point inserted there could never
+    // leave the circumballs of the collar triangles of a face at a small angle: not
+    // inserted.
+    ++in_collar_;
     shared_->unresolved_face_points.insert({p.owner.id, c.x(), c.y(), c.z()});
     return Conflict::drop;
   }
@@ -172,6 +183,7 @@ void UnprotectedSubsegmentLevel::inserted(const MeshStore& store, const Insertio
 void UnprotectedSubsegmentLevel::report(StageReport& report) const {
   report.add_counter("subsegment splits forced by proposals", forced_splits_);
   report.add_counter("face circumcenters outside, unresolved", unresolved_);
+  report.add_counter("face circumcenters in the collar region", in_collar_);
   report.add_counter("subsegment stale pops", stale_);
 }
 

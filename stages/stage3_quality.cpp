@@ -13,6 +13,81 @@
 
 namespace sharpmesh {
 
+namespace {
+
+// Whether c (a point of the piece's face) lies strictly inside the piece's region: the
+// polygon [base_a, base_b, chain reversed] of a strip, [q0, chain] of a sector, in the
+// face's frame (crossing number; a point on the boundary may go either way, but one on a
+// chain edge lies in its protecting disk and one on the base on the segment).
+bool in_piece_region(const MeshStore& store, const CollarPiece& piece, const Vec3& c) {
+  const PlcFace& face = store.plc().face(piece.face);
+  auto local = [&](Index x) {
+    const Vec3 d = store.point(x) - face.origin;
+    return std::array<double, 2>{d.dot(face.u), d.dot(face.v)};
+  };
+  thread_local std::vector<std::array<double, 2>> poly;
+  poly.clear();
+  poly.push_back(local(piece.base_a));
+  if (piece.kind == CollarPieceKind::strip) {
+    poly.push_back(local(piece.base_b));
+    for (auto it = piece.chain.rbegin(); it != piece.chain.rend(); ++it) poly.push_back(local(*it));
+  } else {
+    for (Index x : piece.chain) poly.push_back(local(x));
+  }
+  const Vec3 d = c - face.origin;
+  const double px = d.dot(face.u), py = d.dot(face.v);
+  bool inside = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const auto& a = poly[i];
+    const auto& b = poly[j];
+    if ((a[1] > py) != (b[1] > py) && px < a[0] + (py - a[1]) * (b[0] - a[0]) / (b[1] - a[1]))
+      inside = !inside;
+  }
+  return inside;
+}
+
+// The collar veto's candidates for face point c of face f: the pieces of f at the point's
+// prospective neighbours in the face mesh and in the 3D mesh and at the constraints
+// bounding its face-mesh conflict region (sorted), and their collar segments at those
+// vertices (docs/collar.md: a protecting disk holding c is empty, so an endpoint of its
+// collar segment would become a neighbour of c; a piece holding c has a corner of the face
+// triangle holding c, which is in c's conflict region).
+void collar_candidates(const MeshStore& store, detail::Stage3Shared& shared, Index f,
+                       const Vec3& c, Index hint_vertex, std::vector<Index>& pieces,
+                       std::vector<CollarSegmentRef>& cand) {
+  const CollarRecords& collar = store.collar();
+  const FaceTriangulation& ft = store.face_meshes().mesh(f);
+  thread_local FaceTriangulation::ConflictRegion region;
+  cand.clear();
+  pieces.clear();
+  auto at_vertex = [&](Index g) {
+    for (Index piece : collar.pieces_of_vertex(g))
+      if (collar.piece(piece).face == f) {
+        collar.segments_at(piece, g, cand);
+        pieces.push_back(piece);
+      }
+  };
+  FaceTriangulation::VertexId hint = FaceTriangulation::kNoVertex;
+  if (hint_vertex != kNoIndex)
+    hint = ft.find_vertex(static_cast<FaceTriangulation::GlobalId>(hint_vertex));
+  ft.conflict_region(c, hint, region);
+  for (FaceTriangulation::VertexId lv : region.vertices) at_vertex(ft.global_id(lv));
+  for (const auto& e : region.constraints) at_vertex(ft.global_id(e[0]));
+  if (region.status == FaceTriangulation::Status::on_constraint) {
+    at_vertex(ft.global_id(region.a));
+    at_vertex(ft.global_id(region.b));
+  }
+  for (Index g : shared.prospective(store, c, hint_vertex)) at_vertex(g);
+  std::sort(cand.begin(), cand.end(), [](const CollarSegmentRef& x, const CollarSegmentRef& y) {
+    return x.piece != y.piece ? x.piece < y.piece : x.edge < y.edge;
+  });
+  cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+  std::sort(pieces.begin(), pieces.end());
+  pieces.erase(std::unique(pieces.begin(), pieces.end()), pieces.end());
+}
+
+}  // namespace
+
 // --- Shared --------------------------------------------------------------------------
 
 namespace detail {
@@ -115,6 +190,30 @@ const std::vector<Index>& Stage3Shared::prospective(const MeshStore& store, cons
 bool Stage3Shared::duplicate(const MeshStore& store, const Vec3& p, Index hint) {
   compute(store, p, hint);
   return duplicate_;
+}
+
+bool Stage3Shared::set_collar_region(const MeshStore& store, Index f, const Vec3& p,
+                                     std::span<const Index> pieces) {
+  in_region_ = false;
+  for (Index piece : pieces)
+    if (in_piece_region(store, store.collar().piece(piece), p)) {
+      in_region_ = true;
+      break;
+    }
+  region_point_ = p;
+  region_face_ = f;
+  region_vertices_ = store.num_vertices();
+  return in_region_;
+}
+
+bool Stage3Shared::in_collar_region(const MeshStore& store, Index f, const Vec3& p, Index hint) {
+  if (store.collar().empty()) return false;
+  if (region_face_ == f && region_vertices_ == store.num_vertices() && p == region_point_)
+    return in_region_;
+  thread_local std::vector<Index> pieces;
+  thread_local std::vector<CollarSegmentRef> cand;
+  collar_candidates(store, *this, f, p, hint, pieces, cand);
+  return set_collar_region(store, f, p, pieces);
 }
 
 }  // namespace detail
@@ -304,41 +403,20 @@ Conflict CollarLevel::veto(const MeshStore& store, const Refinement& r) {
   const Index f = p.owner.id;
   const Vec3& c = p.point;
   const Vec3& normal = store.plc().face(f).normal;
-  const FaceTriangulation& ft = store.face_meshes().mesh(f);
-
-  // Candidates: the collar segments of face f at the point's prospective neighbours in
-  // the face mesh and in the 3D mesh, and the constraints bounding its face-mesh conflict
-  // region (docs/collar.md: a protecting disk holding c is empty, so an endpoint of its
-  // collar segment would become a neighbour of c).
   thread_local std::vector<CollarSegmentRef> cand;
-  thread_local FaceTriangulation::ConflictRegion region;
-  cand.clear();
-  auto at_vertex = [&](Index g) {
-    for (Index piece : collar.pieces_of_vertex(g))
-      if (collar.piece(piece).face == f) collar.segments_at(piece, g, cand);
-  };
-  FaceTriangulation::VertexId hint = FaceTriangulation::kNoVertex;
-  if (p.hint != kNoIndex) hint = ft.find_vertex(static_cast<FaceTriangulation::GlobalId>(p.hint));
-  ft.conflict_region(c, hint, region);
-  for (FaceTriangulation::VertexId lv : region.vertices) at_vertex(ft.global_id(lv));
-  for (const auto& e : region.constraints) at_vertex(ft.global_id(e[0]));
-  if (region.status == FaceTriangulation::Status::on_constraint) {
-    at_vertex(ft.global_id(region.a));
-    at_vertex(ft.global_id(region.b));
-  }
-  for (Index g : shared_->prospective(store, c, p.hint)) at_vertex(g);
-
-  std::sort(cand.begin(), cand.end(), [](const CollarSegmentRef& x, const CollarSegmentRef& y) {
-    return x.piece != y.piece ? x.piece < y.piece : x.edge < y.edge;
-  });
-  cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+  thread_local std::vector<Index> pieces;
+  collar_candidates(store, *shared_, f, c, p.hint, pieces, cand);
   bool hit = false;
   for (const CollarSegmentRef& s : cand) {
     if (!in_disk(collar.disk(s), normal, c)) continue;
     push(store, s);
     hit = true;
   }
-  if (!hit) return Conflict::none;
+  if (!hit) {
+    // For the subsegment level's final check: a face point strictly inside a piece.
+    shared_->set_collar_region(store, f, c, pieces);
+    return Conflict::none;
+  }
   ++vetoed_;
   return Conflict::retry;
 }

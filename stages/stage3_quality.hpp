@@ -41,6 +41,7 @@
 #include <memory>
 #include <queue>
 #include <set>
+#include <span>
 #include <tuple>
 #include <vector>
 
@@ -82,6 +83,16 @@ struct Stage3Shared {
 
   std::set<std::tuple<Index, double, double, double>> unresolved_face_points;
 
+  // Whether face point p of face f lies strictly inside the collar region of f (inside a
+  // piece: a strip's quadrilateral, a sector's fan), where no face proposal belongs: the
+  // collar level computes it for its veto's candidate pieces, the subsegment level's
+  // final check asks for it (recomputed if the cached point is not p).
+  bool in_collar_region(const MeshStore& store, Index f, const Vec3& p, Index hint);
+  // Records the answer for (f, p) computed from the pieces `pieces` (the collar veto's
+  // candidates); returns it.
+  bool set_collar_region(const MeshStore& store, Index f, const Vec3& p,
+                         std::span<const Index> pieces);
+
  private:
   void compute(const MeshStore& store, const Vec3& p, Index hint);
   void compute_facets(const MeshStore& store);
@@ -92,6 +103,10 @@ struct Stage3Shared {
   std::vector<std::array<Index, 4>> cavity_;  // the cavity's tets (kNoIndex: infinite)
   std::vector<CavityFacet> facets_;
   bool facets_valid_ = false;
+  Vec3 region_point_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  Index region_face_ = kNoIndex;
+  std::size_t region_vertices_ = 0;
+  bool in_region_ = false;
 };
 }  // namespace detail
 
@@ -178,8 +193,11 @@ class UnprotectedSubsegmentLevel : public RefinementLevel {
   // strictly inside its face (counted "face circumcenters outside, unresolved").
   Conflict veto(const MeshStore& store, const Refinement& r) override;
   void inserted(const MeshStore& store, const Insertion& insertion) override;
+  // A face circumcenter strictly inside the collar region of its face (which Proposition 2
+  // rules out when the face mesh respects the pieces) is dropped too (counted "face
+  // circumcenters in the collar region").
   // Counters: "subsegment splits forced by proposals", "face circumcenters outside,
-  // unresolved", "subsegment stale pops".
+  // unresolved", "face circumcenters in the collar region", "subsegment stale pops".
   void report(StageReport& report) const override;
 
   // Ruppert's rule: s is unprotected and is not an edge of the 3D mesh or a Delaunay
@@ -208,7 +226,7 @@ class UnprotectedSubsegmentLevel : public RefinementLevel {
   Entry last_{};
   bool last_forced_ = false;
   std::vector<Subsegment> scratch_;
-  std::uint64_t forced_splits_ = 0, unresolved_ = 0, stale_ = 0;
+  std::uint64_t forced_splits_ = 0, unresolved_ = 0, in_collar_ = 0, stale_ = 0;
 };
 
 class QualityFaceLevel : public RefinementLevel {

@@ -377,6 +377,57 @@ TEST_CASE("Lemma 8 holds whenever Step 3's collar queue is empty") {
   }
 }
 
+TEST_CASE("in_collar_region: inside the collar pieces of a face only; Step 3 puts no face point there") {
+  MeshOptions o = step3_options(2.0);
+  o.collar.policy = CollarPolicy::where_needed;
+  const Plc plc = load_plc("generated/pyramid.poly");
+  Pipeline p = make_default_pipeline(plc, o, "2b");
+  p.add(make_stage2c(o.collar));
+  p.run();
+  const MeshStore& store = p.store();
+  const CollarRecords& collar = store.collar();
+  const FaceMeshes& fm = store.face_meshes();
+  REQUIRE(!collar.empty());
+  // Right after Step 2c the face meshes respect the pieces: the centroid of a collar
+  // triangle is in the collar region of its face, that of any other triangle is not.
+  detail::Stage3Shared shared;
+  std::size_t in = 0, out = 0, wrong = 0;
+  for (Index f = 0; f < fm.size(); ++f) {
+    const FaceTriangulation& ft = fm.mesh(f);
+    ft.for_each_inside_triangle([&](FaceTriangulation::TriangleId id) {
+      const std::array<Index, 3> t = fm.corners({f, ft.handle(id)});
+      const Vec3 g = (store.point(t[0]) + store.point(t[1]) + store.point(t[2])) / 3;
+      const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
+      const bool collar_triangle = piece != kNoIndex && collar.piece(piece).face == f;
+      const bool region = shared.in_collar_region(store, f, g, t[0]);
+      (collar_triangle ? in : out) += 1;
+      if (region != collar_triangle) ++wrong;
+    });
+  }
+  MESSAGE(in << " collar triangles, " << out << " others");
+  CHECK(in > 0);
+  CHECK(out > 0);
+  CHECK(wrong == 0);
+
+  // After Step 3 no face vertex other than the collar's lies inside a piece of its face
+  // (tested against every piece of the face).
+  Pipeline p3 = run_with_collar(plc, o);
+  const MeshStore& s3 = p3.store();
+  const CollarRecords& c3 = s3.collar();
+  std::vector<std::vector<Index>> pieces_of_face(s3.plc().num_faces());
+  for (Index k = 0; k < c3.num_pieces(); ++k) pieces_of_face[c3.piece(k).face].push_back(k);
+  std::size_t face_points = 0, inside = 0;
+  for (Index v = 0; v < s3.num_vertices(); ++v) {
+    const VertexRecord& x = s3.vertex(v);
+    if (x.owner.dim != FeatureDim::face || x.kind == VertexKind::collar) continue;
+    ++face_points;
+    if (shared.set_collar_region(s3, x.owner.id, s3.point(v), pieces_of_face[x.owner.id])) ++inside;
+  }
+  CHECK(face_points > 0);
+  CHECK(inside == 0);
+  CHECK(p3.reports().back().counter("face circumcenters in the collar region") == 0);
+}
+
 TEST_CASE("Step 3 with the collar does not depend on the thread count") {
   MeshOptions o1 = step3_options(2.0), o2 = step3_options(2.0);
   o1.pipeline.threads = 1;
