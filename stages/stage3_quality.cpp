@@ -98,27 +98,24 @@ void Stage3Shared::compute(const MeshStore& store, const Vec3& p, Index hint) {
   store.delaunay().conflict_region(
       p, hint == kNoIndex ? Delaunay3::kNoVertex : static_cast<Delaunay3::VertexId>(hint), region);
   duplicate_ = region.duplicate_of != Delaunay3::kNoVertex;
-  const Delaunay3& d = store.delaunay();
-  cavity_.clear();
-  for (Delaunay3::TetId t : region.tets) {
-    std::array<Index, 4> q;
-    for (int i = 0; i < 4; ++i) {
-      const Delaunay3::VertexId x = d.tet_vertex(t, i);
-      q[i] = x == Delaunay3::kInfinite ? kNoIndex : static_cast<Index>(x);
-    }
-    cavity_.push_back(q);
-  }
   facets_valid_ = false;
   point_ = p;
   vertices_ = store.num_vertices();
 }
 
 void Stage3Shared::compute_facets(const MeshStore& store) {
+  // Reads the cavity's tets from the mesh: only while it is unchanged since compute().
   facets_.clear();
   auto on_faces = [&](Index x) {
     return x != kNoIndex && store.vertex(x).owner.dim != FeatureDim::volume;
   };
-  for (const auto& q : cavity_) {
+  const Delaunay3& d = store.delaunay();
+  for (Delaunay3::TetId t : region_.tets) {
+    std::array<Index, 4> q;
+    for (int i = 0; i < 4; ++i) {
+      const Delaunay3::VertexId x = d.tet_vertex(t, i);
+      q[i] = x == Delaunay3::kInfinite ? kNoIndex : static_cast<Index>(x);
+    }
     bool on[4];
     int n = 0;
     for (int i = 0; i < 4; ++i) n += (on[i] = on_faces(q[i])) ? 1 : 0;
@@ -164,19 +161,24 @@ const Delaunay3::ConflictRegion* Stage3Shared::current_region(const MeshStore& s
   return &region_;
 }
 
-Insertion Stage3Shared::insert(MeshStore& store, const PointRequest& p) const {
+Insertion Stage3Shared::insert(MeshStore& store, const PointRequest& p) {
   if (p.owner.dim == FeatureDim::face || p.owner.dim == FeatureDim::volume)
-    if (const Delaunay3::ConflictRegion* r = current_region(store, p.point)) return store.insert(p, *r);
+    if (const Delaunay3::ConflictRegion* r = current_region(store, p.point)) {
+      // The cavity's facets for the levels' updates, read before the insertion destroys
+      // its tets (only for proposals that are inserted: most are rejected or vetoed).
+      if (!facets_valid_) compute_facets(store);
+      return store.insert(p, *r);
+    }
   return store.insert(p);
 }
 
 const std::vector<Stage3Shared::CavityFacet>* Stage3Shared::facets_of_insertion(
     const MeshStore& store, Index v) {
   if (vertices_ + 1 != store.num_vertices() || v + 1 != store.num_vertices() ||
-      !(store.point(v) == point_) || duplicate_)
+      !(store.point(v) == point_) || duplicate_ || !facets_valid_)
     return nullptr;
-  // The vertex count is v's, so only v was inserted since the region was computed.
-  if (!facets_valid_) compute_facets(store);
+  // The vertex count is v's, so only v was inserted since the region was computed, and
+  // insert() computed the facets just before (v went in through the cached region).
   return &facets_;
 }
 

@@ -74,11 +74,12 @@ struct Stage3Shared {
   // The conflict region of p when it is the cached one and the mesh has not changed since
   // (so MeshStore::insert need not search the cavity again); nullptr otherwise.
   const Delaunay3::ConflictRegion* current_region(const MeshStore& store, const Vec3& p) const;
-  // Inserts p through the cached conflict region when it is current, else plainly.
-  Insertion insert(MeshStore& store, const PointRequest& p) const;
+  // Inserts p through the cached conflict region when it is current (computing the
+  // cavity's facets first, for facets_of_insertion), else plainly.
+  Insertion insert(MeshStore& store, const PointRequest& p);
 
-  // The cavity facets of the insertion of store vertex v when the last conflict region
-  // computed was that of v's point just before v was inserted; nullptr otherwise.
+  // The cavity facets of the insertion of store vertex v when v was inserted by insert()
+  // through the cached conflict region; nullptr otherwise.
   const std::vector<CavityFacet>* facets_of_insertion(const MeshStore& store, Index v);
 
   std::set<std::tuple<Index, double, double, double>> unresolved_face_points;
@@ -100,7 +101,6 @@ struct Stage3Shared {
   std::size_t vertices_ = 0;
   bool duplicate_ = false;
   Delaunay3::ConflictRegion region_;  // its vertices are the prospective neighbours
-  std::vector<std::array<Index, 4>> cavity_;  // the cavity's tets (kNoIndex: infinite)
   std::vector<CavityFacet> facets_;
   bool facets_valid_ = false;
   Vec3 region_point_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
