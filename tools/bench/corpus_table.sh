@@ -2,7 +2,8 @@
 # Markdown summary of run_corpus.sh's runs.jsonl files (docs/results.md, "Step 3 on the
 # whole corpus"): one row per input, collar policy and split parts; one column per kappa
 # with the vertex count and CPU seconds of a finished run (✓ = conforms and Theorem 4
-# holds, ✗ = either fails), "limit in STAGE" for a run stopped by the time limit,
+# holds, ✗ = either fails), "limit in STAGE" for a run stopped by the time limit ("vertex
+# limit in STAGE" when it had reached the vertex limit and was writing the partial mesh),
 # "skipped" for one run_corpus.sh -x skipped, "vertex limit" or "exit N" otherwise.
 #
 #   tools/bench/corpus_table.sh [-k "8 4 2"] RUNS.jsonl [MORE.jsonl ...]
@@ -32,6 +33,8 @@ cat "$@" | jq -rs --argjson ks "$ks" '
     elif .exit == 0 then
       "\(.vertices | commas) (\(if .cpu_seconds then "\(.cpu_seconds) s" else "\(.wall_seconds * 10 | round / 10) s wall" end)) "
       + (if .conforms == true and .theorem4 == true then "✓" else "✗" end)
+    elif .exit == 124 and ((.error // "") | test("vertex limit")) then
+      "vertex limit in \(.stopped_in // "?")"
     elif .exit == 124 then "limit in \(.stopped_in // "?")"
     elif .exit == 1 and ((.error // "") | test("vertex limit")) then "vertex limit"
     else "exit \(.exit)" end;
