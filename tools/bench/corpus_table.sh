@@ -12,12 +12,12 @@ kappas="8 4 2"
 while getopts "k:h" opt; do
   case $opt in
     k) kappas=$OPTARG ;;
-    h) sed -n '2,8p' "$0"; exit 0 ;;
-    *) sed -n '2,8p' "$0" >&2; exit 2 ;;
+    h) sed -n '2,9p' "$0"; exit 0 ;;
+    *) sed -n '2,9p' "$0" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
-[[ $# -gt 0 ]] || { sed -n '2,8p' "$0" >&2; exit 2; }
+[[ $# -gt 0 ]] || { sed -n '2,9p' "$0" >&2; exit 2; }
 command -v jq > /dev/null || { echo "jq is needed" >&2; exit 2; }
 ks=$(printf '%s\n' $kappas | jq -R 'tonumber' | jq -sc '.')
 header="| input | policy | parts |"
