@@ -527,13 +527,14 @@ std::optional<Refinement> TetLevel::next(const MeshStore& store) {
   return std::nullopt;
 }
 
-bool TetLevel::in_collar_circumball(const MeshStore& store, const std::vector<Index>& near,
-                                    const Vec3& p) {
+bool TetLevel::in_collar_circumball(const MeshStore& store, std::span<const Index> near,
+                                    const Vec3& p, std::span<const Index> skip) {
   const CollarRecords& collar = store.collar();
   const FaceMeshes& fm = store.face_meshes();
   thread_local std::vector<FaceTriangleRef> tris;
   thread_local std::vector<Subsegment> subs;
   for (Index u : near) {
+    if (std::find(skip.begin(), skip.end(), u) != skip.end()) continue;
     if (!collar.empty() && !collar.pieces_of_vertex(u).empty()) {
       tris.clear();
       fm.triangles_at(store, u, tris);
@@ -558,7 +559,13 @@ Conflict TetLevel::screen(const MeshStore& store, const Refinement& r) {
   const auto collared = store.collar().collared_vertices();
   if (store.collar().empty() && std::find(collared.begin(), collared.end(), 1) == collared.end())
     return Conflict::none;
-  if (in_collar_circumball(store, shared_->prospective(store, p.point, p.hint), p.point)) {
+  // The split tet's own vertices first: its circumcenter lies strictly inside its
+  // circumsphere (tet_circumcenter), so the tet is in the point's conflict region and its
+  // vertices are among the prospective neighbours. A collar ball found at them is one the
+  // full test finds too, and a rejected proposal (most near the collar) needs no conflict
+  // region.
+  if (in_collar_circumball(store, last_.v, p.point) ||
+      in_collar_circumball(store, shared_->prospective(store, p.point, p.hint), p.point, last_.v)) {
     ++collar_rejected_;
     rejected_.push_back(last_);
     return Conflict::drop;

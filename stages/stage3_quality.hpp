@@ -328,9 +328,10 @@ class TetLevel : public RefinementLevel {
   void report(StageReport& report) const override;
 
   // Whether p lies strictly inside the circumball of a collar simplex whose vertices
-  // include one of `near` (collar triangles: rounded test; collared subsegments: exact).
-  static bool in_collar_circumball(const MeshStore& store, const std::vector<Index>& near,
-                                   const Vec3& p);
+  // include one of `near` other than those in `skip` (collar triangles: rounded test;
+  // collared subsegments: exact).
+  static bool in_collar_circumball(const MeshStore& store, std::span<const Index> near,
+                                   const Vec3& p, std::span<const Index> skip = {});
 
  private:
   struct Entry {
