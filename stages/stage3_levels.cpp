@@ -287,6 +287,9 @@ void QualityFaceLevel::initialize(const MeshStore& store) {
   queue_ = {};
   queued_.clear();
   forced_.clear();
+  dropped_.clear();
+  dropped_keys_.clear();
+  pending_ = false;
   forced_splits_ = outside_box_ = at_unresolved_ = stale_ = 0;
   const FaceMeshes& fm = store.face_meshes();
   for (Index f = 0; f < fm.size(); ++f) {
@@ -296,8 +299,15 @@ void QualityFaceLevel::initialize(const MeshStore& store) {
   }
 }
 
+void QualityFaceLevel::note_dropped() {
+  if (!pending_) return;
+  pending_ = false;
+  if (dropped_keys_.insert(key(last_.ref)).second) dropped_.push_back(last_.ref);
+}
+
 std::optional<Refinement> QualityFaceLevel::next(const MeshStore& store) {
   const FaceMeshes& fm = store.face_meshes();
+  note_dropped();
   while (!queue_.empty()) {
     last_ = queue_.top();
     queue_.pop();
@@ -310,6 +320,7 @@ std::optional<Refinement> QualityFaceLevel::next(const MeshStore& store) {
     }
     last_forced_ = forced;
     if (forced) ++forced_splits_;
+    pending_ = true;
     Refinement r;
     r.points.push_back(PointRequest::on_face(
         last_.face, fm.mesh(last_.face).circumcenter(last_.ref.handle.id), VertexKind::steiner,
@@ -320,6 +331,7 @@ std::optional<Refinement> QualityFaceLevel::next(const MeshStore& store) {
 }
 
 void QualityFaceLevel::defer() {
+  pending_ = false;
   const Key k = key(last_.ref);
   if (queued_.insert(k).second) queue_.push(last_);
   if (last_forced_) forced_.insert(k);
@@ -339,25 +351,28 @@ Conflict QualityFaceLevel::veto(const MeshStore& store, const Refinement& r) {
     if (collar.collar_triangle_piece(k[0], k[1], k[2]) != kNoIndex) return;
     hits.push_back(t);
   };
-  if (shared_->unresolved_face_points.empty()) {
-    // Candidates: the face triangles among the facets of c's cavity. The lower levels are
-    // drained, so every face triangle outside the collar is a face of the 3D mesh, and a
-    // circumball holding c then has one of its two tets in the cavity (nested caps).
-    for (const auto& f : shared_->cavity_face_facets(store, c, p.hint)) {
-      if (!in_circumball(store, f.v, c)) continue;  // the geometry first: it is cheaper
-      scratch_.clear();
-      fm.find_triangles(store, f.v[2], f.v[1], f.v[0], scratch_);
-      for (const FaceTriangleRef& t : scratch_) consider(t);
+  note_dropped();
+  // Candidates: the face triangles among the facets of c's cavity. The lower levels are
+  // drained, so every face triangle outside the collar is a face of the 3D mesh, and a
+  // circumball holding c then has one of its two tets in the cavity (nested caps) --
+  // except the triangles whose split was dropped, which are tested one by one.
+  for (const auto& f : shared_->cavity_face_facets(store, c, p.hint)) {
+    if (!in_circumball(store, f.v, c)) continue;  // the geometry first: it is cheaper
+    scratch_.clear();
+    fm.find_triangles(store, f.v[2], f.v[1], f.v[0], scratch_);
+    for (const FaceTriangleRef& t : scratch_) consider(t);
+  }
+  if (!dropped_.empty()) {
+    std::size_t w = 0;
+    for (const FaceTriangleRef& t : dropped_) {
+      if (!fm.is_alive(t)) {
+        dropped_keys_.erase(key(t));
+        continue;
+      }
+      dropped_[w++] = t;
+      if (fm.mesh(t.face).is_inside(t.handle.id)) consider(t);
     }
-  } else {
-    // A triangle whose split was dropped may not be a face of the 3D mesh: the face
-    // triangles at c's prospective neighbours (a circumball holding c and no vertex has a
-    // corner that would become c's neighbour: docs/collar.md).
-    for (Index u : shared_->prospective(store, c, p.hint)) {
-      scratch_.clear();
-      fm.triangles_at(store, u, scratch_);
-      for (const FaceTriangleRef& t : scratch_) consider(t);
-    }
+    dropped_.resize(w);
   }
   std::sort(hits.begin(), hits.end(), [](const FaceTriangleRef& x, const FaceTriangleRef& y) {
     return key(x) < key(y);
