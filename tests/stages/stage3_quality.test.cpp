@@ -428,6 +428,42 @@ TEST_CASE("in_collar_region: inside the collar pieces of a face only; Step 3 put
   CHECK(p3.reports().back().counter("face circumcenters in the collar region") == 0);
 }
 
+TEST_CASE("cube_slit2deg: no face point inside a strip, no collar cascade (first 60,000 vertices)") {
+  // A triangle across two hinge strips (their common side flipped in the face mesh) was
+  // split at a point inside the slit's strip, 0.00014 above the bottom face's strips;
+  // it stayed in their collar triangles' circumballs and every collar split made more:
+  // 12,000 collar points by 60,000 vertices (docs/collar.md, "Triangles across two pieces").
+  MeshOptions o = step3_options(2.0);
+  o.collar.policy = CollarPolicy::where_needed;
+  o.face_witnesses_disjoint = true;  // 2b in 0.2 s instead of 10; Step 3 behaves the same
+  o.pipeline.max_vertices = 60000;
+  Pipeline p = make_default_pipeline(load_plc("generated/cube_slit2deg.poly"), o, "2b");
+  p.add(make_stage2c(o.collar));
+  p.add(make_stage3(o.quality));
+  try {
+    p.run();
+  } catch (const VertexLimitError&) {
+  }
+  const MeshStore& store = p.store();
+  const CollarRecords& collar = store.collar();
+  REQUIRE(!collar.empty());
+  std::vector<std::vector<Index>> pieces_of_face(store.plc().num_faces());
+  for (Index k = 0; k < collar.num_pieces(); ++k) pieces_of_face[collar.piece(k).face].push_back(k);
+  detail::Stage3Shared shared;
+  std::size_t collar_points = 0, inside = 0;
+  for (Index v = 0; v < store.num_vertices(); ++v) {
+    const VertexRecord& x = store.vertex(v);
+    if (x.kind == VertexKind::collar) ++collar_points;
+    else if (x.owner.dim == FeatureDim::face &&
+             shared.set_collar_region(store, x.owner.id, store.point(v), pieces_of_face[x.owner.id]))
+      ++inside;
+  }
+  MESSAGE(store.num_vertices() << " vertices, " << collar_points << " collar points");
+  CHECK(store.num_vertices() == 60000);
+  CHECK(inside == 0);
+  CHECK(collar_points < 5000);
+}
+
 TEST_CASE("Step 3 with the collar does not depend on the thread count") {
   MeshOptions o1 = step3_options(2.0), o2 = step3_options(2.0);
   o1.pipeline.threads = 1;
