@@ -238,37 +238,12 @@ class TetMarks {
       h = (h + 1) & mask_;
     }
   }
-  void set(TetId t, int state) {
-    if (2 * (count_ + 1) > slots_.size()) grow();
-    std::size_t h = hash(t);
-    for (;;) {
-      Slot& s = slots_[h];
-      if (s.stamp != stamp_) {
-        s = Slot{t, stamp_, state};
-        ++count_;
-        return;
-      }
-      if (s.tet == t) {
-        s.state = state;
-        return;
-      }
-      h = (h + 1) & mask_;
-    }
-  }
+  void set(TetId t, int state) { claim(t, state).state = state; }
   // Marks t with `state` if it is unseen; returns whether it was (one probe sequence).
   bool set_if_unseen(TetId t, int state) {
-    if (2 * (count_ + 1) > slots_.size()) grow();
-    std::size_t h = hash(t);
-    for (;;) {
-      Slot& s = slots_[h];
-      if (s.stamp != stamp_) {
-        s = Slot{t, stamp_, state};
-        ++count_;
-        return true;
-      }
-      if (s.tet == t) return false;
-      h = (h + 1) & mask_;
-    }
+    const std::size_t before = count_;
+    claim(t, state);
+    return count_ != before;
   }
   void clear() {
     count_ = 0;
@@ -284,6 +259,21 @@ class TetMarks {
     std::uint32_t stamp;
     int state;
   };
+  // t's slot; an unseen t gets a new slot holding `state`.
+  Slot& claim(TetId t, int state) {
+    if (2 * (count_ + 1) > slots_.size()) grow();
+    std::size_t h = hash(t);
+    for (;;) {
+      Slot& s = slots_[h];
+      if (s.stamp != stamp_) {
+        s = Slot{t, stamp_, state};
+        ++count_;
+        return s;
+      }
+      if (s.tet == t) return s;
+      h = (h + 1) & mask_;
+    }
+  }
   std::size_t hash(TetId t) const {
     return static_cast<std::size_t>((static_cast<std::uint64_t>(t) * 0x9E3779B97F4A7C15ULL) >> 40) &
            mask_;
