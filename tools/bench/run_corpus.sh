@@ -93,9 +93,9 @@ for rel in "${inputs[@]}"; do
           [[ ${early_timeout[$parts]:-0} -eq 1 ]] &&
             why="stages 0-2b timed out with these split parts (they depend on neither policy nor kappa)"
           jq -cn --arg input "$rel" --arg policy "$policy" --argjson parts "$parts" \
-            --argjson kappa "$kappa" --arg why "$why" \
-            '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, exit: "skipped",
-              why: $why}' | tee -a "$runs"
+            --argjson kappa "$kappa" --arg why "$why" --arg extra "$extra" \
+            '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, extra: $extra,
+              exit: "skipped", why: $why}' | tee -a "$runs"
           continue
         fi
         tag="$name.$policy.p$parts.k$kappa"
