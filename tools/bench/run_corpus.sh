@@ -135,10 +135,10 @@ for rel in "${inputs[@]}"; do
             '{input: $input, policy: $policy, split_parts: $parts, kappa: $kappa, extra: $extra, exit: $exit,
               wall_seconds: $wall, cpu_seconds: $cpu, peak_rss_kb: $rss, vertices, tets,
               stages: [.stages[] | {stage, vertices, seconds}],
-              conforms: (.conformity.conforms // null),
+              conforms: .conformity.conforms,
               flat_tets_on_faces: (.conformity.flat_tets_on_faces // null),
               bad: (.theorem4.bad // null), near_collar: (.theorem4.near_collar // null),
-              theorem4: (.theorem4.theorem4 // null),
+              theorem4: .theorem4.theorem4,
               worst_ratio_not_near_collar: (.theorem4.worst_ratio_not_near_collar // null),
               error: (.error // null)}' "$stats" | tee -a "$runs"
         else
