@@ -43,6 +43,7 @@ StageReport RefinementStage::run(MeshStore& store, const RunContext& context) {
       vetoer = j;
     }
     if (c == Conflict::drop) {
+      level.dropped();
       ++counts[i].rejected;
       ++report.rejected;
       continue;

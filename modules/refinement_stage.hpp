@@ -59,6 +59,9 @@ class RefinementLevel {
   }
   // Puts the element of the last next() back into the queue (after a retry veto).
   virtual void defer() = 0;
+  // The refinement of the last next() was dropped (by this level's screen or a lower
+  // level's veto): its element is discarded. Default: nothing to do.
+  virtual void dropped() {}
   // Veto of a refinement proposed by a later level of the chain. Returning retry
   // promises that this level queued at least one element.
   virtual Conflict veto(const MeshStore& /*store*/, const Refinement& /*r*/) {

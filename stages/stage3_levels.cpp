@@ -289,7 +289,6 @@ void QualityFaceLevel::initialize(const MeshStore& store) {
   forced_.clear();
   dropped_.clear();
   dropped_keys_.clear();
-  pending_ = false;
   forced_splits_ = outside_box_ = at_unresolved_ = stale_ = 0;
   const FaceMeshes& fm = store.face_meshes();
   for (Index f = 0; f < fm.size(); ++f) {
@@ -299,15 +298,12 @@ void QualityFaceLevel::initialize(const MeshStore& store) {
   }
 }
 
-void QualityFaceLevel::note_dropped() {
-  if (!pending_) return;
-  pending_ = false;
+void QualityFaceLevel::dropped() {
   if (dropped_keys_.insert(key(last_.ref)).second) dropped_.push_back(last_.ref);
 }
 
 std::optional<Refinement> QualityFaceLevel::next(const MeshStore& store) {
   const FaceMeshes& fm = store.face_meshes();
-  note_dropped();
   while (!queue_.empty()) {
     last_ = queue_.top();
     queue_.pop();
@@ -320,7 +316,6 @@ std::optional<Refinement> QualityFaceLevel::next(const MeshStore& store) {
     }
     last_forced_ = forced;
     if (forced) ++forced_splits_;
-    pending_ = true;
     Refinement r;
     r.points.push_back(PointRequest::on_face(
         last_.face, fm.mesh(last_.face).circumcenter(last_.ref.handle.id), VertexKind::steiner,
@@ -331,7 +326,6 @@ std::optional<Refinement> QualityFaceLevel::next(const MeshStore& store) {
 }
 
 void QualityFaceLevel::defer() {
-  pending_ = false;
   const Key k = key(last_.ref);
   if (queued_.insert(k).second) queue_.push(last_);
   if (last_forced_) forced_.insert(k);
@@ -351,7 +345,6 @@ Conflict QualityFaceLevel::veto(const MeshStore& store, const Refinement& r) {
     if (collar.collar_triangle_piece(k[0], k[1], k[2]) != kNoIndex) return;
     hits.push_back(t);
   };
-  note_dropped();
   // Candidates: the face triangles among the facets of c's cavity. The lower levels are
   // drained, so every face triangle outside the collar is a face of the 3D mesh, and a
   // circumball holding c then has one of its two tets in the cavity (nested caps) --

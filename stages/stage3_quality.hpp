@@ -244,9 +244,10 @@ class QualityFaceLevel : public RefinementLevel {
   Conflict veto(const MeshStore& store, const Refinement& r) override;
   // Inserts through the conflict region the lower levels' vetoes computed.
   Insertion apply(MeshStore& store, const PointRequest& p) override {
-    pending_ = false;
     return shared_->insert(store, p);
   }
+  // A lower level dropped the split of the last next()'s triangle: it joins dropped_.
+  void dropped() override;
   void inserted(const MeshStore& store, const Insertion& insertion) override;
   // Counters: "face splits forced by proposals", "tet circumcenters outside the box",
   // "tet circumcenters at unresolved face triangles", "face triangle stale pops".
@@ -293,17 +294,11 @@ class QualityFaceLevel : public RefinementLevel {
   void push(const MeshStore& store, const FaceTriangleRef& t, bool forced, bool destroyed = false,
             const Star* star = nullptr);
 
-  // The proposal of the last next() was dropped by a lower level (neither deferred nor
-  // inserted): its triangle joins dropped_.
-  void note_dropped();
-
   std::shared_ptr<detail::Stage3Shared> shared_;
   std::priority_queue<Entry, std::vector<Entry>, Before> queue_;
   std::set<Key> queued_, forced_;
   Entry last_{};
   bool last_forced_ = false;
-  // Whether the last next()'s proposal is still undecided (see note_dropped).
-  bool pending_ = false;
   // Triangles whose split a lower level dropped (they may not be faces of the 3D mesh, so
   // the cavity's facets may miss them): the volume veto tests them one by one.
   std::vector<FaceTriangleRef> dropped_;

@@ -41,6 +41,7 @@ class FakeLevel : public RefinementLevel {
     log_.events.push_back(name_ + " defers " + std::to_string(last_));
     queue_.push_back(last_);
   }
+  void dropped() override { log_.events.push_back(name_ + " drops " + std::to_string(last_)); }
   Conflict veto(const MeshStore&, const Refinement&) override {
     return veto_ ? veto_(*this) : Conflict::none;
   }
@@ -99,7 +100,7 @@ TEST_CASE("a retry veto defers the proposer's element until the lower level is d
   PipelineOptions o;
   const StageReport r = stage.run(store, RunContext("t", o));
   CHECK(log.events == std::vector<std::string>{"hi pops 10", "hi defers 10", "lo pops 5",
-                                               "hi pops 11", "hi pops 10"});
+                                               "hi pops 11", "hi pops 10", "hi drops 10"});
   CHECK(r.counter("hi retries") == 1);
   CHECK(r.counter("hi rejected") == 1);
   CHECK(r.counter("hi splits") == 1);
@@ -119,6 +120,8 @@ TEST_CASE("a level's own rejection policy drops its proposal and counts it") {
   const StageReport r = stage.run(store, RunContext("t", o));
   CHECK(r.rejected == 1);
   CHECK(r.counter("only splits") == 2);
+  CHECK(log.events == std::vector<std::string>{"only pops 1", "only pops 2", "only drops 2",
+                                               "only pops 3"});
 }
 
 TEST_CASE("a retry veto that queues nothing is a logic error, not an endless loop") {
