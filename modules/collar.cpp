@@ -1,6 +1,7 @@
 #include "modules/collar.hpp"
 
 #include "kernels/constructions.hpp"
+#include "kernels/predicates.hpp"
 #include "modules/mesh_store.hpp"
 
 #include <algorithm>
@@ -26,13 +27,93 @@ void CollarRecords::index_vertex(Index v, Index piece) {
   if (it == list.end() || *it != piece) list.insert(it, piece);
 }
 
-Index CollarRecords::collar_triangle_piece(Index a, Index b, Index c) const {
+Index CollarRecords::common_piece(Index a, Index b, Index c) const {
   const auto pb = pieces_of_vertex(b);
   const auto pc = pieces_of_vertex(c);
   if (pb.empty() || pc.empty()) return kNoIndex;
   for (Index p : pieces_of_vertex(a))
     if (std::binary_search(pb.begin(), pb.end(), p) && std::binary_search(pc.begin(), pc.end(), p))
       return p;
+  return kNoIndex;
+}
+
+Index CollarRecords::next_strip(Index p) const {
+  const CollarPiece& s = pieces_[p];
+  if (s.kind != CollarPieceKind::strip) return kNoIndex;
+  for (Index q : pieces_of_vertex(s.base_b)) {
+    const CollarPiece& t = pieces_[q];
+    if (q != p && t.kind == CollarPieceKind::strip && t.face == s.face &&
+        t.segment == s.segment && t.base_a == s.base_b && t.chain.front() == s.chain.back())
+      return q;
+  }
+  return kNoIndex;
+}
+
+Index CollarRecords::previous_strip(Index p) const {
+  const CollarPiece& s = pieces_[p];
+  if (s.kind != CollarPieceKind::strip) return kNoIndex;
+  for (Index q : pieces_of_vertex(s.base_a)) {
+    const CollarPiece& t = pieces_[q];
+    if (q != p && t.kind == CollarPieceKind::strip && t.face == s.face &&
+        t.segment == s.segment && t.base_b == s.base_a && t.chain.back() == s.chain.front())
+      return q;
+  }
+  return kNoIndex;
+}
+
+bool CollarRecords::inside_adjacent_strips(const MeshStore& store, Index p, Index q,
+                                           const std::array<Index, 3>& t, Index* owner) const {
+  // The triangle's interior lies entirely inside the union U of the two strips or entirely
+  // outside it: its edges cross no constraint (subsegments, collar segments), no vertex
+  // lies inside a piece, and the only part of U's pieces' boundaries that is no constraint
+  // is their common side, inside U. Outside U, two of its corners are vertices of one
+  // (convex) strip, so their edge is on that strip's boundary: a collar segment with the
+  // triangle on its outer side, or the base, or the common side (then all three corners
+  // would be one strip's). So testing the triangle's side of its collar-segment edges is
+  // exact and complete (docs/collar.md, "Triangles across two pieces").
+  const FaceTriangulation& ft = store.face_meshes().mesh(pieces_[p].face);
+  std::array<Vec2, 3> x;
+  for (int i = 0; i < 3; ++i) x[i] = ft.to_local(store.point(t[i]));
+  if (orient2d(x[0].data(), x[1].data(), x[2].data()) == Sign::zero) return false;
+  *owner = p;
+  bool owned = false;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    for (Index piece : {p, q}) {
+      const Index a = chain_position(piece, t[i]), b = chain_position(piece, t[j]);
+      if (a == kNoIndex || b == kNoIndex || (a + 1 != b && b + 1 != a)) continue;
+      const Vec2 base = ft.to_local(store.point(pieces_[piece].base_a));
+      const Sign inner = orient2d(x[i].data(), x[j].data(), base.data());
+      if (inner == Sign::zero || orient2d(x[i].data(), x[j].data(), x[k].data()) != inner)
+        return false;
+      if (!owned) *owner = piece;
+      owned = true;
+    }
+  }
+  return true;
+}
+
+Index CollarRecords::collar_triangle_piece(const MeshStore& store, Index a, Index b,
+                                           Index c) const {
+  const Index one = common_piece(a, b, c);
+  if (one != kNoIndex) return one;
+  const auto pa = pieces_of_vertex(a), pb = pieces_of_vertex(b), pc = pieces_of_vertex(c);
+  if (pa.empty() || pb.empty() || pc.empty()) return kNoIndex;
+  for (Index p : pa) {
+    if (pieces_[p].kind != CollarPieceKind::strip) continue;
+    for (Index q : {next_strip(p), previous_strip(p)}) {
+      if (q == kNoIndex) continue;
+      auto in_pair = [&](std::span<const Index> s) {
+        return std::binary_search(s.begin(), s.end(), p) ||
+               std::binary_search(s.begin(), s.end(), q);
+      };
+      if (!in_pair(pb) || !in_pair(pc)) continue;
+      Index owner = kNoIndex;
+      if (inside_adjacent_strips(store, std::min(p, q), std::max(p, q), {a, b, c}, &owner))
+        return owner;
+      return kNoIndex;
+    }
+  }
   return kNoIndex;
 }
 
@@ -110,6 +191,39 @@ CollarDisk child_disk(const CollarDisk& parent, const Vec3& x, const Vec3& y) {
   const double rho = (y - x).squaredNorm() / (2 * along);
   if (!(rho > 0) || !(rho <= parent.radius) || !std::isfinite(rho)) return d;
   return {x + rho * u, rho};
+}
+
+bool in_piece_region(const MeshStore& store, const CollarPiece& piece, const Vec3& p) {
+  const FaceTriangulation& ft = store.face_meshes().mesh(piece.face);
+  thread_local std::vector<Vec2> poly;
+  poly.clear();
+  auto local = [&](Index x) { poly.push_back(ft.to_local(store.point(x))); };
+  local(piece.base_a);
+  if (piece.kind == CollarPieceKind::strip) {
+    local(piece.base_b);
+    for (auto it = piece.chain.rbegin(); it != piece.chain.rend(); ++it) local(*it);
+  } else {
+    for (Index x : piece.chain) local(x);
+  }
+  // A closed circle (chain [c0, ..., c0]): every fan edge from the centre is a diagonal.
+  const bool closed = piece.chain.size() > 2 && piece.chain.front() == piece.chain.back();
+  const Vec2 c = ft.to_local(p);
+  const std::size_t n = poly.size();
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const Sign s = orient2d(poly[0].data(), poly[i].data(), poly[i + 1].data());
+    if (s == Sign::zero) continue;
+    // Edge (poly[i], poly[i+1]) is on the boundary; (poly[0], poly[i]) is a diagonal unless
+    // i == 1, (poly[i+1], poly[0]) unless i + 1 == n - 1 (and both are, around a circle;
+    // on both, c is the circle's centre).
+    if (orient2d(poly[i].data(), poly[i + 1].data(), c.data()) != s) continue;
+    const Sign s1 = orient2d(poly[0].data(), poly[i].data(), c.data());
+    const Sign s2 = orient2d(poly[i + 1].data(), poly[0].data(), c.data());
+    const bool diag1 = i > 1 || closed, diag2 = i + 2 < n || closed;
+    if ((s1 == s || (s1 == Sign::zero && diag1)) && (s2 == s || (s2 == Sign::zero && diag2)) &&
+        !(s1 == Sign::zero && s2 == Sign::zero && !closed))
+      return true;
+  }
+  return false;
 }
 
 bool in_triangle_circumball(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p) {

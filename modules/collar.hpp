@@ -100,9 +100,23 @@ class CollarRecords {
   // vertices of no piece.
   std::span<const Index> pieces_of_vertex(Index v) const;
 
-  // The piece of which triangle (a, b, c) is a collar simplex (its three vertices are
-  // vertices of one piece), or kNoIndex. O(pieces of a).
-  Index collar_triangle_piece(Index a, Index b, Index c) const;
+  // The piece of which triangle (a, b, c) of a face mesh is a collar simplex, or kNoIndex.
+  // A collar simplex is a face triangle inside the collar region of its face (the union of
+  // the face's pieces, docs/collar.md "Triangles across two pieces"):
+  //  - its three vertices are vertices of one piece (the piece is convex, a sector
+  //    star-shaped about q0, and no vertex lies inside it, so the triangle tiles it); or
+  //  - its vertices are vertices of two ADJACENT strips (consecutive subsegments of one
+  //    segment, on the same side in the same face: they share a base vertex q and the collar
+  //    point p(q), and their common side (q, p(q)) is no face-mesh constraint, so the face
+  //    mesh may flip it), and the triangle lies on the piece's side of each of its edges
+  //    that is a collar segment (exact orient2d on the face-mesh frame coordinates); the
+  //    piece returned is then the one owning such an edge, or the earlier strip.
+  // Needs the store for the face frames and points. O(pieces of a).
+  Index collar_triangle_piece(const MeshStore& store, Index a, Index b, Index c) const;
+  // The strip after (before) strip p along its segment on the same side of the same face
+  // (sharing base_b and chain.back() with p: its base_a and chain.front()), or kNoIndex.
+  Index next_strip(Index p) const;
+  Index previous_strip(Index p) const;
   // Whether mesh edge (a, b) is a subsegment protected by the collar (a collar simplex):
   // a subsegment of a collared segment, or an end subsegment at a collared vertex (it
   // bounds that vertex's sectors even when its segment is not collared). Step 3 splits
@@ -133,6 +147,11 @@ class CollarRecords {
   // Per piece: chain vertex -> its first index in the chain.
   std::vector<std::unordered_map<Index, Index>> positions_;
   void index_vertex(Index v, Index piece);
+  // The piece having a, b and c as vertices, or kNoIndex.
+  Index common_piece(Index a, Index b, Index c) const;
+  // Whether triangle t (vertices of strips p and q, adjacent) lies in their union.
+  bool inside_adjacent_strips(const MeshStore& store, Index p, Index q,
+                              const std::array<Index, 3>& t, Index* owner) const;
   // Re-records the chain positions of piece p from index `from` on (after an insertion).
   void index_chain(Index p, std::size_t from);
 };
@@ -150,6 +169,14 @@ CollarDisk diametral_disk(const Vec3& a, const Vec3& b);
 // tangent internally to `parent` at x (x on the parent's boundary, y inside it). Falls back
 // to the diametral disk of (x, y) when that is contained in the parent.
 CollarDisk child_disk(const CollarDisk& parent, const Vec3& x, const Vec3& y);
+// Whether point p of the piece's face lies strictly inside the piece's region: the polygon
+// [base_a, base_b, chain reversed] of a strip (convex), [q0, chain] of a sector (star-shaped
+// about q0; a closed circle's chain repeats its first vertex). Exact: orient2d on the frame
+// coordinates of the face mesh (FaceTriangulation::to_local, the coordinates it stores; p
+// is projected the same way), over the fan of the polygon from its first vertex: strictly
+// inside a fan triangle, or on a fan diagonal between two of them; a point on the polygon's
+// boundary is not inside. Only the projection of p is rounded.
+bool in_piece_region(const MeshStore& store, const CollarPiece& piece, const Vec3& p);
 // Whether p lies strictly inside the circumball (smallest enclosing sphere through the
 // three vertices: centre the circumcentre, in the triangle's plane) of triangle (a, b, c):
 // |p - o|^2 < R^2 with o rounded (docs/collar.md).

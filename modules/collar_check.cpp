@@ -173,21 +173,35 @@ std::vector<CollarSimplex> collar_simplices(const MeshStore& store) {
         if (it == of_vertex.end()) return;
         lists[i] = &it->second;
       }
-      for (Index p : *lists[0]) {
-        if (!std::binary_search(lists[1]->begin(), lists[1]->end(), p) ||
-            !std::binary_search(lists[2]->begin(), lists[2]->end(), p))
-          continue;
-        CollarSimplex x;
-        x.dim = 2;
-        x.vertices = g;
-        x.face = f;
-        x.piece = p;
-        const Vec3 a = store.point(g[0]), b = store.point(g[1]), c = store.point(g[2]);
-        x.center = circumcenter(a, b, c);
-        x.radius = std::max({(a - x.center).norm(), (b - x.center).norm(), (c - x.center).norm()});
-        out.push_back(x);
-        return;
+      Index piece = kNoIndex;
+      for (Index p : *lists[0])
+        if (std::binary_search(lists[1]->begin(), lists[1]->end(), p) &&
+            std::binary_search(lists[2]->begin(), lists[2]->end(), p)) {
+          piece = p;
+          break;
+        }
+      if (piece == kNoIndex) {
+        // Corners of several pieces: a collar triangle when it lies in the collar region
+        // all the same (across the common side of two pieces that the face mesh flipped):
+        // its centroid inside one of the corners' pieces.
+        const Vec3 centroid = (store.point(g[0]) + store.point(g[1]) + store.point(g[2])) / 3;
+        for (int i = 0; i < 3 && piece == kNoIndex; ++i)
+          for (Index p : *lists[i])
+            if (in_piece_region(store, collar.piece(p), centroid)) {
+              piece = p;
+              break;
+            }
       }
+      if (piece == kNoIndex) return;
+      CollarSimplex x;
+      x.dim = 2;
+      x.vertices = g;
+      x.face = f;
+      x.piece = piece;
+      const Vec3 a = store.point(g[0]), b = store.point(g[1]), c = store.point(g[2]);
+      x.center = circumcenter(a, b, c);
+      x.radius = std::max({(a - x.center).norm(), (b - x.center).norm(), (c - x.center).norm()});
+      out.push_back(x);
     });
   }
   return out;

@@ -133,7 +133,7 @@ QualityReport quality_report(const MeshStore& store, double kappa, std::span<con
       const FaceTriangulation& ft = fm.mesh(f);
       ft.for_each_inside_triangle([&](FaceTriangulation::TriangleId id) {
         const std::array<Index, 3> t = fm.corners({f, ft.handle(id)});
-        if (collar.collar_triangle_piece(t[0], t[1], t[2]) == kNoIndex) return;
+        if (collar.collar_triangle_piece(store, t[0], t[1], t[2]) == kNoIndex) return;
         const Vec3 a = store.point(t[0]), b = store.point(t[1]), c = store.point(t[2]);
         const Vec3 o = circumcenter(a, b, c);
         if (!o.allFinite()) return;

@@ -239,7 +239,7 @@ bool QualityFaceLevel::encroached(const MeshStore& store, const FaceTriangleRef&
   const FaceMeshes& fm = store.face_meshes();
   if (!fm.is_alive(t) || !fm.mesh(t.face).is_inside(t.handle.id)) return false;
   const std::array<Index, 3> c = fm.corners(t);
-  if (store.collar().collar_triangle_piece(c[0], c[1], c[2]) != kNoIndex) return false;
+  if (store.collar().collar_triangle_piece(store, c[0], c[1], c[2]) != kNoIndex) return false;
   std::array<Index, 2> apex{kNoIndex, kNoIndex};
   if (!is_mesh_face(store, c, &apex, star.vertex == kNoIndex ? nullptr : &star)) return true;
   // Nested caps (docs/collar.md): the circumball of a mesh face lies in the union of the
@@ -268,7 +268,7 @@ void QualityFaceLevel::push(const MeshStore& store, const FaceTriangleRef& t, bo
     // collar (encroached() would walk a star to find that out).
     if (!fm.is_alive(t) || !fm.mesh(t.face).is_inside(t.handle.id)) return;
     const std::array<Index, 3> c = fm.corners(t);
-    if (store.collar().collar_triangle_piece(c[0], c[1], c[2]) != kNoIndex) return;
+    if (store.collar().collar_triangle_piece(store, c[0], c[1], c[2]) != kNoIndex) return;
   } else if (!forced && !(star != nullptr ? encroached(store, t, *star) : encroached(store, t))) {
     return;
   }
@@ -342,7 +342,7 @@ Conflict QualityFaceLevel::veto(const MeshStore& store, const Refinement& r) {
   auto consider = [&](const FaceTriangleRef& t) {
     const std::array<Index, 3> k = fm.corners(t);
     if (!in_circumball(store, k, c)) return;
-    if (collar.collar_triangle_piece(k[0], k[1], k[2]) != kNoIndex) return;
+    if (collar.collar_triangle_piece(store, k[0], k[1], k[2]) != kNoIndex) return;
     hits.push_back(t);
   };
   // Candidates: the face triangles among the facets of c's cavity. The lower levels are
@@ -548,7 +548,7 @@ bool TetLevel::in_collar_circumball(const MeshStore& store, std::span<const Inde
       fm.triangles_at(store, u, tris);
       for (const FaceTriangleRef& t : tris) {
         const std::array<Index, 3> k = fm.corners(t);
-        if (collar.collar_triangle_piece(k[0], k[1], k[2]) != kNoIndex && in_circumball(store, k, p))
+        if (collar.collar_triangle_piece(store, k[0], k[1], k[2]) != kNoIndex && in_circumball(store, k, p))
           return true;
       }
     }

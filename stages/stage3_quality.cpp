@@ -15,37 +15,6 @@ namespace sharpmesh {
 
 namespace {
 
-// Whether c (a point of the piece's face) lies strictly inside the piece's region: the
-// polygon [base_a, base_b, chain reversed] of a strip, [q0, chain] of a sector, in the
-// face's frame (crossing number; a point on the boundary may go either way, but one on a
-// chain edge lies in its protecting disk and one on the base on the segment).
-bool in_piece_region(const MeshStore& store, const CollarPiece& piece, const Vec3& c) {
-  const PlcFace& face = store.plc().face(piece.face);
-  auto local = [&](Index x) {
-    const Vec3 d = store.point(x) - face.origin;
-    return std::array<double, 2>{d.dot(face.u), d.dot(face.v)};
-  };
-  thread_local std::vector<std::array<double, 2>> poly;
-  poly.clear();
-  poly.push_back(local(piece.base_a));
-  if (piece.kind == CollarPieceKind::strip) {
-    poly.push_back(local(piece.base_b));
-    for (auto it = piece.chain.rbegin(); it != piece.chain.rend(); ++it) poly.push_back(local(*it));
-  } else {
-    for (Index x : piece.chain) poly.push_back(local(x));
-  }
-  const Vec3 d = c - face.origin;
-  const double px = d.dot(face.u), py = d.dot(face.v);
-  bool inside = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const auto& a = poly[i];
-    const auto& b = poly[j];
-    if ((a[1] > py) != (b[1] > py) && px < a[0] + (py - a[1]) * (b[0] - a[0]) / (b[1] - a[1]))
-      inside = !inside;
-  }
-  return inside;
-}
-
 // The collar veto's candidates for face point c of face f: the pieces of f at the point's
 // prospective neighbours in the face mesh and in the 3D mesh and at the constraints
 // bounding its face-mesh conflict region (sorted), and their collar segments at those
@@ -352,7 +321,7 @@ void CollarLevel::initialize(const MeshStore& store) {
     const FaceTriangulation& ft = fm.mesh(f);
     ft.for_each_inside_triangle([&](FaceTriangulation::TriangleId id) {
       const std::array<Index, 3> t = fm.corners({f, ft.handle(id)});
-      const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
+      const Index piece = collar.collar_triangle_piece(store, t[0], t[1], t[2]);
       if (piece == kNoIndex) return;
       if (!collar_triangle_bad(store, f, t)) return;
       const CollarSegmentRef s = segment_for_triangle(store, piece, t);
@@ -448,7 +417,7 @@ void CollarLevel::inserted(const MeshStore& store, const Insertion& insertion) {
     for (const FaceTriangleRef& tr : tris) {
       const std::array<Index, 3> t = fm.corners(tr);
       if (std::find(t.begin(), t.end(), v) != t.end()) continue;
-      const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
+      const Index piece = collar.collar_triangle_piece(store, t[0], t[1], t[2]);
       if (piece == kNoIndex) continue;
       // v inside its circumball; or v's cavity removed it from the 3D mesh (then its three
       // corners were vertices of the cavity) although no vertex is inside: a cospherical
@@ -484,7 +453,7 @@ void CollarLevel::inserted(const MeshStore& store, const Insertion& insertion) {
   for (const FaceTriangleRef& tr : fm.last_created()) {
     if (!fm.is_alive(tr)) continue;
     const std::array<Index, 3> t = fm.corners(tr);
-    const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
+    const Index piece = collar.collar_triangle_piece(store, t[0], t[1], t[2]);
     if (piece != kNoIndex && collar_triangle_bad(store, tr.face, t)) queue_triangle(piece, t);
   }
   note_if_emptied(store);

@@ -128,11 +128,12 @@ TEST_CASE("collar pieces become constraints of their face mesh and index their v
   CHECK(c.pieces_of_vertex(fx.store.mesh_vertex(0)).size() == 1);
   CHECK(c.pieces_of_vertex(fx.store.mesh_vertex(2)).empty());
   // Collar simplices: the triangles tiling each piece.
-  CHECK(c.collar_triangle_piece(fx.b25, fx.b50, fx.p50) == s1);
-  CHECK(c.collar_triangle_piece(fx.p25, fx.p50, fx.b25) == s1);
-  CHECK(c.collar_triangle_piece(fx.store.mesh_vertex(0), fx.arc, fx.l25) == sec);
-  CHECK(c.collar_triangle_piece(fx.p25, fx.p50, fx.p75) == kNoIndex);
-  CHECK(c.collar_triangle_piece(fx.b25, fx.p75, fx.b75) == kNoIndex);
+  CHECK(c.collar_triangle_piece(fx.store, fx.b25, fx.b50, fx.p50) == s1);
+  CHECK(c.collar_triangle_piece(fx.store, fx.p25, fx.p50, fx.b25) == s1);
+  CHECK(c.collar_triangle_piece(fx.store, fx.store.mesh_vertex(0), fx.arc, fx.l25) == sec);
+  CHECK(c.collar_triangle_piece(fx.store, fx.p25, fx.p50, fx.p75) == kNoIndex);
+  // Across the common side (b50, p50) of the two strips, inside their union.
+  CHECK(c.collar_triangle_piece(fx.store, fx.b25, fx.p75, fx.b75) == s1);
   // Every face-mesh triangle inside the face whose corners are one piece's vertices lies
   // inside that piece's polygon: its centroid is in the strip [0.25, 0.75] x [0, 0.1] or
   // in the sector of radius 0.25.
@@ -140,7 +141,7 @@ TEST_CASE("collar pieces become constraints of their face mesh and index their v
   ft.for_each_inside_triangle([&](FaceTriangulation::TriangleId t) {
     const auto v = ft.vertices(t);
     const Index a = ft.global_id(v[0]), b = ft.global_id(v[1]), d = ft.global_id(v[2]);
-    const Index piece = c.collar_triangle_piece(a, b, d);
+    const Index piece = c.collar_triangle_piece(fx.store, a, b, d);
     if (piece == kNoIndex) return;
     ++collar_triangles;
     const Vec3 g = (fx.store.point(a) + fx.store.point(b) + fx.store.point(d)) / 3;
@@ -228,7 +229,7 @@ TEST_CASE("splitting a strip's collar segment: midpoint, diametral child disks")
   CHECK(p.disks[0].radius == doctest::Approx(0.0625));
   CHECK(p.disks[1].center.isApprox(Vec3(0.4375, 0.1, 0)));
   CHECK_NOTHROW(fx.store.check_invariants());
-  CHECK(fx.store.collar().collar_triangle_piece(fx.p25, ins.vertex, fx.b25) == s1);
+  CHECK(fx.store.collar().collar_triangle_piece(fx.store, fx.p25, ins.vertex, fx.b25) == s1);
   // The new face triangles were reported for requeueing.
   CHECK_FALSE(fx.store.face_meshes().last_created().empty());
   CHECK_THROWS_AS(fx.store.split_collar_segment({s1, 2}), std::invalid_argument);
@@ -347,4 +348,222 @@ TEST_CASE("discard_face_and_volume_vertices keeps Plc, segment and box vertices 
     CHECK((d == FeatureDim::vertex || d == FeatureDim::segment ||
            store.vertex(v).kind == VertexKind::box));
   }
+}
+
+namespace {
+
+// Two adjacent strips over (0.25, 0.5) and (0.5, 0.75) of the square's bottom edge, with
+// collar points p25 = (0.25, 0.1), pm = (0.5, hm), p75 = (0.75, 0.1): a peak at pm for
+// hm > 0.1 (the union of the strips is convex), a valley for hm < 0.1 (reflex at pm).
+struct TwoStrips {
+  MeshStore store{square_plc()};
+  Index face = kNoIndex, bottom = kNoIndex;
+  Index b25 = kNoIndex, b50 = kNoIndex, b75 = kNoIndex;
+  Index p25 = kNoIndex, pm = kNoIndex, p75 = kNoIndex;
+  Index s1 = kNoIndex, s2 = kNoIndex;
+
+  explicit TwoStrips(double hm) {
+    const Plc& plc = store.plc();
+    face = input_face(plc);
+    bottom = plc.find_segment(0, 1);
+    REQUIRE(bottom != kNoIndex);
+    std::vector<PointRequest> batch;
+    for (Index v = 0; v < plc.num_points(); ++v) batch.push_back(PointRequest::plc_vertex(v));
+    store.insert_batch(batch);
+    b25 = store.insert_on_segment(bottom, 0.25).vertex;
+    b50 = store.insert_on_segment(bottom, 0.5).vertex;
+    b75 = store.insert_on_segment(bottom, 0.75).vertex;
+    p25 = store.insert_on_face(face, Vec3(0.25, 0.1, 0), VertexKind::collar).vertex;
+    pm = store.insert_on_face(face, Vec3(0.5, hm, 0), VertexKind::collar).vertex;
+    p75 = store.insert_on_face(face, Vec3(0.75, 0.1, 0), VertexKind::collar).vertex;
+    s1 = add(b25, b50, p25, pm);
+    s2 = add(b50, b75, pm, p75);
+  }
+  Index add(Index a, Index b, Index pa, Index pb) {
+    CollarPiece p;
+    p.kind = CollarPieceKind::strip;
+    p.face = face;
+    p.segment = bottom;
+    p.base_a = a;
+    p.base_b = b;
+    p.chain = {pa, pb};
+    return store.add_collar_piece(p);
+  }
+  // Splits the two collar segments at pm `rounds` times each, so the chain points next to
+  // pm close in on it (Step 3 does this near a collar point; docs/collar.md).
+  void split_towards_peak(int rounds) {
+    for (int r = 0; r < rounds; ++r) {
+      const CollarPiece& a = store.collar().piece(s1);
+      store.split_collar_segment({s1, static_cast<Index>(a.chain.size() - 2)});
+      store.split_collar_segment({s2, 0});
+    }
+  }
+  const FaceTriangulation& mesh() const { return store.face_meshes().mesh(face); }
+  std::array<mpq_class, 2> local(Index v) const {
+    const Vec2 q = mesh().to_local(store.point(v));
+    return {mpq_class(q.x()), mpq_class(q.y())};
+  }
+};
+
+using Q2 = std::array<mpq_class, 2>;
+
+int exact_orient(const Q2& a, const Q2& b, const Q2& c) {
+  return sgn((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+}
+
+// Exact over the rationals: is p strictly inside the simple polygon `poly`? On an edge:
+// no. Otherwise the crossing number of the ray to +x.
+bool exact_strictly_inside(const std::vector<Q2>& poly, const Q2& p) {
+  bool inside = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Q2& a = poly[i];
+    const Q2& b = poly[j];
+    if (exact_orient(a, b, p) == 0 && std::min(a[0], b[0]) <= p[0] && p[0] <= std::max(a[0], b[0]) &&
+        std::min(a[1], b[1]) <= p[1] && p[1] <= std::max(a[1], b[1]))
+      return false;
+    if ((a[1] > p[1]) != (b[1] > p[1])) {
+      const mpq_class x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+      if (p[0] < x) inside = !inside;
+    }
+  }
+  return inside;
+}
+
+// The piece's polygon in the face frame, as in_piece_region reads it.
+std::vector<Q2> piece_polygon(const TwoStrips& t, const CollarPiece& p) {
+  std::vector<Q2> poly{t.local(p.base_a), t.local(p.base_b)};
+  for (auto it = p.chain.rbegin(); it != p.chain.rend(); ++it) poly.push_back(t.local(*it));
+  return poly;
+}
+
+// The union of the two strips: base b25, b50, b75, then the chains back.
+std::vector<Q2> union_polygon(const TwoStrips& t) {
+  std::vector<Q2> poly{t.local(t.b25), t.local(t.b50), t.local(t.b75)};
+  const auto& c2 = t.store.collar().piece(t.s2).chain;
+  const auto& c1 = t.store.collar().piece(t.s1).chain;
+  for (auto it = c2.rbegin(); it != c2.rend(); ++it) poly.push_back(t.local(*it));
+  for (auto it = c1.rbegin() + 1; it != c1.rend(); ++it) poly.push_back(t.local(*it));
+  return poly;
+}
+
+// Every inside triangle of the face: a collar simplex iff its centroid (exact, rational)
+// lies strictly inside the union of the strips. Returns how many collar simplices have
+// corners of both strips only (across the common side).
+int check_against_union(const TwoStrips& t) {
+  const FaceTriangulation& ft = t.mesh();
+  const std::vector<Q2> poly = union_polygon(t);
+  const CollarRecords& c = t.store.collar();
+  int across = 0, checked = 0;
+  ft.for_each_inside_triangle([&](FaceTriangulation::TriangleId id) {
+    const auto v = ft.vertices(id);
+    std::array<Index, 3> g{};
+    for (int i = 0; i < 3; ++i) g[i] = ft.global_id(v[i]);
+    Q2 centroid{0, 0};
+    for (Index x : g) {
+      const Q2 q = t.local(x);
+      centroid[0] += q[0] / 3;
+      centroid[1] += q[1] / 3;
+    }
+    const bool in_union = exact_strictly_inside(poly, centroid);
+    const Index piece = c.collar_triangle_piece(t.store, g[0], g[1], g[2]);
+    CAPTURE(g[0]);
+    CAPTURE(g[1]);
+    CAPTURE(g[2]);
+    CHECK(in_union == (piece != kNoIndex));
+    ++checked;
+    if (piece != kNoIndex) {
+      int only1 = 0, only2 = 0;
+      for (Index x : g) {
+        const auto ps = c.pieces_of_vertex(x);
+        const bool in1 = std::binary_search(ps.begin(), ps.end(), t.s1);
+        const bool in2 = std::binary_search(ps.begin(), ps.end(), t.s2);
+        only1 += in1 && !in2;
+        only2 += in2 && !in1;
+      }
+      if (only1 > 0 && only2 > 0) ++across;
+    }
+  });
+  CHECK(checked > 0);
+  return across;
+}
+
+}  // namespace
+
+TEST_CASE("collar simplices across the common side of two strips: exact against the union") {
+  SUBCASE("a peak at the common collar point: the face mesh flips the common side") {
+    TwoStrips t(0.2);
+    CHECK(t.store.collar().next_strip(t.s1) == t.s2);
+    CHECK(t.store.collar().previous_strip(t.s2) == t.s1);
+    CHECK(t.store.collar().next_strip(t.s2) == kNoIndex);
+    CHECK(check_against_union(t) == 0);  // no flip yet
+    t.split_towards_peak(4);
+    const FaceTriangulation& ft = t.mesh();
+    auto lv = [&](Index v) { return ft.find_vertex(static_cast<FaceTriangulation::GlobalId>(v)); };
+    // The common side (b50, pm) is no constraint, and the Delaunay face mesh flipped it.
+    CHECK_FALSE(ft.is_edge(lv(t.b50), lv(t.pm)));
+    CHECK(check_against_union(t) >= 1);
+    CHECK_NOTHROW(t.store.check_invariants());
+  }
+  SUBCASE("a valley at the common collar point: the triangle in the notch is no collar simplex") {
+    TwoStrips t(0.05);
+    t.split_towards_peak(3);
+    const CollarRecords& c = t.store.collar();
+    const auto& c1 = c.piece(t.s1).chain;
+    const Index x = c1[c1.size() - 2], y = c.piece(t.s2).chain[1];
+    CHECK(c.collar_triangle_piece(t.store, x, t.pm, y) == kNoIndex);
+    // The same corners in the other orientation, and a triangle across the side below.
+    CHECK(c.collar_triangle_piece(t.store, y, t.pm, x) == kNoIndex);
+    CHECK(c.collar_triangle_piece(t.store, t.b25, t.b50, t.pm) == t.s1);
+    check_against_union(t);
+  }
+}
+
+TEST_CASE("in_piece_region agrees with exact arithmetic near the piece's boundary") {
+  TwoStrips t(0.2);
+  t.split_towards_peak(2);
+  Fixture fx;
+  const Index sec = fx.add_sector();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(0, 1);
+  auto nudge = [&](double x) {
+    const int k = static_cast<int>(rng() % 5) - 2;  // -2..2 ulps
+    for (int i = 0; i < std::abs(k); ++i) x = std::nextafter(x, k > 0 ? 2.0 : -2.0);
+    return x;
+  };
+  int inside = 0, outside = 0;
+  auto run = [&](const MeshStore& store, const CollarPiece& piece, const std::vector<Q2>& poly) {
+    const FaceTriangulation& ft = store.face_meshes().mesh(piece.face);
+    std::vector<Index> verts{piece.base_a};
+    if (piece.base_b != kNoIndex) verts.push_back(piece.base_b);
+    verts.insert(verts.end(), piece.chain.begin(), piece.chain.end());
+    for (int trial = 0; trial < 4000; ++trial) {
+      Vec3 p;
+      const int mode = trial % 4;
+      const Vec3 a = store.point(verts[rng() % verts.size()]);
+      const Vec3 b = store.point(verts[rng() % verts.size()]);
+      if (mode == 0) p = a;                                    // a vertex
+      else if (mode == 1) p = a + unit(rng) * (b - a);         // on or near a side or diagonal
+      else if (mode == 2) p = Vec3(nudge(a.x()), nudge(a.y()), 0);  // ulps off a vertex
+      else p = Vec3(unit(rng) * 0.8, unit(rng) * 0.3, 0);      // anywhere around
+      const Vec2 q = ft.to_local(p);
+      const bool want = exact_strictly_inside(poly, {mpq_class(q.x()), mpq_class(q.y())});
+      CAPTURE(p.transpose());
+      CHECK(in_piece_region(store, piece, p) == want);
+      (want ? inside : outside) += 1;
+    }
+  };
+  for (Index s : {t.s1, t.s2}) {
+    const CollarPiece& piece = t.store.collar().piece(s);
+    run(t.store, piece, piece_polygon(t, piece));
+  }
+  const CollarPiece& sp = fx.store.collar().piece(sec);
+  const FaceTriangulation& fft = fx.store.face_meshes().mesh(fx.face);
+  std::vector<Q2> spoly;
+  for (Index v : std::vector<Index>{sp.base_a, sp.chain[0], sp.chain[1], sp.chain[2]}) {
+    const Vec2 q = fft.to_local(fx.store.point(v));
+    spoly.push_back({mpq_class(q.x()), mpq_class(q.y())});
+  }
+  run(fx.store, sp, spoly);
+  CHECK(inside > 500);
+  CHECK(outside > 500);
 }

@@ -48,7 +48,7 @@ Brute brute(const MeshStore& store, double kappa) {
   for (Index f = 0; f < fm.size(); ++f)
     fm.mesh(f).for_each_inside_triangle([&](FaceTriangulation::TriangleId id) {
       const auto t = fm.corners({f, fm.mesh(f).handle(id)});
-      if (collar.collar_triangle_piece(t[0], t[1], t[2]) != kNoIndex) triangles.push_back(t);
+      if (collar.collar_triangle_piece(store, t[0], t[1], t[2]) != kNoIndex) triangles.push_back(t);
     });
   std::vector<std::array<Index, 2>> subsegments;
   std::vector<Subsegment> subs;

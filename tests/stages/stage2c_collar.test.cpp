@@ -106,7 +106,7 @@ void check_collar_result(const MeshStore& store, bool rebuild = true) {
   std::size_t disagree = 0;
   for (const CollarSimplex& x : collar_simplices(store)) {
     if (x.dim == 2)
-      disagree += store.collar().collar_triangle_piece(x.vertices[0], x.vertices[1],
+      disagree += store.collar().collar_triangle_piece(store, x.vertices[0], x.vertices[1],
                                                        x.vertices[2]) != x.piece;
     else
       disagree += !store.collar().is_collar_subsegment(store, x.vertices[0], x.vertices[1]);

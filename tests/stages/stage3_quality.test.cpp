@@ -377,6 +377,43 @@ TEST_CASE("Lemma 8 holds whenever Step 3's collar queue is empty") {
   }
 }
 
+namespace {
+
+// Every triangle inside a face is a collar simplex (collar_triangle_piece) iff its centroid
+// lies inside a collar piece of that face (in_piece_region): the collar simplices tile the
+// collar region, also where the face mesh flipped the common side of two strips. Returns
+// the number of wrong answers; `across` counts the collar triangles with corners of two
+// pieces and no piece holding all three.
+std::size_t collar_simplices_off_the_region(const MeshStore& store, std::size_t& across) {
+  const CollarRecords& collar = store.collar();
+  const FaceMeshes& fm = store.face_meshes();
+  std::vector<std::vector<Index>> pieces_of_face(store.plc().num_faces());
+  for (Index k = 0; k < collar.num_pieces(); ++k) pieces_of_face[collar.piece(k).face].push_back(k);
+  std::size_t wrong = 0;
+  across = 0;
+  for (Index f = 0; f < fm.size(); ++f) {
+    const FaceTriangulation& ft = fm.mesh(f);
+    ft.for_each_inside_triangle([&](FaceTriangulation::TriangleId id) {
+      const std::array<Index, 3> t = fm.corners({f, ft.handle(id)});
+      const Vec3 g = (store.point(t[0]) + store.point(t[1]) + store.point(t[2])) / 3;
+      bool region = false;
+      for (Index k : pieces_of_face[f]) region = region || in_piece_region(store, collar.piece(k), g);
+      const Index piece = collar.collar_triangle_piece(store, t[0], t[1], t[2]);
+      if (region != (piece != kNoIndex)) ++wrong;
+      if (piece != kNoIndex) {
+        const CollarPiece& k = collar.piece(piece);
+        std::size_t own = 0;
+        for (Index x : t)
+          own += x == k.base_a || x == k.base_b || collar.chain_position(piece, x) != kNoIndex;
+        if (own < 3) ++across;
+      }
+    });
+  }
+  return wrong;
+}
+
+}  // namespace
+
 TEST_CASE("in_collar_region: inside the collar pieces of a face only; Step 3 puts no face point there") {
   MeshOptions o = step3_options(2.0);
   o.collar.policy = CollarPolicy::where_needed;
@@ -397,7 +434,7 @@ TEST_CASE("in_collar_region: inside the collar pieces of a face only; Step 3 put
     ft.for_each_inside_triangle([&](FaceTriangulation::TriangleId id) {
       const std::array<Index, 3> t = fm.corners({f, ft.handle(id)});
       const Vec3 g = (store.point(t[0]) + store.point(t[1]) + store.point(t[2])) / 3;
-      const Index piece = collar.collar_triangle_piece(t[0], t[1], t[2]);
+      const Index piece = collar.collar_triangle_piece(store, t[0], t[1], t[2]);
       const bool collar_triangle = piece != kNoIndex && collar.piece(piece).face == f;
       const bool region = shared.in_collar_region(store, f, g, t[0]);
       (collar_triangle ? in : out) += 1;
@@ -426,6 +463,8 @@ TEST_CASE("in_collar_region: inside the collar pieces of a face only; Step 3 put
   CHECK(face_points > 0);
   CHECK(inside == 0);
   CHECK(p3.reports().back().counter("face circumcenters in the collar region") == 0);
+  std::size_t across = 0;
+  CHECK(collar_simplices_off_the_region(s3, across) == 0);
 }
 
 TEST_CASE("cube_slit2deg: no face point inside a strip, no collar cascade (first 60,000 vertices)") {
@@ -458,10 +497,14 @@ TEST_CASE("cube_slit2deg: no face point inside a strip, no collar cascade (first
              shared.set_collar_region(store, x.owner.id, store.point(v), pieces_of_face[x.owner.id]))
       ++inside;
   }
-  MESSAGE(store.num_vertices() << " vertices, " << collar_points << " collar points");
+  std::size_t across = 0;
+  const std::size_t wrong = collar_simplices_off_the_region(store, across);
+  MESSAGE(store.num_vertices() << " vertices, " << collar_points << " collar points, "
+                               << across << " collar triangles across two strips");
   CHECK(store.num_vertices() == 60000);
   CHECK(inside == 0);
   CHECK(collar_points < 5000);
+  CHECK(wrong == 0);
 }
 
 TEST_CASE("Step 3 with the collar does not depend on the thread count") {

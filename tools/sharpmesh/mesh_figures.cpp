@@ -60,7 +60,7 @@ FaceDrawing face_drawing(const MeshStore& store, Index face, const std::string& 
     }
     tri.outside = !fm.is_inside(t);
     tri.collar = !tri.outside && !collar.empty() &&
-                 collar.collar_triangle_piece(g[0], g[1], g[2]) != kNoIndex;
+                 collar.collar_triangle_piece(store, g[0], g[1], g[2]) != kNoIndex;
     d.triangles.push_back(tri);
   });
   // Bold: the constraints that are subsegments (collar segments are constraints too).
