@@ -21,10 +21,13 @@
 // the disk tangent to the parent's at the child's old endpoint: the paper's Figure 7).
 //
 // COLLAR SIMPLICES (the paper's Step 2c): the subsegments of collared segments, and the
-// triangles between a subsegment or input vertex and its collar segments. Here: a
-// triangle is a collar simplex of a piece when its three vertices are vertices of the piece
-// (base_a, base_b and the chain) -- the strip and the sector are convex polygons with no
-// vertex inside (Lemma 7), so those are exactly the triangles tiling the piece.
+// triangles between a subsegment or input vertex and its collar segments, i.e. the face
+// triangles inside the collar region. Here: a triangle is a collar simplex of a piece when
+// its three vertices are vertices of the piece (base_a, base_b and the chain) -- the strip
+// is convex and the sector star-shaped about q0, with no vertex inside (Lemma 7), so those
+// are the triangles tiling the piece -- or when it lies across the common side of two
+// adjacent strips, which is no constraint and which the face mesh may flip
+// (collar_triangle_piece; docs/collar.md, "Triangles across two pieces").
 //
 // Collared segments and vertices (where a collar is placed at all) are chosen by Step 2c's
 // collar policy and recorded here, so Step 3 knows which subsegments are protected.
