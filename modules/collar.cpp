@@ -37,25 +37,18 @@ Index CollarRecords::common_piece(Index a, Index b, Index c) const {
   return kNoIndex;
 }
 
-Index CollarRecords::next_strip(Index p) const {
+Index CollarRecords::adjacent_strip(Index p, bool after) const {
   const CollarPiece& s = pieces_[p];
   if (s.kind != CollarPieceKind::strip) return kNoIndex;
-  for (Index q : pieces_of_vertex(s.base_b)) {
+  // The strip after p starts where p ends (base and collar point), the one before ends
+  // where p starts.
+  const Index base = after ? s.base_b : s.base_a;
+  const Index point = after ? s.chain.back() : s.chain.front();
+  for (Index q : pieces_of_vertex(base)) {
     const CollarPiece& t = pieces_[q];
-    if (q != p && t.kind == CollarPieceKind::strip && t.face == s.face &&
-        t.segment == s.segment && t.base_a == s.base_b && t.chain.front() == s.chain.back())
-      return q;
-  }
-  return kNoIndex;
-}
-
-Index CollarRecords::previous_strip(Index p) const {
-  const CollarPiece& s = pieces_[p];
-  if (s.kind != CollarPieceKind::strip) return kNoIndex;
-  for (Index q : pieces_of_vertex(s.base_a)) {
-    const CollarPiece& t = pieces_[q];
-    if (q != p && t.kind == CollarPieceKind::strip && t.face == s.face &&
-        t.segment == s.segment && t.base_b == s.base_a && t.chain.back() == s.chain.front())
+    if (q == p || t.kind != CollarPieceKind::strip || t.face != s.face || t.segment != s.segment)
+      continue;
+    if ((after ? t.base_a : t.base_b) == base && (after ? t.chain.front() : t.chain.back()) == point)
       return q;
   }
   return kNoIndex;

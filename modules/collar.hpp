@@ -118,8 +118,8 @@ class CollarRecords {
   Index collar_triangle_piece(const MeshStore& store, Index a, Index b, Index c) const;
   // The strip after (before) strip p along its segment on the same side of the same face
   // (sharing base_b and chain.back() with p: its base_a and chain.front()), or kNoIndex.
-  Index next_strip(Index p) const;
-  Index previous_strip(Index p) const;
+  Index next_strip(Index p) const { return adjacent_strip(p, true); }
+  Index previous_strip(Index p) const { return adjacent_strip(p, false); }
   // Whether mesh edge (a, b) is a subsegment protected by the collar (a collar simplex):
   // a subsegment of a collared segment, or an end subsegment at a collared vertex (it
   // bounds that vertex's sectors even when its segment is not collared). Step 3 splits
@@ -150,6 +150,7 @@ class CollarRecords {
   // Per piece: chain vertex -> its first index in the chain.
   std::vector<std::unordered_map<Index, Index>> positions_;
   void index_vertex(Index v, Index piece);
+  Index adjacent_strip(Index p, bool after) const;
   // The piece having a, b and c as vertices, or kNoIndex.
   Index common_piece(Index a, Index b, Index c) const;
   // Whether triangle t (vertices of strips p and q, adjacent) lies in their union.

@@ -37,6 +37,25 @@ Index input_face(const Plc& plc) {
   return kNoIndex;
 }
 
+void insert_plc_vertices(MeshStore& store) {
+  std::vector<PointRequest> batch;
+  for (Index v = 0; v < store.plc().num_points(); ++v) batch.push_back(PointRequest::plc_vertex(v));
+  store.insert_batch(batch);
+}
+
+// A strip over subsegment (a, b) of the segment with collar points pa, pb.
+Index add_bottom_strip(MeshStore& store, Index face, Index segment, Index a, Index b, Index pa,
+                       Index pb) {
+  CollarPiece p;
+  p.kind = CollarPieceKind::strip;
+  p.face = face;
+  p.segment = segment;
+  p.base_a = a;
+  p.base_b = b;
+  p.chain = {pa, pb};
+  return store.add_collar_piece(p);
+}
+
 struct Fixture {
   MeshStore store{square_plc()};
   Index face = kNoIndex;
@@ -51,9 +70,7 @@ struct Fixture {
     left = plc.find_segment(0, 3);
     REQUIRE(bottom != kNoIndex);
     REQUIRE(left != kNoIndex);
-    std::vector<PointRequest> batch;
-    for (Index v = 0; v < plc.num_points(); ++v) batch.push_back(PointRequest::plc_vertex(v));
-    store.insert_batch(batch);
+    insert_plc_vertices(store);
     REQUIRE(store.face_meshes().built());
     // The parameter runs from the segment's endpoint a (the smaller Plc id: vertex 0).
     b25 = store.insert_on_segment(bottom, 0.25).vertex;
@@ -69,14 +86,7 @@ struct Fixture {
   }
 
   Index add_strip(Index a, Index b, Index pa, Index pb) {
-    CollarPiece p;
-    p.kind = CollarPieceKind::strip;
-    p.face = face;
-    p.segment = bottom;
-    p.base_a = a;
-    p.base_b = b;
-    p.chain = {pa, pb};
-    return store.add_collar_piece(p);
+    return add_bottom_strip(store, face, bottom, a, b, pa, pb);
   }
   Index add_sector() {
     CollarPiece p;
@@ -367,9 +377,7 @@ struct TwoStrips {
     face = input_face(plc);
     bottom = plc.find_segment(0, 1);
     REQUIRE(bottom != kNoIndex);
-    std::vector<PointRequest> batch;
-    for (Index v = 0; v < plc.num_points(); ++v) batch.push_back(PointRequest::plc_vertex(v));
-    store.insert_batch(batch);
+    insert_plc_vertices(store);
     b25 = store.insert_on_segment(bottom, 0.25).vertex;
     b50 = store.insert_on_segment(bottom, 0.5).vertex;
     b75 = store.insert_on_segment(bottom, 0.75).vertex;
@@ -380,14 +388,7 @@ struct TwoStrips {
     s2 = add(b50, b75, pm, p75);
   }
   Index add(Index a, Index b, Index pa, Index pb) {
-    CollarPiece p;
-    p.kind = CollarPieceKind::strip;
-    p.face = face;
-    p.segment = bottom;
-    p.base_a = a;
-    p.base_b = b;
-    p.chain = {pa, pb};
-    return store.add_collar_piece(p);
+    return add_bottom_strip(store, face, bottom, a, b, pa, pb);
   }
   // Splits the two collar segments at pm `rounds` times each, so the chain points next to
   // pm close in on it (Step 3 does this near a collar point; docs/collar.md).
