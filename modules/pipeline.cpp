@@ -99,7 +99,7 @@ const StageReport& Pipeline::step() {
     }
   } catch (const std::exception& e) {
     error = std::current_exception();
-    report = StageReport{};
+    report = stage.partial_report();
     report.completed = false;
     report.error = e.what();
     report.inserted = store.num_vertices() - vertices_before;

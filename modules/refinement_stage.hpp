@@ -87,12 +87,15 @@ class RefinementStage : public Stage {
   // splits" (refinements inserted), "<level> rejected" (own rejections and vetoes that
   // dropped), "<level> retries" (vetoes that deferred), then the levels' own counters.
   StageReport run(MeshStore& store, const RunContext& context) override;
+  // The same counters, as far as the last run() got before it threw.
+  StageReport partial_report() const override { return partial_; }
 
   std::span<const std::unique_ptr<RefinementLevel>> levels() const { return levels_; }
 
  private:
   std::string name_;
   std::vector<std::unique_ptr<RefinementLevel>> levels_;
+  StageReport partial_;
 };
 
 }  // namespace sharpmesh

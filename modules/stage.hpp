@@ -96,6 +96,10 @@ class Stage {
   // Runs the step on the store. Throws MeshingError (e.g. VertexLimitError) when the
   // step cannot complete; the store is then left consistent (every insertion is whole).
   virtual StageReport run(MeshStore& store, const RunContext& context) = 0;
+  // After run() threw: the counters the stage had gathered until then (the Pipeline
+  // records them in the failed stage's report, so a run stopped at the vertex limit still
+  // says what the stage was doing). Default: none.
+  virtual StageReport partial_report() const { return {}; }
 };
 
 }  // namespace sharpmesh

@@ -2,6 +2,9 @@
 // retry/drop, own rejection policy, counters), with fake levels that insert nothing.
 #include "modules/refinement_stage.hpp"
 
+#include "modules/errors.hpp"
+#include "modules/pipeline.hpp"
+
 #include <doctest/doctest.h>
 
 #include <deque>
@@ -140,4 +143,38 @@ TEST_CASE("a retry veto that queues nothing is a logic error, not an endless loo
 
 TEST_CASE("a RefinementStage needs at least one level") {
   CHECK_THROWS_AS(RefinementStage("t", {}), std::invalid_argument);
+}
+
+TEST_CASE("a stage that throws keeps its counters so far: partial_report, and the Pipeline's report") {
+  auto make = [](Log& log) {
+    auto only = std::make_unique<FakeLevel>("only", std::vector<int>{1, 2, 3, 4}, log);
+    only->screen_ = [](int x) {
+      if (x == 3) throw MeshingError("stop at 3");  // e.g. the vertex limit
+      return x == 2 ? Conflict::drop : Conflict::none;
+    };
+    std::vector<std::unique_ptr<RefinementLevel>> levels;
+    levels.push_back(std::move(only));
+    return std::make_unique<RefinementStage>("t", std::move(levels));
+  };
+  Log log;
+  auto stage = make(log);
+  CHECK(stage->partial_report().counters.empty());
+  MeshStore store{Plc{}};
+  PipelineOptions o;
+  CHECK_THROWS_AS(stage->run(store, RunContext("t", o)), MeshingError);
+  const StageReport partial = stage->partial_report();
+  CHECK(partial.counter("only splits") == 1);
+  CHECK(partial.counter("only rejected") == 1);
+  CHECK(partial.rejected == 1);
+
+  Log log2;
+  Pipeline p(Plc{}, o);
+  p.add(make(log2));
+  CHECK_THROWS_AS(p.run(), MeshingError);
+  REQUIRE(p.reports().size() == 1);
+  const StageReport& r = p.reports().back();
+  CHECK_FALSE(r.completed);
+  CHECK(r.error == "stop at 3");
+  CHECK(r.counter("only splits") == 1);
+  CHECK(r.counter("only rejected") == 1);
 }
