@@ -435,6 +435,17 @@ int RegionLocator::region_of(const Vec3& p, Index hint) const {
   return r == Regions::kNoRegion ? kBoundary : static_cast<int>(r);
 }
 
+std::optional<bool> RegionLocator::tet_is_exterior(Delaunay3::TetId t,
+                                                   const std::array<Index, 4>& sorted) const {
+  if (t >= mesh_.num_tet_slots() || !mesh_.is_alive(t) || mesh_.is_infinite(t)) return std::nullopt;
+  std::array<Index, 4> v;
+  for (int i = 0; i < 4; ++i) v[i] = mesh_.tet_vertex(t, i);
+  std::sort(v.begin(), v.end());
+  if (v != sorted) return std::nullopt;
+  const Index r = regions_.region_of_tet(t);
+  return r != Regions::kNoRegion && regions_.regions()[r].dropped();
+}
+
 bool RegionLocator::is_exterior(const Vec3& p, Index hint) const {
   thread_local std::vector<Delaunay3::TetId> tets;
   detail::tets_containing(mesh_, p, hint == kNoIndex ? Delaunay3::kNoVertex : hint, tets);

@@ -33,8 +33,10 @@
 #include "modules/mesh_export.hpp"
 #include "modules/mesh_store.hpp"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -123,6 +125,11 @@ class RegionLocator {
   // or on an input face between the domain and the exterior, is not exterior, so
   // refinement near the input is never skipped.
   bool is_exterior(const Vec3& p, Index hint = kNoIndex) const;
+  // is_exterior for the points strictly inside a tet of the snapshot, without a point
+  // location: tet slot t of the snapshot holds the finite tet with vertex ids `sorted`
+  // (ascending; the store's tet ids are the snapshot's for tets older than it), and its
+  // region decides. std::nullopt when slot t holds another tet (or none).
+  std::optional<bool> tet_is_exterior(Delaunay3::TetId t, const std::array<Index, 4>& sorted) const;
 
  private:
   Delaunay3 mesh_;

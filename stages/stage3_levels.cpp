@@ -489,6 +489,10 @@ bool TetLevel::exterior(const MeshStore& store, const Entry& e) {
     locator_ = std::make_unique<RegionLocator>(store);
     locator_vertices_ = store.num_vertices();
   }
+  // A tet older than the snapshot is in it, under the same id: its region decides, as for
+  // any point strictly inside it (most queued tets; a point location each was the whole
+  // cost on real/Offset2, docs/collar.md). Younger tets: their centroid is located.
+  if (const std::optional<bool> x = locator_->tet_is_exterior(e.tet, e.v)) return *x;
   const Vec3 g =
       0.25 * (store.point(e.v[0]) + store.point(e.v[1]) + store.point(e.v[2]) + store.point(e.v[3]));
   return locator_->is_exterior(g, e.v[0] < locator_vertices_ ? e.v[0] : kNoIndex);

@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
+#include <string>
 
 using namespace sharpmesh;
 using sharpmesh::test::bipyramid;
@@ -268,4 +270,35 @@ TEST_CASE("RegionLocator after Step 3: the exterior and a hole are exterior, the
   CHECK(hole.is_exterior(Vec3(0.5, 0.5, 0.5)));
   CHECK(
       hole.regions().regions()[static_cast<std::size_t>(hole.region_of(Vec3(0.5, 0.5, 0.5)))].hole);
+}
+
+TEST_CASE("RegionLocator::tet_is_exterior: a snapshot tet's own region, as is_exterior at its centroid") {
+  for (const char* until : {"2c", "3"}) {  // before and after the mesh conforms
+    CAPTURE(until);
+    Pipeline p = run_cube(unit_cube(), until);
+    const MeshStore& store = p.store();
+    const Delaunay3& d = store.delaunay();
+    const RegionLocator loc(store);
+    std::size_t same = 0, exterior = 0, tets = 0;
+    d.for_each_finite_tet([&](Delaunay3::TetId t) {
+      std::array<Index, 4> v;
+      for (int i = 0; i < 4; ++i) v[i] = d.tet_vertex(t, i);
+      std::sort(v.begin(), v.end());
+      const std::optional<bool> x = loc.tet_is_exterior(t, v);
+      REQUIRE(x.has_value());
+      const Vec3 g = 0.25 * (store.point(v[0]) + store.point(v[1]) + store.point(v[2]) + store.point(v[3]));
+      same += *x == loc.is_exterior(g, v[0]);
+      exterior += *x;
+      ++tets;
+      // Another tet's vertices in this slot: no answer.
+      std::array<Index, 4> w = v;
+      w[3] = w[3] + 1 == store.num_vertices() ? w[3] - 1 : w[3] + 1;
+      std::sort(w.begin(), w.end());
+      if (w != v) CHECK_FALSE(loc.tet_is_exterior(t, w).has_value());
+    });
+    CHECK(tets > 0);
+    CHECK(same == tets);  // no sliver here puts its rounded centroid in another tet
+    if (std::string(until) == "3") CHECK(exterior > 0);
+    CHECK_FALSE(loc.tet_is_exterior(static_cast<Delaunay3::TetId>(d.num_tet_slots()), {0, 1, 2, 3}));
+  }
 }
