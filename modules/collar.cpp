@@ -186,18 +186,24 @@ CollarDisk child_disk(const CollarDisk& parent, const Vec3& x, const Vec3& y) {
   return {x + rho * u, rho};
 }
 
+void piece_polygon(const CollarPiece& piece, std::vector<Index>& out) {
+  out.clear();
+  out.push_back(piece.base_a);
+  if (piece.kind == CollarPieceKind::strip) {
+    out.push_back(piece.base_b);
+    out.insert(out.end(), piece.chain.rbegin(), piece.chain.rend());
+  } else {
+    out.insert(out.end(), piece.chain.begin(), piece.chain.end());
+  }
+}
+
 bool in_piece_region(const MeshStore& store, const CollarPiece& piece, const Vec3& p) {
   const FaceTriangulation& ft = store.face_meshes().mesh(piece.face);
+  thread_local std::vector<Index> ids;
   thread_local std::vector<Vec2> poly;
+  piece_polygon(piece, ids);
   poly.clear();
-  auto local = [&](Index x) { poly.push_back(ft.to_local(store.point(x))); };
-  local(piece.base_a);
-  if (piece.kind == CollarPieceKind::strip) {
-    local(piece.base_b);
-    for (auto it = piece.chain.rbegin(); it != piece.chain.rend(); ++it) local(*it);
-  } else {
-    for (Index x : piece.chain) local(x);
-  }
+  for (Index x : ids) poly.push_back(ft.to_local(store.point(x)));
   // A closed circle (chain [c0, ..., c0]): every fan edge from the centre is a diagonal.
   const bool closed = piece.chain.size() > 2 && piece.chain.front() == piece.chain.back();
   const Vec2 c = ft.to_local(p);

@@ -173,6 +173,9 @@ CollarDisk diametral_disk(const Vec3& a, const Vec3& b);
 // tangent internally to `parent` at x (x on the parent's boundary, y inside it). Falls back
 // to the diametral disk of (x, y) when that is contained in the parent.
 CollarDisk child_disk(const CollarDisk& parent, const Vec3& x, const Vec3& y);
+// The store ids of the piece's polygon: [base_a, base_b, chain reversed] for a strip,
+// [q0, chain] for a sector (a closed circle's chain repeats its first vertex).
+void piece_polygon(const CollarPiece& piece, std::vector<Index>& out);
 // Whether point p of the piece's face lies strictly inside the piece's region: the polygon
 // [base_a, base_b, chain reversed] of a strip (convex), [q0, chain] of a sector (star-shaped
 // about q0; a closed circle's chain repeats its first vertex). Exact: orient2d on the frame

@@ -398,13 +398,7 @@ std::vector<CollarViolation> check_collar_pieces(const MeshStore& store,
   for (Index p = 0; p < collar.num_pieces(); ++p) {
     const CollarPiece& piece = collar.piece(p);
     std::vector<Index> poly;
-    if (piece.kind == CollarPieceKind::strip) {
-      poly = {piece.base_a, piece.base_b};
-      poly.insert(poly.end(), piece.chain.rbegin(), piece.chain.rend());
-    } else {
-      poly = {piece.base_a};
-      poly.insert(poly.end(), piece.chain.begin(), piece.chain.end());
-    }
+    piece_polygon(piece, poly);
     const double area = polygon_area(store, poly, store.plc().face(piece.face).normal);
     if (triangles[p] == 0 || std::abs(covered[p] - area) > 1e3 * options.slack * area)
       sink.add(0, kNoIndex,
