@@ -18,6 +18,16 @@ option(SHARPMESH_SANITIZE "Build everything with AddressSanitizer + UBSan" OFF)
 
 include(GNUInstallDirs)
 
+# One include root for every consumer: `#include "sharpmesh/modules/plc.hpp"`. In the build
+# tree it is ${PROJECT_BINARY_DIR}/include, whose `sharpmesh` entry links to the source root;
+# installed, it is ${CMAKE_INSTALL_INCLUDEDIR}, holding the public headers only (internal
+# ones live in each folder's detail/ and are not installed).
+set(SHARPMESH_BUILD_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${SHARPMESH_BUILD_INCLUDE_DIR})
+if(NOT EXISTS ${SHARPMESH_BUILD_INCLUDE_DIR}/sharpmesh)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${SHARPMESH_BUILD_INCLUDE_DIR}/sharpmesh SYMBOLIC)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(spdlog REQUIRED)
@@ -43,8 +53,7 @@ function(sharpmesh_library name)
   add_library(sharpmesh::${name} ALIAS sharpmesh_${name})
   set_target_properties(sharpmesh_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME sharpmesh_${name})
   target_include_directories(sharpmesh_${name} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sharpmesh>
+    $<BUILD_INTERFACE:${SHARPMESH_BUILD_INCLUDE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   sharpmesh_warnings(sharpmesh_${name})
   install(FILES ${_hdr} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sharpmesh/${name})

@@ -1,6 +1,6 @@
-#include "io/hole_point.hpp"
+#include "sharpmesh/io/detail/hole_point.hpp"
 
-#include "kernels/predicates.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 
 #include <algorithm>
 #include <cmath>

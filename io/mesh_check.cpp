@@ -1,7 +1,7 @@
-#include "io/mesh_check.hpp"
+#include "sharpmesh/io/mesh_check.hpp"
 
-#include "kernels/constructions.hpp"
-#include "kernels/predicates.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 
 #include <Eigen/Geometry>
 #include <tbb/parallel_sort.h>

@@ -27,8 +27,8 @@
 //      number of tets with ratio above kappa, the worst ratio, min/max dihedral angle.
 #pragma once
 
-#include "io/tet_mesh.hpp"
-#include "modules/plc.hpp"
+#include "sharpmesh/io/tet_mesh.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
 #include <array>
 #include <cstdint>

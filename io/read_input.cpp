@@ -1,9 +1,9 @@
-#include "io/read_input.hpp"
+#include "sharpmesh/io/read_input.hpp"
 
-#include "io/read_surface.hpp"
-#include "io/read_tetgen.hpp"
-#include "io/text_scanner.hpp"
-#include "modules/errors.hpp"
+#include "sharpmesh/io/read_surface.hpp"
+#include "sharpmesh/io/read_tetgen.hpp"
+#include "sharpmesh/io/detail/text_scanner.hpp"
+#include "sharpmesh/modules/errors.hpp"
 
 #include <cctype>
 #include <filesystem>

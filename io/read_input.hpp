@@ -2,8 +2,8 @@
 // .poly .smesh .node (TetGen), .off .stl .obj .mesh (surfaces; see io/read_surface.hpp).
 #pragma once
 
-#include "io/read_options.hpp"
-#include "modules/plc_input.hpp"
+#include "sharpmesh/io/read_options.hpp"
+#include "sharpmesh/modules/plc_input.hpp"
 
 #include <string>
 #include <string_view>

@@ -7,8 +7,8 @@
 // one facet per planar region. The winding of the input faces does not matter.
 #pragma once
 
-#include "io/read_options.hpp"
-#include "modules/plc_input.hpp"
+#include "sharpmesh/io/read_options.hpp"
+#include "sharpmesh/modules/plc_input.hpp"
 
 #include <cstddef>
 #include <cstdint>

@@ -6,7 +6,7 @@
 // malformed file is an InputError naming the file and the line.
 #pragma once
 
-#include "modules/plc_input.hpp"
+#include "sharpmesh/modules/plc_input.hpp"
 
 #include <functional>
 #include <string>

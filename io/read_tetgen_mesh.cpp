@@ -1,7 +1,7 @@
-#include "io/read_tetgen_mesh.hpp"
+#include "sharpmesh/io/read_tetgen_mesh.hpp"
 
-#include "io/text_scanner.hpp"
-#include "modules/errors.hpp"
+#include "sharpmesh/io/detail/text_scanner.hpp"
+#include "sharpmesh/modules/errors.hpp"
 
 #include <cmath>
 #include <cstdint>

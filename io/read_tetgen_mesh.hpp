@@ -22,7 +22,7 @@
 // '#' starts a comment anywhere. Entries after the counted ones are not read.
 #pragma once
 
-#include "io/tet_mesh.hpp"
+#include "sharpmesh/io/tet_mesh.hpp"
 
 #include <string>
 #include <string_view>

@@ -14,11 +14,11 @@
 //    (counterclockwise) and hole loops (clockwise), each hole with an exactly verified
 //    hole point. A group whose boundary is not a set of simple disjoint loops (a vertex
 //    where the region touches itself) is emitted face by face instead.
-#include "io/hole_point.hpp"
-#include "io/read_surface.hpp"
-#include "kernels/predicates.hpp"
-#include "modules/errors.hpp"
-#include "modules/log.hpp"
+#include "sharpmesh/io/detail/hole_point.hpp"
+#include "sharpmesh/io/read_surface.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/log.hpp"
 
 #include <Eigen/Geometry>
 

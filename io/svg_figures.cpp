@@ -1,9 +1,9 @@
 // Hand-written SVG figures (io/svg_figures.hpp, docs/figures.md). Coordinates are mapped
 // to px here (uniform scale, y flipped), so stroke widths are plain px and can be chosen
 // from the triangle density: readable for 10 triangles and for 100,000.
-#include "io/svg_figures.hpp"
+#include "sharpmesh/io/svg_figures.hpp"
 
-#include "io/atomic_file.hpp"
+#include "sharpmesh/io/atomic_file.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -1,4 +1,4 @@
-#include "io/tet_mesh.hpp"
+#include "sharpmesh/io/tet_mesh.hpp"
 
 #include <cmath>
 #include <stdexcept>

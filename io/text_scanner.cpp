@@ -1,4 +1,4 @@
-#include "io/text_scanner.hpp"
+#include "sharpmesh/io/detail/text_scanner.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>

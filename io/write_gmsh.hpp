@@ -20,7 +20,7 @@
 // Coordinates use the shortest decimal form that reads back to the same double.
 #pragma once
 
-#include "io/tet_mesh.hpp"
+#include "sharpmesh/io/tet_mesh.hpp"
 
 #include <ostream>
 #include <string>

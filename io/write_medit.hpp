@@ -13,7 +13,7 @@
 // shortest decimal form that reads back to the same double.
 #pragma once
 
-#include "io/tet_mesh.hpp"
+#include "sharpmesh/io/tet_mesh.hpp"
 
 #include <ostream>
 #include <string>

@@ -1,6 +1,6 @@
-#include "io/write_mesh.hpp"
+#include "sharpmesh/io/write_mesh.hpp"
 
-#include "io/detail/writers.hpp"
+#include "sharpmesh/io/detail/writers.hpp"
 
 #include <algorithm>
 #include <array>

@@ -22,7 +22,7 @@
 // std::system_error, a std::runtime_error whose message names the file and the OS error.
 #pragma once
 
-#include "io/tet_mesh.hpp"
+#include "sharpmesh/io/tet_mesh.hpp"
 
 #include <span>
 #include <string>

@@ -1,7 +1,7 @@
-#include "io/write_poly.hpp"
+#include "sharpmesh/io/write_poly.hpp"
 
-#include "io/atomic_file.hpp"
-#include "io/hole_point.hpp"
+#include "sharpmesh/io/atomic_file.hpp"
+#include "sharpmesh/io/detail/hole_point.hpp"
 
 #include <array>
 #include <charconv>

@@ -9,7 +9,7 @@
 // lists. Segment markers are not representable in .poly and are not written.
 #pragma once
 
-#include "modules/plc.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
 #include <ostream>
 #include <string>

@@ -17,7 +17,7 @@
 // coordinates are written as integers.
 #pragma once
 
-#include "io/tet_mesh.hpp"
+#include "sharpmesh/io/tet_mesh.hpp"
 
 #include <ostream>
 #include <string>

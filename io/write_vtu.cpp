@@ -1,7 +1,7 @@
-#include "io/write_vtu.hpp"
+#include "sharpmesh/io/write_vtu.hpp"
 
-#include "io/detail/text_out.hpp"
-#include "io/detail/writers.hpp"
+#include "sharpmesh/io/detail/text_out.hpp"
+#include "sharpmesh/io/detail/writers.hpp"
 
 #include <bit>
 #include <cstring>

@@ -13,7 +13,7 @@
 // exact doubles.
 #pragma once
 
-#include "io/tet_mesh.hpp"
+#include "sharpmesh/io/tet_mesh.hpp"
 
 #include <ostream>
 #include <string>

@@ -1,5 +1,5 @@
 // Constructions; formulas relative to the first vertex (see the header).
-#include "kernels/constructions.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
 
 #include <Eigen/Geometry>
 

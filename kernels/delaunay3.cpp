@@ -1,6 +1,6 @@
 // Delaunay3: incremental Bowyer-Watson tetrahedralization. Design notes, error bounds of
 // the inline filters and measured figures: docs/delaunay.md.
-#include "kernels/delaunay3.hpp"
+#include "sharpmesh/kernels/delaunay3.hpp"
 
 #include <algorithm>
 #include <array>
@@ -23,8 +23,8 @@
 #include <atomic>
 #include <memory>
 
-#include "kernels/predicates.hpp"
-#include "kernels/spatial_sort.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
+#include "sharpmesh/kernels/spatial_sort.hpp"
 
 namespace sharpmesh {
 

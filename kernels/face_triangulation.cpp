@@ -2,7 +2,7 @@
 // classification, queries, the exact diametral test and the validity check. Constraint
 // insertion, splitting and flips: face_triangulation_constraints.cpp. Design notes and
 // measurements: docs/face_triangulation.md.
-#include "kernels/face_triangulation.hpp"
+#include "sharpmesh/kernels/face_triangulation.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -12,9 +12,9 @@
 #include <stdexcept>
 #include <utility>
 
-#include "kernels/expansion.hpp"
-#include "kernels/face_triangulation_detail.hpp"
-#include "kernels/spatial_sort.hpp"
+#include "sharpmesh/kernels/detail/expansion.hpp"
+#include "sharpmesh/kernels/detail/face_triangulation.hpp"
+#include "sharpmesh/kernels/spatial_sort.hpp"
 
 namespace sharpmesh {
 

@@ -48,8 +48,8 @@
 #include <utility>
 #include <vector>
 
-#include "kernels/constructions.hpp"
-#include "kernels/predicates.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 
 namespace sharpmesh {
 

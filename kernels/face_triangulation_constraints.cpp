@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "kernels/face_triangulation.hpp"
-#include "kernels/face_triangulation_detail.hpp"
+#include "sharpmesh/kernels/face_triangulation.hpp"
+#include "sharpmesh/kernels/detail/face_triangulation.hpp"
 
 namespace sharpmesh {
 

@@ -15,7 +15,7 @@
 //  3. raw: the determinant of the raw coordinates with expansion arithmetic (all xy 2x2
 //     minors, orient2d of the projections as sums of minors, orient3d as z-weighted
 //     sums of those, incircle / insphere along the |p|^2 column). Always exact.
-// Expansion arithmetic (kernels/expansion.hpp) is exact only without overflow and
+// Expansion arithmetic (kernels/detail/expansion.hpp) is exact only without overflow and
 // without bits lost to underflow in products, so each stage checks the bit range of its
 // leaves first: if a uniform scaling by a power of two (exact, and sign-preserving
 // since the determinants are homogeneous) brings them into the range where a degree-d
@@ -23,7 +23,7 @@
 // (coordinates spanning more than ~400..1000 binary orders, depending on d) the raw
 // determinant is evaluated in long double, whose 15-bit exponent holds every degree-5
 // product of doubles exactly.
-#include "kernels/predicates.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -32,7 +32,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "kernels/expansion.hpp"
+#include "sharpmesh/kernels/detail/expansion.hpp"
 
 namespace sharpmesh {
 

@@ -1,4 +1,4 @@
-#include "kernels/spatial_sort.hpp"
+#include "sharpmesh/kernels/spatial_sort.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,8 @@
-#include "modules/collar.hpp"
+#include "sharpmesh/modules/collar.hpp"
 
-#include "kernels/constructions.hpp"
-#include "kernels/predicates.hpp"
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <algorithm>
 #include <cmath>

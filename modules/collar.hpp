@@ -33,7 +33,7 @@
 // collar policy and recorded here, so Step 3 knows which subsegments are protected.
 #pragma once
 
-#include "modules/plc.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
 #include <array>
 #include <cstdint>

@@ -1,9 +1,9 @@
-#include "modules/collar_check.hpp"
+#include "sharpmesh/modules/collar_check.hpp"
 
-#include "kernels/constructions.hpp"
-#include "kernels/face_triangulation.hpp"
-#include "modules/collar.hpp"
-#include "modules/spatial_index.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
+#include "sharpmesh/kernels/face_triangulation.hpp"
+#include "sharpmesh/modules/collar.hpp"
+#include "sharpmesh/modules/detail/spatial_index.hpp"
 
 #include <Eigen/Geometry>
 

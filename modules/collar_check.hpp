@@ -36,7 +36,7 @@
 // constructions (~1e-15 relative) and far below any real violation.
 #pragma once
 
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <array>
 #include <cstddef>

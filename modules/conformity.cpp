@@ -1,6 +1,6 @@
-#include "modules/conformity.hpp"
+#include "sharpmesh/modules/conformity.hpp"
 
-#include "kernels/predicates.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 
 #include <Eigen/Geometry>
 

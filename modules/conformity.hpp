@@ -23,8 +23,8 @@
 //    dominated by exact insphere tests on cospherical points, so it is optional).
 #pragma once
 
-#include "modules/mesh_export.hpp"
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/modules/mesh_export.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <cstddef>
 #include <span>

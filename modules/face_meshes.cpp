@@ -1,7 +1,7 @@
-#include "modules/face_meshes.hpp"
+#include "sharpmesh/modules/face_meshes.hpp"
 
-#include "modules/errors.hpp"
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -14,8 +14,8 @@
 // face's mesh, before the insertion returns (the paper's partial order).
 #pragma once
 
-#include "kernels/face_triangulation.hpp"
-#include "modules/plc.hpp"
+#include "sharpmesh/kernels/face_triangulation.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
 #include <cstddef>
 #include <cstdint>

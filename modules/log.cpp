@@ -1,4 +1,4 @@
-#include "modules/log.hpp"
+#include "sharpmesh/modules/log.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 

@@ -1,6 +1,6 @@
-#include "modules/mesh_export.hpp"
+#include "sharpmesh/modules/mesh_export.hpp"
 
-#include "kernels/predicates.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 
 #include <algorithm>
 #include <iterator>

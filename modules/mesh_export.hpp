@@ -3,7 +3,7 @@
 // tool turn these into their own formats; the store itself knows no file format.
 #pragma once
 
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <array>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -13,11 +13,11 @@
 // Vertex ids are the Delaunay3 vertex ids: 0..num_vertices()-1 in insertion order.
 #pragma once
 
-#include "kernels/delaunay3.hpp"
-#include "modules/collar.hpp"
-#include "modules/errors.hpp"
-#include "modules/face_meshes.hpp"
-#include "modules/plc.hpp"
+#include "sharpmesh/kernels/delaunay3.hpp"
+#include "sharpmesh/modules/collar.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/face_meshes.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
 #include <cstddef>
 #include <cstdint>

@@ -1,6 +1,6 @@
-#include "modules/options.hpp"
+#include "sharpmesh/modules/options.hpp"
 
-#include "modules/errors.hpp"
+#include "sharpmesh/modules/errors.hpp"
 
 #include <cmath>
 #include <string>

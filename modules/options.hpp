@@ -4,7 +4,7 @@
 // (stages/default_pipeline.hpp).
 #pragma once
 
-#include "modules/plc.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
 #include <cstddef>
 #include <cstdint>

@@ -1,10 +1,10 @@
-#include "modules/pipeline.hpp"
+#include "sharpmesh/modules/pipeline.hpp"
 
 #if defined(__unix__) || defined(__APPLE__)
 #include <sys/resource.h>
 #endif
 
-#include "modules/log.hpp"
+#include "sharpmesh/modules/log.hpp"
 
 #include <tbb/task_arena.h>
 

@@ -8,9 +8,9 @@
 // snapshot observers.
 #pragma once
 
-#include "modules/mesh_store.hpp"
-#include "modules/options.hpp"
-#include "modules/stage.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
+#include "sharpmesh/modules/options.hpp"
+#include "sharpmesh/modules/stage.hpp"
 
 #include <functional>
 #include <memory>

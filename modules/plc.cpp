@@ -1,6 +1,6 @@
-#include "modules/plc.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
-#include "modules/plc_builder.hpp"
+#include "sharpmesh/modules/detail/plc_builder.hpp"
 
 #include <algorithm>
 #include <cassert>

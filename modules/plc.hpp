@@ -8,7 +8,7 @@
 // validates first (DESIGN.md, "Bad input") and throws InputError.
 #pragma once
 
-#include "modules/plc_input.hpp"
+#include "sharpmesh/modules/plc_input.hpp"
 
 #include <Eigen/Core>
 

@@ -2,7 +2,7 @@
 // Measurements, not decisions: computed in floating point from the face triangulations.
 // Cost: O(sum over vertices of deg_segments * deg_triangles + sum over segments of
 // (faces at the segment)^2).
-#include "modules/plc_builder.hpp"
+#include "sharpmesh/modules/detail/plc_builder.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>

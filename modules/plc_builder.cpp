@@ -1,9 +1,9 @@
-#include "modules/plc_builder.hpp"
+#include "sharpmesh/modules/detail/plc_builder.hpp"
 
-#include "modules/errors.hpp"
-#include "modules/log.hpp"
-#include "modules/plc_facet.hpp"
-#include "modules/plc_messages.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/log.hpp"
+#include "sharpmesh/modules/detail/plc_facet.hpp"
+#include "sharpmesh/modules/detail/plc_messages.hpp"
 
 #include <Eigen/Geometry>
 #include <tbb/parallel_for.h>

@@ -1,4 +1,4 @@
-#include "modules/plc_exact.hpp"
+#include "sharpmesh/modules/detail/plc_exact.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -1,9 +1,9 @@
-#include "modules/plc_facet.hpp"
+#include "sharpmesh/modules/detail/plc_facet.hpp"
 
-#include "kernels/predicates.hpp"
-#include "modules/errors.hpp"
-#include "modules/plc_exact.hpp"
-#include "modules/plc_messages.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/detail/plc_exact.hpp"
+#include "sharpmesh/modules/detail/plc_messages.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -3,18 +3,18 @@
 // Primitives: every input vertex, every input segment and every triangle of every input
 // face's triangulation (Plc::face_triangles). Candidate pairs come from a bounding-volume
 // hierarchy over their closed bounding boxes; each candidate is decided exactly
-// (modules/plc_exact.hpp). Allowed intersections of a pair of primitives are the simplex
+// (modules/detail/plc_exact.hpp). Allowed intersections of a pair of primitives are the simplex
 // spanned by their common vertices, where a common edge of two face triangles must be a
 // segment of both faces and a common edge of a segment and a face triangle is forbidden
 // (the segment would lie inside the face: a segment of the face is not tested against it).
 // The face triangulations are valid within each face by construction (exact 2D), so
 // triangles of one face are not tested against each other. The box is disjoint from the
 // input by construction and is not tested.
-#include "modules/errors.hpp"
-#include "modules/plc_builder.hpp"
-#include "modules/plc_exact.hpp"
-#include "modules/plc_messages.hpp"
-#include "modules/spatial_index.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/detail/plc_builder.hpp"
+#include "sharpmesh/modules/detail/plc_exact.hpp"
+#include "sharpmesh/modules/detail/plc_messages.hpp"
+#include "sharpmesh/modules/detail/spatial_index.hpp"
 
 #include <Eigen/Geometry>
 #include <mutex>

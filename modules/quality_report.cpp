@@ -1,10 +1,10 @@
-#include "modules/quality_report.hpp"
+#include "sharpmesh/modules/quality_report.hpp"
 
-#include "kernels/constructions.hpp"
-#include "kernels/face_triangulation.hpp"
-#include "kernels/predicates.hpp"
-#include "modules/collar.hpp"
-#include "modules/spatial_index.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
+#include "sharpmesh/kernels/face_triangulation.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
+#include "sharpmesh/modules/collar.hpp"
+#include "sharpmesh/modules/detail/spatial_index.hpp"
 
 #include <algorithm>
 #include <array>

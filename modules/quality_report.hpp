@@ -5,7 +5,7 @@
 // near_collar == bad is a real check of the theorem, not of Step 3's own candidate sets.
 #pragma once
 
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <cstddef>
 #include <span>

@@ -1,4 +1,4 @@
-#include "modules/refinement_stage.hpp"
+#include "sharpmesh/modules/refinement_stage.hpp"
 
 #include <stdexcept>
 

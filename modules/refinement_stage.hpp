@@ -14,8 +14,8 @@
 // every level about each insertion so it requeues the elements around the new vertex.
 #pragma once
 
-#include "modules/mesh_store.hpp"
-#include "modules/stage.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
+#include "sharpmesh/modules/stage.hpp"
 
 #include <cstdint>
 #include <memory>

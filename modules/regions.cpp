@@ -1,8 +1,8 @@
-#include "modules/regions.hpp"
+#include "sharpmesh/modules/regions.hpp"
 
-#include "modules/conformity.hpp"
-#include "modules/log.hpp"
-#include "kernels/predicates.hpp"
+#include "sharpmesh/modules/conformity.hpp"
+#include "sharpmesh/modules/log.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 
 #include <algorithm>
 #include <array>

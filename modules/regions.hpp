@@ -29,9 +29,9 @@
 //    mesh triangles lets the flood fill through, and regions merge.
 #pragma once
 
-#include "kernels/delaunay3.hpp"
-#include "modules/mesh_export.hpp"
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/kernels/delaunay3.hpp"
+#include "sharpmesh/modules/mesh_export.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <array>
 #include <cstddef>

@@ -1,4 +1,4 @@
-#include "modules/segment_pass.hpp"
+#include "sharpmesh/modules/segment_pass.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

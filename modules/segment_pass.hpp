@@ -9,8 +9,8 @@
 // batch. So the result does not depend on the number of threads.
 #pragma once
 
-#include "modules/mesh_store.hpp"
-#include "modules/stage.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
+#include "sharpmesh/modules/stage.hpp"
 
 #include <span>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "modules/spatial_index.hpp"
+#include "sharpmesh/modules/detail/spatial_index.hpp"
 
 #include <algorithm>
 #include <numeric>

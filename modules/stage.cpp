@@ -1,6 +1,6 @@
-#include "modules/stage.hpp"
+#include "sharpmesh/modules/stage.hpp"
 
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 namespace sharpmesh {
 

@@ -7,7 +7,7 @@
 // snapshots, invariant checks, the thread arena -- is the runner's, never the stage's.
 #pragma once
 
-#include "modules/options.hpp"
+#include "sharpmesh/modules/options.hpp"
 
 #include <chrono>
 #include <cstddef>

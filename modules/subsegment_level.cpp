@@ -1,4 +1,4 @@
-#include "modules/subsegment_level.hpp"
+#include "sharpmesh/modules/subsegment_level.hpp"
 
 namespace sharpmesh {
 

@@ -13,7 +13,7 @@
 // rely on it). No rejection policy of its own (1b and 2b have none for subsegments).
 #pragma once
 
-#include "modules/refinement_stage.hpp"
+#include "sharpmesh/modules/refinement_stage.hpp"
 
 #include <cstdint>
 #include <functional>

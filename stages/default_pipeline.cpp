@@ -1,13 +1,13 @@
-#include "stages/default_pipeline.hpp"
+#include "sharpmesh/stages/default_pipeline.hpp"
 
-#include "modules/errors.hpp"
-#include "stages/stage0_delaunay.hpp"
-#include "stages/stage1a_groom.hpp"
-#include "stages/stage1b_fs1.hpp"
-#include "stages/stage2a_split.hpp"
-#include "stages/stage2b_lfs.hpp"
-#include "stages/stage2c_collar.hpp"
-#include "stages/stage3_quality.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/stages/stage0_delaunay.hpp"
+#include "sharpmesh/stages/stage1a_groom.hpp"
+#include "sharpmesh/stages/stage1b_fs1.hpp"
+#include "sharpmesh/stages/stage2a_split.hpp"
+#include "sharpmesh/stages/stage2b_lfs.hpp"
+#include "sharpmesh/stages/stage2c_collar.hpp"
+#include "sharpmesh/stages/stage3_quality.hpp"
 
 #include <algorithm>
 

@@ -4,8 +4,8 @@
 // stage) with Pipeline::add.
 #pragma once
 
-#include "modules/options.hpp"
-#include "modules/pipeline.hpp"
+#include "sharpmesh/modules/options.hpp"
+#include "sharpmesh/modules/pipeline.hpp"
 
 #include <string>
 #include <string_view>

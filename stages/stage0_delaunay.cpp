@@ -1,6 +1,6 @@
-#include "stages/stage0_delaunay.hpp"
+#include "sharpmesh/stages/stage0_delaunay.hpp"
 
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <stdexcept>
 

@@ -5,7 +5,7 @@
 // the face centres by the box faces; all 26 are of kind box.
 #pragma once
 
-#include "modules/stage.hpp"
+#include "sharpmesh/modules/stage.hpp"
 
 #include <memory>
 

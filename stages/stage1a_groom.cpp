@@ -1,6 +1,6 @@
-#include "stages/stage1a_groom.hpp"
+#include "sharpmesh/stages/stage1a_groom.hpp"
 
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 namespace sharpmesh {
 

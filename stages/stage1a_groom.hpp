@@ -7,7 +7,7 @@
 // exactly two points per input segment.
 #pragma once
 
-#include "modules/segment_pass.hpp"
+#include "sharpmesh/modules/segment_pass.hpp"
 
 #include <memory>
 

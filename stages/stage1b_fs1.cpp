@@ -1,4 +1,4 @@
-#include "stages/stage1b_fs1.hpp"
+#include "sharpmesh/stages/stage1b_fs1.hpp"
 
 namespace sharpmesh {
 

@@ -6,8 +6,8 @@
 // |s| <= sqrt(2) fs_1(s) for every subsegment s.
 #pragma once
 
-#include "modules/refinement_stage.hpp"
-#include "modules/subsegment_level.hpp"
+#include "sharpmesh/modules/refinement_stage.hpp"
+#include "sharpmesh/modules/subsegment_level.hpp"
 
 #include <memory>
 

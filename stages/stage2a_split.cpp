@@ -1,6 +1,6 @@
-#include "stages/stage2a_split.hpp"
+#include "sharpmesh/stages/stage2a_split.hpp"
 
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <stdexcept>
 

@@ -5,7 +5,7 @@
 // its Section 5. Box segments are split too: they take part in every refinement step.
 #pragma once
 
-#include "modules/segment_pass.hpp"
+#include "sharpmesh/modules/segment_pass.hpp"
 
 #include <memory>
 

@@ -1,6 +1,6 @@
-#include "stages/stage2b_lfs.hpp"
+#include "sharpmesh/stages/stage2b_lfs.hpp"
 
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <algorithm>
 #include <limits>

@@ -16,9 +16,9 @@
 // Establishes Lemma 6: |s| <= 5/3 lfs(s) and |s| <= sqrt(2) fs_1(s) for every subsegment.
 #pragma once
 
-#include "modules/face_meshes.hpp"
-#include "modules/refinement_stage.hpp"
-#include "modules/subsegment_level.hpp"
+#include "sharpmesh/modules/face_meshes.hpp"
+#include "sharpmesh/modules/refinement_stage.hpp"
+#include "sharpmesh/modules/subsegment_level.hpp"
 
 #include <array>
 #include <map>

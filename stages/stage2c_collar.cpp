@@ -1,11 +1,11 @@
-#include "stages/stage2c_collar.hpp"
+#include "sharpmesh/stages/stage2c_collar.hpp"
 
-#include "kernels/constructions.hpp"
-#include "modules/collar.hpp"
-#include "modules/errors.hpp"
-#include "modules/log.hpp"
-#include "modules/segment_pass.hpp"
-#include "modules/spatial_index.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
+#include "sharpmesh/modules/collar.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/log.hpp"
+#include "sharpmesh/modules/segment_pass.hpp"
+#include "sharpmesh/modules/detail/spatial_index.hpp"
 
 #include <Eigen/Geometry>
 #include <tbb/blocked_range.h>

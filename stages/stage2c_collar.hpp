@@ -38,9 +38,9 @@
 // Afterwards Lemma 7 holds (modules/collar_check.hpp checks it).
 #pragma once
 
-#include "modules/mesh_store.hpp"
-#include "modules/options.hpp"
-#include "modules/stage.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
+#include "sharpmesh/modules/options.hpp"
+#include "sharpmesh/modules/stage.hpp"
 
 #include <cstdint>
 #include <memory>

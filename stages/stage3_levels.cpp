@@ -1,13 +1,13 @@
 // Step 3: the unprotected-subsegment, face-triangle and tetrahedron levels
 // (stages/stage3_quality.hpp; docs/collar.md, "Step 3").
-#include "stages/stage3_quality.hpp"
+#include "sharpmesh/stages/stage3_quality.hpp"
 
-#include "kernels/constructions.hpp"
-#include "kernels/face_triangulation.hpp"
-#include "kernels/predicates.hpp"
-#include "modules/collar.hpp"
-#include "modules/mesh_store.hpp"
-#include "modules/quality_report.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
+#include "sharpmesh/kernels/face_triangulation.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
+#include "sharpmesh/modules/collar.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
+#include "sharpmesh/modules/quality_report.hpp"
 
 #include <algorithm>
 #include <cmath>

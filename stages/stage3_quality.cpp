@@ -1,11 +1,11 @@
 // Step 3: the shared helpers, the collar level and the stage (the other levels are in
 // stage3_levels.cpp).
-#include "stages/stage3_quality.hpp"
+#include "sharpmesh/stages/stage3_quality.hpp"
 
-#include "kernels/constructions.hpp"
-#include "modules/collar.hpp"
-#include "modules/errors.hpp"
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
+#include "sharpmesh/modules/collar.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -28,11 +28,11 @@
 // docs/collar.md ("Step 3") gives the candidate sets and why they are complete.
 #pragma once
 
-#include "modules/bucket_queue.hpp"
-#include "modules/mesh_store.hpp"
-#include "modules/options.hpp"
-#include "modules/refinement_stage.hpp"
-#include "modules/regions.hpp"
+#include "sharpmesh/modules/bucket_queue.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
+#include "sharpmesh/modules/options.hpp"
+#include "sharpmesh/modules/refinement_stage.hpp"
+#include "sharpmesh/modules/regions.hpp"
 
 #include <array>
 #include <cstdint>

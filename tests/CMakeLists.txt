@@ -23,6 +23,7 @@ foreach(_t ${_tests})
   string(REPLACE "/" "_" _exe "test_${_name}")
   add_executable(${_exe} ${_t})
   target_link_libraries(${_exe} PRIVATE sharpmesh_test_main sharpmesh::sharpmesh sharpmesh_test_gmp)
+  target_include_directories(${_exe} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${_exe} PRIVATE
     SHARPMESH_CORPUS_DIR="${SHARPMESH_CORPUS_DIR}"
     SHARPMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

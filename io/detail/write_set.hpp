@@ -13,8 +13,8 @@
 // such failure that is foreseeable.
 #pragma once
 
-#include "io/atomic_file.hpp"
-#include "io/detail/text_out.hpp"
+#include "sharpmesh/io/atomic_file.hpp"
+#include "sharpmesh/io/detail/text_out.hpp"
 
 #include <filesystem>
 #include <functional>

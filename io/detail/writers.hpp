@@ -2,8 +2,8 @@
 // The mesh must have been validated; the bodies refer to it until the set is committed.
 #pragma once
 
-#include "io/detail/write_set.hpp"
-#include "io/tet_mesh.hpp"
+#include "sharpmesh/io/detail/write_set.hpp"
+#include "sharpmesh/io/tet_mesh.hpp"
 
 #include <string>
 

@@ -3,8 +3,8 @@
 // report, a hang — is a finding).
 #pragma once
 
-#include "modules/errors.hpp"
-#include "modules/log.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/log.hpp"
 
 #include <cstddef>
 #include <cstdint>

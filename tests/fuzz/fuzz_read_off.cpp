@@ -1,7 +1,7 @@
 // libFuzzer target: the .off reader with coplanar merging (parse, weld, merge, hole points).
 #include "tests/fuzz/fuzz_common.hpp"
 
-#include "io/read_surface.hpp"
+#include "sharpmesh/io/read_surface.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return sharpmesh::fuzz::run(data, size, [](std::string_view text) {

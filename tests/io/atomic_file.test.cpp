@@ -1,4 +1,4 @@
-#include "io/atomic_file.hpp"
+#include "sharpmesh/io/atomic_file.hpp"
 
 #include <doctest/doctest.h>
 

@@ -2,7 +2,7 @@
 // a Delaunay mesh built by hand, so that valid and corrupted meshes need no mesher.
 #pragma once
 
-#include "io/tet_mesh.hpp"
+#include "sharpmesh/io/tet_mesh.hpp"
 
 #include <array>
 #include <cstdint>

@@ -3,7 +3,7 @@
 // TetGen (-r reconstructs the mesh from .node/.ele/.face/.edge) and VTK's XML reader (what
 // ParaView uses). A tool that is not installed is reported and its case checks nothing
 // else; tools/install-deps.sh installs gmsh, meshio and tetgen.
-#include "io/write_mesh.hpp"
+#include "sharpmesh/io/write_mesh.hpp"
 
 #include "tests/io/writer_fixture.hpp"
 

@@ -1,9 +1,9 @@
 // A deterministic, fast stand-in for the libFuzzer targets of tests/fuzz/: truncations
 // and random byte mutations of corpus files, fed to every reader; only success or an
 // InputError may come out (a crash, a hang or any other exception fails the test).
-#include "io/read_input.hpp"
-#include "modules/errors.hpp"
-#include "modules/log.hpp"
+#include "sharpmesh/io/read_input.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/log.hpp"
 
 #include <doctest/doctest.h>
 

@@ -2,11 +2,11 @@
 // grid, TetGen's own output), and every deliberate corruption is caught by the check it
 // breaks - swapped coordinates, dropped tets, a 2-3 flip that breaks Delaunay, a Steiner
 // point moved off its face, a missing vertex, a broken segment chain.
-#include "io/mesh_check.hpp"
+#include "sharpmesh/io/mesh_check.hpp"
 
-#include "io/read_input.hpp"
-#include "io/read_tetgen_mesh.hpp"
-#include "modules/plc.hpp"
+#include "sharpmesh/io/read_input.hpp"
+#include "sharpmesh/io/read_tetgen_mesh.hpp"
+#include "sharpmesh/modules/plc.hpp"
 #include "tests/io/check_fixture.hpp"
 
 #include <Eigen/Geometry>

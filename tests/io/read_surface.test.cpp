@@ -1,8 +1,8 @@
-#include "io/read_surface.hpp"
+#include "sharpmesh/io/read_surface.hpp"
 
-#include "io/read_input.hpp"
-#include "kernels/predicates.hpp"
-#include "modules/errors.hpp"
+#include "sharpmesh/io/read_input.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
+#include "sharpmesh/modules/errors.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,6 +1,6 @@
-#include "io/read_tetgen.hpp"
+#include "sharpmesh/io/read_tetgen.hpp"
 
-#include "modules/errors.hpp"
+#include "sharpmesh/modules/errors.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,10 +1,10 @@
 // Reader of TetGen mesh files: reads back exactly what write_tetgen writes (bit-exact
 // coordinates, owner/kind attributes, markers, regions, faces, edges), reads TetGen's own
 // output, and refuses every malformed file with an InputError naming the file and line.
-#include "io/read_tetgen_mesh.hpp"
+#include "sharpmesh/io/read_tetgen_mesh.hpp"
 
-#include "io/write_tetgen.hpp"
-#include "modules/errors.hpp"
+#include "sharpmesh/io/write_tetgen.hpp"
+#include "sharpmesh/modules/errors.hpp"
 #include "tests/io/writer_fixture.hpp"
 
 #include <doctest/doctest.h>

@@ -4,7 +4,7 @@
 // attributes and, independently, from the path geometry — all panels of a series share
 // one scale, histograms have one bar per bin with heights proportional to the counts, and
 // the stage chart carries the stage names and the numbers.
-#include "io/svg_figures.hpp"
+#include "sharpmesh/io/svg_figures.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,6 +1,6 @@
 // gmsh MSH 4.1 writer: every section parsed back; physical groups, entities, node
 // classification and elements reproduce exactly the mesh written.
-#include "io/write_gmsh.hpp"
+#include "sharpmesh/io/write_gmsh.hpp"
 
 #include "tests/io/writer_fixture.hpp"
 

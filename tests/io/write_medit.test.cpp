@@ -1,6 +1,6 @@
 // Medit .mesh writer: the keyword sections read back to exactly the mesh written
 // (1-based references, refs = markers / regions, bit-exact coordinates).
-#include "io/write_medit.hpp"
+#include "sharpmesh/io/write_medit.hpp"
 
 #include "tests/io/writer_fixture.hpp"
 

@@ -1,12 +1,12 @@
 // write_mesh: every format of the list, as one set that is replaced completely or not at
 // all; clear errors for missing directories and bad arguments, nothing left behind.
-#include "io/write_mesh.hpp"
+#include "sharpmesh/io/write_mesh.hpp"
 
-#include "io/detail/write_set.hpp"
-#include "io/write_gmsh.hpp"
-#include "io/write_medit.hpp"
-#include "io/write_tetgen.hpp"
-#include "io/write_vtu.hpp"
+#include "sharpmesh/io/detail/write_set.hpp"
+#include "sharpmesh/io/write_gmsh.hpp"
+#include "sharpmesh/io/write_medit.hpp"
+#include "sharpmesh/io/write_tetgen.hpp"
+#include "sharpmesh/io/write_vtu.hpp"
 #include "tests/io/writer_fixture.hpp"
 
 #include <doctest/doctest.h>

@@ -1,10 +1,10 @@
-#include "io/write_poly.hpp"
+#include "sharpmesh/io/write_poly.hpp"
 
-#include "io/read_input.hpp"
-#include "io/read_tetgen.hpp"
-#include "kernels/predicates.hpp"
-#include "modules/errors.hpp"
-#include "modules/plc.hpp"
+#include "sharpmesh/io/read_input.hpp"
+#include "sharpmesh/io/read_tetgen.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
 #include <doctest/doctest.h>
 

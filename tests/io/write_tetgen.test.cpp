@@ -1,6 +1,6 @@
 // TetGen .node/.ele/.face/.edge writer: the files read back to exactly the mesh written
 // (1-based, TetGen's header lines, bit-exact coordinates, attributes and markers).
-#include "io/write_tetgen.hpp"
+#include "sharpmesh/io/write_tetgen.hpp"
 
 #include "tests/io/writer_fixture.hpp"
 

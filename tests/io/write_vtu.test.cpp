@@ -1,7 +1,7 @@
 // VTK XML .vtu writer: the XML header declares exactly the arrays of the appended raw
 // block, whose UInt64 byte counts and offsets tile it exactly, and the values read back
 // bit-exactly.
-#include "io/write_vtu.hpp"
+#include "sharpmesh/io/write_vtu.hpp"
 
 #include "tests/io/writer_fixture.hpp"
 

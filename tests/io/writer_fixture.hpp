@@ -2,7 +2,7 @@
 // hand-built output mesh with every field filled, awkward coordinates, and helpers.
 #pragma once
 
-#include "io/tet_mesh.hpp"
+#include "sharpmesh/io/tet_mesh.hpp"
 
 #include <doctest/doctest.h>
 #include <gmpxx.h>

@@ -1,6 +1,6 @@
 // Constructions (kernels/constructions.hpp) against exact rational answers and
 // configurations with obvious answers.
-#include "kernels/constructions.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
 
 #include <doctest/doctest.h>
 #include <gmpxx.h>

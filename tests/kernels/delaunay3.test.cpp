@@ -1,7 +1,7 @@
 // Tests of Delaunay3 (kernels/delaunay3.hpp): validity after random and degenerate
 // insertions, brute-force empty spheres and hull, uniqueness of the perturbed
 // tetrahedralization across insertion orders, conflict regions, queries.
-#include "kernels/delaunay3.hpp"
+#include "sharpmesh/kernels/delaunay3.hpp"
 
 #include <doctest/doctest.h>
 
@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "kernels/predicates.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 
 #include <tbb/task_arena.h>
 

@@ -4,7 +4,7 @@
 // from a triangle lies strictly inside its circumcircle), constraints as edges, inside
 // classification against exact shoelace areas, repeated constraint splits, conflict
 // regions against the actual cavities, the exact diametral test, handles.
-#include "kernels/face_triangulation.hpp"
+#include "sharpmesh/kernels/face_triangulation.hpp"
 
 #include <doctest/doctest.h>
 #include <gmpxx.h>
@@ -22,7 +22,7 @@
 #include <thread>
 #include <vector>
 
-#include "kernels/predicates.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 
 using sharpmesh::FaceTriangulation;
 using sharpmesh::Sign;

@@ -1,5 +1,5 @@
 // Exact predicates (kernels/predicates.hpp) against exact rational arithmetic (GMP).
-#include "kernels/predicates.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 
 #include <doctest/doctest.h>
 #include <gmpxx.h>

@@ -1,5 +1,5 @@
 // Tests of the Hilbert order and BRIO (kernels/spatial_sort.hpp).
-#include "kernels/spatial_sort.hpp"
+#include "sharpmesh/kernels/spatial_sort.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-#include "modules/bucket_queue.hpp"
+#include "sharpmesh/modules/bucket_queue.hpp"
 
 #include <doctest/doctest.h>
 

@@ -2,11 +2,11 @@
 // section of modules/mesh_store.hpp): pieces as face-mesh constraints, collar simplices,
 // collar splits (midpoints of strips, arc midpoints of sectors with the tangent child
 // disks of the paper's Figure 7), and Step 2c's rebuild from the segment vertices.
-#include "modules/collar.hpp"
+#include "sharpmesh/modules/collar.hpp"
 
-#include "kernels/constructions.hpp"
-#include "modules/errors.hpp"
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <doctest/doctest.h>
 #include <gmpxx.h>

@@ -1,11 +1,11 @@
 // The Lemma 7 / Lemma 8 checker (modules/collar_check.hpp): silent on a good collar, and
 // each property reported when a store is made to break it.
-#include "modules/collar_check.hpp"
+#include "sharpmesh/modules/collar_check.hpp"
 
-#include "io/read_input.hpp"
-#include "kernels/face_triangulation.hpp"
-#include "stages/default_pipeline.hpp"
-#include "stages/stage2c_collar.hpp"
+#include "sharpmesh/io/read_input.hpp"
+#include "sharpmesh/kernels/face_triangulation.hpp"
+#include "sharpmesh/stages/default_pipeline.hpp"
+#include "sharpmesh/stages/stage2c_collar.hpp"
 
 #include <Eigen/Geometry>
 #include <doctest/doctest.h>

@@ -2,8 +2,8 @@
 // cube after Step 0 with the box far away (conforming), a flat bipyramid whose base face
 // is crossed by the apex-apex edge (not conforming), and pipelines up to 2b whose
 // subsegments are all mesh edges.
-#include "modules/conformity.hpp"
-#include "stages/default_pipeline.hpp"
+#include "sharpmesh/modules/conformity.hpp"
+#include "sharpmesh/stages/default_pipeline.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,10 +1,10 @@
 // The store's face meshes: built after Step 0 for every face (box faces included), kept in
 // step with every insertion, valid and constrained Delaunay after every stage, and the
 // store's face queries.
-#include "modules/face_meshes.hpp"
+#include "sharpmesh/modules/face_meshes.hpp"
 
 #include "../stages/stage_test_util.hpp"
-#include "stages/stage0_delaunay.hpp"
+#include "sharpmesh/stages/stage0_delaunay.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,5 +1,5 @@
 // Reading subsegment edges and face triangles off the 3D mesh.
-#include "modules/mesh_export.hpp"
+#include "sharpmesh/modules/mesh_export.hpp"
 
 #include <Eigen/Geometry>
 #include <doctest/doctest.h>

@@ -1,6 +1,6 @@
 // MeshStore: insertion through the store (3D mesh, chains, records), chain queries,
 // witnesses (Definition 3), N(v), batch insertion, the vertex limit, errors.
-#include "modules/mesh_store.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,7 +1,7 @@
 // Pipeline runner: stage order, step()/done(), reports, observers, failures, threads.
-#include "modules/pipeline.hpp"
+#include "sharpmesh/modules/pipeline.hpp"
 
-#include "modules/errors.hpp"
+#include "sharpmesh/modules/errors.hpp"
 
 #include <doctest/doctest.h>
 #include <tbb/task_arena.h>

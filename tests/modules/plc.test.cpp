@@ -1,9 +1,9 @@
 // Plc model: points and box, facets -> faces (TetGen semantics), segments, incidence and
 // the disjointness query.
-#include "modules/plc.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
-#include "io/read_tetgen.hpp"
-#include "modules/errors.hpp"
+#include "sharpmesh/io/read_tetgen.hpp"
+#include "sharpmesh/modules/errors.hpp"
 #include "tests/modules/plc_fixture.hpp"
 
 #include <doctest/doctest.h>

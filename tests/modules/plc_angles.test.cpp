@@ -1,8 +1,8 @@
 // Plc angles: segment-segment, segment-face and face-face (dihedral) minima, overall and
 // per feature, on hand-made cases with known angles and on the corpus (README values).
-#include "modules/plc.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
-#include "io/read_tetgen.hpp"
+#include "sharpmesh/io/read_tetgen.hpp"
 #include "tests/modules/plc_fixture.hpp"
 
 #include <doctest/doctest.h>

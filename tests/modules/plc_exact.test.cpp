@@ -2,7 +2,7 @@
 // rational-arithmetic reference (GMP) on random inputs full of degeneracies: points on a
 // coarse grid (many exactly coplanar, collinear or touching configurations) and the same
 // configurations nudged by one ulp or placed on inexact decimal coordinates.
-#include "modules/plc_exact.hpp"
+#include "sharpmesh/modules/detail/plc_exact.hpp"
 
 #include <doctest/doctest.h>
 #include <gmpxx.h>

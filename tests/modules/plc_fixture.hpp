@@ -1,7 +1,7 @@
 // Helpers shared by the Plc tests: hand-made PlcInputs and measurements of a built Plc.
 #pragma once
 
-#include "modules/plc.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
 #include <Eigen/Geometry>
 #include <doctest/doctest.h>

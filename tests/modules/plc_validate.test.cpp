@@ -1,10 +1,10 @@
 // Plc validation: every kind of bad input is refused with an InputError naming the file,
 // the line or the feature ids and the measured quantity; valid contacts are accepted.
-#include "modules/plc.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
-#include "io/read_tetgen.hpp"
-#include "modules/errors.hpp"
-#include "modules/plc_exact.hpp"
+#include "sharpmesh/io/read_tetgen.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/detail/plc_exact.hpp"
 #include "tests/modules/plc_fixture.hpp"
 
 #include <doctest/doctest.h>

@@ -1,12 +1,12 @@
 // quality_report: the counts against a brute-force pass over every tetrahedron and every
 // collar simplex (so its bounding-volume search is shown to miss nothing).
-#include "modules/quality_report.hpp"
+#include "sharpmesh/modules/quality_report.hpp"
 
-#include "kernels/constructions.hpp"
-#include "kernels/face_triangulation.hpp"
-#include "modules/collar.hpp"
-#include "io/read_input.hpp"
-#include "stages/default_pipeline.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
+#include "sharpmesh/kernels/face_triangulation.hpp"
+#include "sharpmesh/modules/collar.hpp"
+#include "sharpmesh/io/read_input.hpp"
+#include "sharpmesh/stages/default_pipeline.hpp"
 
 #include <doctest/doctest.h>
 

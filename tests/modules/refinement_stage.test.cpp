@@ -1,9 +1,9 @@
 // RefinementStage: the level chain's contract (lower levels drained first, vetoes with
 // retry/drop, own rejection policy, counters), with fake levels that insert nothing.
-#include "modules/refinement_stage.hpp"
+#include "sharpmesh/modules/refinement_stage.hpp"
 
-#include "modules/errors.hpp"
-#include "modules/pipeline.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/pipeline.hpp"
 
 #include <doctest/doctest.h>
 

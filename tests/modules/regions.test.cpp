@@ -1,8 +1,8 @@
 // Regions by flood fill across non-face triangles, the attribute convention (region and
 // hole points, the exterior, unnamed regions), point location with the boundary rule, and
 // encloses_volume.
-#include "modules/regions.hpp"
-#include "stages/default_pipeline.hpp"
+#include "sharpmesh/modules/regions.hpp"
+#include "sharpmesh/stages/default_pipeline.hpp"
 
 #include <doctest/doctest.h>
 

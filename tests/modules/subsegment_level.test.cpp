@@ -1,6 +1,6 @@
 // SubsegmentLevel: the encroachment reasons (witness, End Segment Balance), the witness
 // scopes, and the split with common end length, on hand-made configurations.
-#include "modules/subsegment_level.hpp"
+#include "sharpmesh/modules/subsegment_level.hpp"
 
 #include <doctest/doctest.h>
 

@@ -1,10 +1,10 @@
 // The default pipeline: thread-count independence, the vertex limit, other compositions.
-#include "stages/default_pipeline.hpp"
+#include "sharpmesh/stages/default_pipeline.hpp"
 
 #include "stage_test_util.hpp"
-#include "stages/stage0_delaunay.hpp"
-#include "stages/stage1a_groom.hpp"
-#include "stages/stage2a_split.hpp"
+#include "sharpmesh/stages/stage0_delaunay.hpp"
+#include "sharpmesh/stages/stage1a_groom.hpp"
+#include "sharpmesh/stages/stage2a_split.hpp"
 
 #include <doctest/doctest.h>
 #include <tbb/global_control.h>

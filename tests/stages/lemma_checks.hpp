@@ -9,9 +9,9 @@
 // and far below any real violation).
 #pragma once
 
-#include "io/read_input.hpp"
-#include "modules/mesh_store.hpp"
-#include "modules/plc.hpp"
+#include "sharpmesh/io/read_input.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
 #include <Eigen/Geometry>
 

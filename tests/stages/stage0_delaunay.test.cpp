@@ -1,5 +1,5 @@
 // Step 0: the Delaunay tetrahedralization of the input points and the 26 box points.
-#include "stages/stage0_delaunay.hpp"
+#include "sharpmesh/stages/stage0_delaunay.hpp"
 
 #include "stage_test_util.hpp"
 

@@ -1,5 +1,5 @@
 // Step 1a: grooming at N(q)/3 from every input endpoint.
-#include "stages/stage1a_groom.hpp"
+#include "sharpmesh/stages/stage1a_groom.hpp"
 
 #include "stage_test_util.hpp"
 

@@ -1,9 +1,9 @@
 // Step 1b: Lemma 4 and the properties the later steps rely on, by brute force.
-#include "stages/stage1b_fs1.hpp"
+#include "sharpmesh/stages/stage1b_fs1.hpp"
 
 #include "stage_test_util.hpp"
-#include "stages/stage0_delaunay.hpp"
-#include "stages/stage1a_groom.hpp"
+#include "sharpmesh/stages/stage0_delaunay.hpp"
+#include "sharpmesh/stages/stage1a_groom.hpp"
 
 #include <doctest/doctest.h>
 

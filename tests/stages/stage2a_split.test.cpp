@@ -1,5 +1,5 @@
 // Step 2a: every subsegment into 4 (or 2) equal parts; Lemma 5 where the paper claims it.
-#include "stages/stage2a_split.hpp"
+#include "sharpmesh/stages/stage2a_split.hpp"
 
 #include "stage_test_util.hpp"
 

@@ -1,5 +1,5 @@
 // Step 2b: Lemma 6 and the properties the later steps rely on, by brute force.
-#include "stages/stage2b_lfs.hpp"
+#include "sharpmesh/stages/stage2b_lfs.hpp"
 
 #include "stage_test_util.hpp"
 

@@ -1,9 +1,9 @@
 // Step 2c: Lemma 7 after the collar, the halving bound |s| < fs_1(s), collar points inside
 // their faces, the where-needed placement against hand-computed angles, thread
 // independence, and the policy none.
-#include "stages/stage2c_collar.hpp"
+#include "sharpmesh/stages/stage2c_collar.hpp"
 
-#include "modules/collar_check.hpp"
+#include "sharpmesh/modules/collar_check.hpp"
 #include "stage_test_util.hpp"
 
 #include <doctest/doctest.h>

@@ -2,15 +2,15 @@
 // Step 3 is Ruppert/Shewchuk refinement: it must terminate on inputs without small angles
 // with every tetrahedron within kappa and a conforming mesh, and on a sharp input it either
 // terminates or stops at the vertex limit with VertexLimitError.
-#include "stages/stage3_quality.hpp"
-#include "modules/collar_check.hpp"
-#include "stages/stage2c_collar.hpp"
+#include "sharpmesh/stages/stage3_quality.hpp"
+#include "sharpmesh/modules/collar_check.hpp"
+#include "sharpmesh/stages/stage2c_collar.hpp"
 
 #include <chrono>
 
-#include "kernels/constructions.hpp"
-#include "modules/mesh_export.hpp"
-#include "modules/quality_report.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
+#include "sharpmesh/modules/mesh_export.hpp"
+#include "sharpmesh/modules/quality_report.hpp"
 #include "stage_test_util.hpp"
 
 #include <doctest/doctest.h>

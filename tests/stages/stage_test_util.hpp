@@ -1,7 +1,7 @@
 // Shared helpers of the stage tests: corpus inputs and running the default pipeline.
 #pragma once
 
-#include "stages/default_pipeline.hpp"
+#include "sharpmesh/stages/default_pipeline.hpp"
 #include "lemma_checks.hpp"
 
 #include <map>

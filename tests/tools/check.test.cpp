@@ -1,8 +1,8 @@
 // `sharpmesh check INPUT PREFIX`, run as a child process: exit 0 for a valid mesh, 1 for
 // each kind of corruption (caught by the right check, as the --json report says), 2 for
 // unreadable files (naming the file and the line) and bad usage.
-#include "io/tet_mesh.hpp"
-#include "io/write_tetgen.hpp"
+#include "sharpmesh/io/tet_mesh.hpp"
+#include "sharpmesh/io/write_tetgen.hpp"
 #include "tests/io/check_fixture.hpp"
 
 #include "tests/tools/tool_runner.hpp"

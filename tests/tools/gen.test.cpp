@@ -2,7 +2,7 @@
 // geometry, disjointness of the multiwheel's wheels and determinism.
 #include "tools/gen/generators.hpp"
 
-#include "modules/plc.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
 #include <doctest/doctest.h>
 #include <Eigen/Geometry>

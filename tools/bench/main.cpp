@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <exception>
 
-#include "modules/errors.hpp"
+#include "sharpmesh/modules/errors.hpp"
 #include "tools/bench/delaunay_command.hpp"
 #include "tools/bench/mesh_command.hpp"
 #include "tools/bench/stage_variants.hpp"

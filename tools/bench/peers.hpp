@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "kernels/delaunay3.hpp"
+#include "sharpmesh/kernels/delaunay3.hpp"
 
 #include "tools/bench/json.hpp"
 

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "modules/errors.hpp"
+#include "sharpmesh/modules/errors.hpp"
 
 namespace sharpmesh::bench {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "kernels/delaunay3.hpp"
+#include "sharpmesh/kernels/delaunay3.hpp"
 
 namespace sharpmesh::bench {
 

@@ -7,8 +7,8 @@
 #include <span>
 #include <string>
 
-#include "kernels/delaunay3.hpp"
-#include "kernels/predicates.hpp"
+#include "sharpmesh/kernels/delaunay3.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 #include "tools/bench/process_memory.hpp"
 
 namespace sharpmesh::bench {

@@ -9,13 +9,13 @@
 // (Definition 3; an implementation independent of the store's witness tests).
 #include "tools/bench/stage_variants.hpp"
 
-#include "io/read_input.hpp"
-#include "modules/pipeline.hpp"
-#include "modules/refinement_stage.hpp"
-#include "modules/subsegment_level.hpp"
-#include "stages/stage0_delaunay.hpp"
-#include "stages/stage1a_groom.hpp"
-#include "stages/stage1b_fs1.hpp"
+#include "sharpmesh/io/read_input.hpp"
+#include "sharpmesh/modules/pipeline.hpp"
+#include "sharpmesh/modules/refinement_stage.hpp"
+#include "sharpmesh/modules/subsegment_level.hpp"
+#include "sharpmesh/stages/stage0_delaunay.hpp"
+#include "sharpmesh/stages/stage1a_groom.hpp"
+#include "sharpmesh/stages/stage1b_fs1.hpp"
 #include "tools/bench/json.hpp"
 
 #include <algorithm>

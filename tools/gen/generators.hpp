@@ -10,7 +10,7 @@
 // not by the standard library's distributions, whose output differs between libraries).
 #pragma once
 
-#include "modules/plc_input.hpp"
+#include "sharpmesh/modules/plc_input.hpp"
 
 #include <cstdint>
 #include <vector>

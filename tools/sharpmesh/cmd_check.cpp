@@ -1,11 +1,11 @@
 // `sharpmesh check INPUT PREFIX`: validates a mesh from its files alone against its input
 // (io/mesh_check.hpp; docs/check.md). Exit 0 when the mesh triangulates the convex hull,
 // is Delaunay and conforms to the input; 1 when not; 2 when a file cannot be read.
-#include "io/mesh_check.hpp"
-#include "io/read_input.hpp"
-#include "io/read_tetgen_mesh.hpp"
-#include "modules/log.hpp"
-#include "modules/plc.hpp"
+#include "sharpmesh/io/mesh_check.hpp"
+#include "sharpmesh/io/read_input.hpp"
+#include "sharpmesh/io/read_tetgen_mesh.hpp"
+#include "sharpmesh/modules/log.hpp"
+#include "sharpmesh/modules/plc.hpp"
 #include "tools/sharpmesh/commands.hpp"
 
 #include <array>

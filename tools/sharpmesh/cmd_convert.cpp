@@ -1,9 +1,9 @@
 // `sharpmesh convert`: reads any supported input, validates it as a PLC and writes the
 // .poly file that `sharpmesh mesh` would mesh.
-#include "io/read_input.hpp"
-#include "io/write_poly.hpp"
-#include "modules/log.hpp"
-#include "modules/plc.hpp"
+#include "sharpmesh/io/read_input.hpp"
+#include "sharpmesh/io/write_poly.hpp"
+#include "sharpmesh/modules/log.hpp"
+#include "sharpmesh/modules/plc.hpp"
 #include "tools/sharpmesh/commands.hpp"
 
 #include <memory>

@@ -1,7 +1,7 @@
 // `sharpmesh gen`: writes the example inputs of the paper's Section 5 as .poly files.
-#include "io/write_poly.hpp"
-#include "modules/log.hpp"
-#include "modules/plc.hpp"
+#include "sharpmesh/io/write_poly.hpp"
+#include "sharpmesh/modules/log.hpp"
+#include "sharpmesh/modules/plc.hpp"
 #include "tools/gen/generators.hpp"
 #include "tools/sharpmesh/commands.hpp"
 

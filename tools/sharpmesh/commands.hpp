@@ -9,7 +9,7 @@
 // or an output file that cannot be written.
 #pragma once
 
-#include "modules/plc.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
 #include <CLI/CLI.hpp>
 

@@ -1,6 +1,6 @@
 // sharpmesh: the command line tool (docs/tool.md is its reference).
-#include "modules/errors.hpp"
-#include "modules/log.hpp"
+#include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/log.hpp"
 #include "tools/sharpmesh/commands.hpp"
 
 #include <CLI/CLI.hpp>

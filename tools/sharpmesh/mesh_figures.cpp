@@ -1,7 +1,7 @@
 #include "tools/sharpmesh/mesh_figures.hpp"
 
-#include "kernels/constructions.hpp"
-#include "modules/log.hpp"
+#include "sharpmesh/kernels/constructions.hpp"
+#include "sharpmesh/modules/log.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -4,10 +4,10 @@
 // written, and the vertex count after each stage.
 #pragma once
 
-#include "io/svg_figures.hpp"
-#include "io/tet_mesh.hpp"
-#include "modules/mesh_store.hpp"
-#include "modules/stage.hpp"
+#include "sharpmesh/io/svg_figures.hpp"
+#include "sharpmesh/io/tet_mesh.hpp"
+#include "sharpmesh/modules/mesh_store.hpp"
+#include "sharpmesh/modules/stage.hpp"
 
 #include <map>
 #include <span>

@@ -3,7 +3,7 @@
 // exact for all finite double coordinates. Triangles must be non-degenerate.
 #pragma once
 
-#include "kernels/predicates.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 
 #include <Eigen/Core>
 

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "kernels/face_triangulation.hpp"
-#include "kernels/predicates.hpp"
+#include "sharpmesh/kernels/face_triangulation.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 
 namespace sharpmesh::detail::ft {
 

@@ -9,7 +9,7 @@
 // arrangement by flood fill across unconstrained edges.
 #pragma once
 
-#include "modules/plc.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
 #include <array>
 #include <optional>

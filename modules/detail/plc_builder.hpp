@@ -2,7 +2,7 @@
 // and plc_angles.cpp).
 #pragma once
 
-#include "modules/plc.hpp"
+#include "sharpmesh/modules/plc.hpp"
 
 namespace sharpmesh {
 

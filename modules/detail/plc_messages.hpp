@@ -2,7 +2,7 @@
 // 0-based ids as in PlcInput, plus the source line where the input knows it.
 #pragma once
 
-#include "modules/plc_input.hpp"
+#include "sharpmesh/modules/plc_input.hpp"
 
 #include <Eigen/Core>
 

@@ -2,7 +2,7 @@
 // ASCII .stl, Medit .mesh). Every failure is an InputError naming the file and the line.
 #pragma once
 
-#include "modules/errors.hpp"
+#include "sharpmesh/modules/errors.hpp"
 
 #include <cstddef>
 #include <cstdint>
