@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -63,11 +64,46 @@ struct WheelShape {
 
 std::uint32_t as_id(std::size_t i) { return static_cast<std::uint32_t>(i); }
 
-void add_facet(PlcInput& input, std::vector<std::uint32_t> polygon) {
+// A facet with outer polygon `polygon`, then `extra` polygons (a hole loop, or two
+// vertices: a segment inside the facet) and hole points.
+void add_facet(PlcInput& input, std::vector<std::uint32_t> polygon,
+               std::vector<std::vector<std::uint32_t>> extra = {}, std::vector<Point> holes = {}) {
   PlcInput::Facet facet;
   facet.polygons.push_back(std::move(polygon));
+  for (auto& p : extra) facet.polygons.push_back(std::move(p));
+  facet.holes = std::move(holes);
   facet.marker = static_cast<int>(input.facets.size()) + 1;
   input.facets.push_back(std::move(facet));
+}
+
+// Degrees to radians as degrees * (pi / 180), the factor rounded first (degrees * pi / 180
+// differs in the last bit for some angles): so the generated inputs keep the bits of the
+// inputs the tests' mesh results were first recorded on.
+double radians(double degrees) { return degrees * (std::numbers::pi / 180); }
+
+std::string format_number(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+// The axis-aligned box [lo, hi]: its 8 corners (corner i has x = hi.x if bit 2 of i is
+// set, y = hi.y if bit 1, z = hi.z if bit 0) and its 6 faces, in the order z = lo.z,
+// z = hi.z, y = lo.y, y = hi.y, x = lo.x, x = hi.x. Returns the index of its first facet.
+std::size_t append_box(PlcInput& input, const Point& lo, const Point& hi) {
+  const std::uint32_t b = as_id(input.points.size());
+  for (int i = 0; i < 8; ++i) {
+    input.points.emplace_back((i & 4) != 0 ? hi.x() : lo.x(), (i & 2) != 0 ? hi.y() : lo.y(),
+                              (i & 1) != 0 ? hi.z() : lo.z());
+  }
+  const std::size_t first = input.facets.size();
+  add_facet(input, {b + 0, b + 4, b + 6, b + 2});
+  add_facet(input, {b + 1, b + 5, b + 7, b + 3});
+  add_facet(input, {b + 0, b + 4, b + 5, b + 1});
+  add_facet(input, {b + 2, b + 6, b + 7, b + 3});
+  add_facet(input, {b + 0, b + 2, b + 3, b + 1});
+  add_facet(input, {b + 4, b + 6, b + 7, b + 5});
+  return first;
 }
 
 // The wheel's vertices, in the documented order (hub start, hub end, spokes, base).
@@ -242,6 +278,221 @@ PlcInput multiwheel(const MultiwheelOptions& options) {
     append_wheel(input, p.shape);
   }
   return input;
+}
+
+// ---- Controls and hard sharp cases -------------------------------------------------
+
+PlcInput cube() {
+  PlcInput input;
+  input.source = "gen:cube";
+  append_box(input, Point(0, 0, 0), Point(1, 1, 1));
+  return input;
+}
+
+PlcInput nested_cubes() {
+  PlcInput input;
+  input.source = "gen:nested_cubes";
+  append_box(input, Point(0, 0, 0), Point(2, 2, 2));
+  append_box(input, Point(0.5, 0.5, 0.5), Point(1.5, 1.5, 1.5));
+  return input;
+}
+
+PlcInput tjunction() {
+  PlcInput input;
+  input.source = "gen:tjunction";
+  // The hanging rectangle first: its top edge 0-1 lies in the cube's top face.
+  input.points = {{0.5, 0.25, 1}, {0.5, 0.75, 1}, {0.5, 0.75, 0.3}, {0.5, 0.25, 0.3}};
+  const std::size_t box = append_box(input, Point(0, 0, 0), Point(1, 1, 1));
+  input.facets[box + 1].polygons.push_back({0, 1});  // the top face holds the T's edge
+  add_facet(input, {0, 1, 2, 3});
+  return input;
+}
+
+PlcInput needle(double angle_degrees) {
+  if (!(angle_degrees > 0 && angle_degrees < 180)) {
+    throw std::invalid_argument("needle: the angle must be in (0, 180) degrees, got " +
+                                format_number(angle_degrees));
+  }
+  const double a = radians(angle_degrees);
+  PlcInput input;
+  input.source = "gen:needle(angle=" + format_number(angle_degrees) + ")";
+  input.points = {{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, {0.5, std::cos(a), std::sin(a)}};
+  add_facet(input, {0, 1, 2});
+  add_facet(input, {0, 1, 3});
+  add_facet(input, {0, 2, 3});
+  add_facet(input, {1, 2, 3});
+  return input;
+}
+
+PlcInput fan(int count, double angle_degrees) {
+  if (count < 1) {
+    throw std::invalid_argument("fan: count must be at least 1, got " + std::to_string(count));
+  }
+  // Triangle k's half-plane is at azimuth k*angle: the count half-planes are distinct and
+  // adjacent ones `angle` apart only if they fit in one turn.
+  if (!(angle_degrees > 0 && angle_degrees * count <= 360)) {
+    throw std::invalid_argument("fan: the angle must be in (0, 360/count] = (0, " +
+                                format_number(360.0 / count) + "] degrees, got " +
+                                format_number(angle_degrees));
+  }
+  constexpr double kPolarP = 60, kPolarQ = 90;  // polar angles of p_k and q_k, degrees
+  PlcInput input;
+  input.source =
+      "gen:fan(count=" + std::to_string(count) + ",angle=" + format_number(angle_degrees) + ")";
+  input.points.emplace_back(0, 0, 0);
+  for (int k = 0; k < count; ++k) {
+    const double phi = radians(k * angle_degrees);
+    for (double polar : {kPolarP, kPolarQ}) {
+      const double theta = radians(polar);
+      input.points.emplace_back(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                                std::cos(theta));
+    }
+    const std::uint32_t p = as_id(1 + 2 * static_cast<std::size_t>(k));
+    add_facet(input, {0, p, p + 1});
+  }
+  return input;
+}
+
+PlcInput comb(int plates, double gap) {
+  if (plates < 1) {
+    throw std::invalid_argument("comb: plates must be at least 1, got " + std::to_string(plates));
+  }
+  // The plates' bottom edges must lie strictly inside the unit base.
+  if (!(gap > 0 && (plates - 1) * gap < 1)) {
+    throw std::invalid_argument("comb: the gap must be in (0, 1/(plates-1)), got " +
+                                format_number(gap) + " for " + std::to_string(plates) + " plates");
+  }
+  PlcInput input;
+  input.source = "gen:comb(plates=" + std::to_string(plates) + ",gap=" + format_number(gap) + ")";
+  input.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  std::vector<std::vector<std::uint32_t>> bottom_edges;
+  for (int k = 0; k < plates; ++k) {
+    const double x = 0.5 + (k - (plates - 1) / 2.0) * gap;
+    const std::uint32_t p = as_id(input.points.size());
+    input.points.emplace_back(x, 0.25, 0);
+    input.points.emplace_back(x, 0.75, 0);
+    input.points.emplace_back(x, 0.75, 0.4);
+    input.points.emplace_back(x, 0.25, 0.4);
+    add_facet(input, {p, p + 1, p + 2, p + 3});
+    bottom_edges.push_back({p, p + 1});
+  }
+  add_facet(input, {0, 1, 2, 3}, std::move(bottom_edges));
+  return input;
+}
+
+PlcInput cube_slit(double angle_degrees) {
+  // The slit's far edge is at x = 0.3 + 0.5 cos(angle): inside the cube (x > 0) below
+  // acos(-0.6) = 126.87 degrees.
+  const double a = radians(angle_degrees);
+  if (!(angle_degrees > 0 && angle_degrees < 180 && 0.3 + 0.5 * std::cos(a) > 0)) {
+    throw std::invalid_argument("cube_slit: the angle must be in (0, " +
+                                format_number(std::acos(-0.6) * 180 / std::numbers::pi) +
+                                ") degrees (the slit must stay inside the cube), got " +
+                                format_number(angle_degrees));
+  }
+  PlcInput input;
+  input.source = "gen:cube_slit(angle=" + format_number(angle_degrees) + ")";
+  const double x = 0.3 + 0.5 * std::cos(a), z = 0.5 * std::sin(a);
+  // The slit first: its hinge 0-1 lies in the cube's bottom face.
+  input.points = {{0.3, 0.2, 0}, {0.3, 0.8, 0}, {x, 0.8, z}, {x, 0.2, z}};
+  const std::size_t box = append_box(input, Point(0, 0, 0), Point(1, 1, 1));
+  input.facets[box].polygons.push_back({0, 1});  // the bottom face holds the hinge
+  add_facet(input, {0, 1, 2, 3});
+  return input;
+}
+
+PlcInput cone(int sides) {
+  if (sides < 3) {
+    throw std::invalid_argument("cone: sides must be at least 3, got " + std::to_string(sides));
+  }
+  PlcInput input;
+  input.source = "gen:cone(sides=" + std::to_string(sides) + ")";
+  input.points.emplace_back(0, 0, 1);  // the apex
+  std::vector<std::uint32_t> base;
+  for (int k = 0; k < sides; ++k) {
+    const double a = 2 * std::numbers::pi * k / sides;
+    input.points.emplace_back(0.5 * std::cos(a), 0.5 * std::sin(a), 0);
+    base.push_back(as_id(1 + static_cast<std::size_t>(k)));
+  }
+  add_facet(input, base);
+  for (int k = 0; k < sides; ++k) {
+    add_facet(input, {base[static_cast<std::size_t>(k)],
+                      base[static_cast<std::size_t>((k + 1) % sides)], 0});
+  }
+  return input;
+}
+
+PlcInput coplanar_squares(double gap) {
+  if (!(gap > 0 && std::isfinite(gap))) {
+    throw std::invalid_argument("coplanar_squares: the gap must be positive, got " +
+                                format_number(gap));
+  }
+  PlcInput input;
+  input.source = "gen:coplanar_squares(gap=" + format_number(gap) + ")";
+  input.points = {{0, 0, 0},         {1, 0, 0},         {1, 1, 0},         {0, 1, 0},
+                  {0.25, 0.25, gap}, {1.25, 0.25, gap}, {1.25, 1.25, gap}, {0.25, 1.25, gap}};
+  add_facet(input, {0, 1, 2, 3});
+  add_facet(input, {4, 5, 6, 7});
+  return input;
+}
+
+PlcInput lshape_hole() {
+  PlcInput input;
+  input.source = "gen:lshape_hole";
+  input.points = {{0, 0, 0}, {2, 0, 0},       {2, 1, 0},       {1, 1, 0},       {1, 2, 0},
+                  {0, 2, 0}, {0.25, 0.25, 0}, {0.75, 0.25, 0}, {0.75, 0.75, 0}, {0.25, 0.75, 0}};
+  add_facet(input, {0, 1, 2, 3, 4, 5}, {{6, 7, 8, 9}}, {Point(0.5, 0.5, 0)});
+  return input;
+}
+
+// ---- By name ------------------------------------------------------------------------
+
+namespace {
+
+struct Example {
+  std::string_view name;
+  PlcInput (*make)();
+};
+
+// The named inputs with their parameters, in the order of example_names().
+constexpr Example kExamples[] = {
+    {"pyramid", [] { return pyramid(); }},
+    {"cube", [] { return cube(); }},
+    {"nested_cubes", [] { return nested_cubes(); }},
+    {"tjunction", [] { return tjunction(); }},
+    {"needle", [] { return needle(1); }},
+    {"fan", [] { return fan(10, 3); }},
+    {"comb", [] { return comb(8, 0.01); }},
+    {"cube_slit2deg", [] { return cube_slit(2); }},
+    {"cone", [] { return cone(64); }},
+    {"coplanar_squares_1e-2", [] { return coplanar_squares(1e-2); }},
+    {"coplanar_squares_1e-3", [] { return coplanar_squares(1e-3); }},
+    {"lshape_hole", [] { return lshape_hole(); }},
+    {"wheel12", [] { return wheel({.spokes = 12, .base = true}); }},
+    {"wheel20", [] { return wheel({.spokes = 20, .base = true}); }},
+    {"wheel20_nobase", [] { return wheel({.spokes = 20, .base = false}); }},
+    {"multiwheel", [] { return multiwheel(); }},
+    {"multiwheel_base", [] { return multiwheel({.bases = true}); }},
+};
+
+}  // namespace
+
+std::vector<std::string> example_names() {
+  std::vector<std::string> names;
+  for (const Example& e : kExamples) names.emplace_back(e.name);
+  return names;
+}
+
+PlcInput example(std::string_view name) {
+  for (const Example& e : kExamples) {
+    if (e.name != name) continue;
+    PlcInput input = e.make();
+    input.source = "gen:" + std::string(name);
+    return input;
+  }
+  std::string known;
+  for (const Example& e : kExamples) known += (known.empty() ? "" : ", ") + std::string(e.name);
+  throw std::invalid_argument("unknown example '" + std::string(name) + "' (known: " + known + ")");
 }
 
 }  // namespace sharpmesh::gen

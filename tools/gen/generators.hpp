@@ -1,6 +1,9 @@
 // Generators of the example inputs of Rand & Walkington (IMR 2008), Section 5: the
 // square pyramid (Figs. 8-9), the wheel of rectangular spokes beside a disjoint base face
-// (Figs. 10-12) and the complex of 100 wheels of Table 1 (Fig. 13).
+// (Figs. 10-12) and the complex of 100 wheels of Table 1 (Fig. 13); and of the controls
+// and hard sharp cases the tests and benchmarks mesh (cube, nested cubes, T-junction,
+// needle, fan, comb, slit cube, cone, coplanar squares, L-shape with a hole). Every
+// input the test suite meshes is made here, so a clone of the repository tests itself.
 //
 // Each returns a raw PlcInput (validate it with Plc::build). Facet markers are the 1-based
 // facet numbers. Vertex order within a wheel: hub start, hub end, then per spoke its outer
@@ -13,6 +16,8 @@
 #include "sharpmesh/modules/plc_input.hpp"
 
 #include <cstdint>
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace sharpmesh::gen {
@@ -69,5 +74,59 @@ inline constexpr int kMultiwheelMaxSpokes = 16;
 // [3, 16] summing to 678, with 3 and 16 both present (so the smallest dihedral angle of
 // the complex is 360/16 = 22.5 degrees), skewed towards few spokes.
 std::vector<int> multiwheel_spoke_counts(std::uint64_t seed);
+
+// ---- Controls and hard sharp cases -------------------------------------------------
+
+// Unit cube [0,1]^3: 8 vertices, 12 segments, 6 faces, all angles 90 degrees.
+PlcInput cube();
+
+// Cube [0,2]^3 containing the disjoint cube [0.5,1.5]^3: 16, 24, 12.
+PlcInput nested_cubes();
+
+// Unit cube plus the 0.5 x 0.7 rectangle in the plane x = 0.5, y in [0.25, 0.75],
+// z in [0.3, 1], hanging from the top face (its top edge is a segment inside the top
+// face: a T-junction at 90 degrees): 12, 16, 7.
+PlcInput tjunction();
+
+// Tetrahedron A(0,0,0) B(1,0,0) C(0.5,1,0) D(0.5, cos a, sin a): the faces ABC and ABD
+// meet at the dihedral angle a (degrees, default 1) along AB: 4, 6, 4.
+PlcInput needle(double angle_degrees = 1.0);
+
+// `count` triangles (apex, p_k, q_k) sharing only the apex (0,0,0): triangle k lies in the
+// half-plane through the z axis at azimuth k*angle, with p_k at polar angle 60 degrees
+// and q_k at 90 degrees, radius 1 (defaults: 10 triangles, 3 degrees apart).
+PlcInput fan(int count = 10, double angle_degrees = 3.0);
+
+// `plates` parallel rectangles (y in [0.25, 0.75], z in [0, 0.4]) in the planes
+// x = 0.5 + (k - (plates-1)/2) * gap, standing on the unit square base at z = 0 whose
+// facet holds their bottom edges as segments (defaults: 8 plates, gap 0.01).
+PlcInput comb(int plates = 8, double gap = 0.01);
+
+// Unit cube plus an internal 0.6 x 0.5 rectangle hinged on the segment x = 0.3,
+// y in [0.2, 0.8] inside the bottom face, rising at `angle_degrees` (default 2) from it.
+PlcInput cube_slit(double angle_degrees = 2.0);
+
+// Circular cone of radius 0.5 and height 1 over the z = 0 plane: `sides` apex triangles
+// and one `sides`-gon base (default 64).
+PlcInput cone(int sides = 64);
+
+// Two disjoint unit squares in parallel planes `gap` apart, the upper offset by
+// (0.25, 0.25): 8, 8, 2.
+PlcInput coplanar_squares(double gap);
+
+// One L-shaped facet in z = 0 (the square [0,2]^2 without the notch [1,2]x[1,2]) with a
+// square hole [0.25,0.75]^2 (and its hole point): 10 vertices, 10 segments, 1 face.
+PlcInput lshape_hole();
+
+// ---- By name ------------------------------------------------------------------------
+
+// The named inputs, as `sharpmesh gen NAME` writes them: pyramid, cube, nested_cubes,
+// tjunction, needle, fan, comb, cube_slit2deg, cone, coplanar_squares_1e-2,
+// coplanar_squares_1e-3, lshape_hole, wheel12, wheel20, wheel20_nobase, multiwheel,
+// multiwheel_base.
+std::vector<std::string> example_names();
+
+// The input called `name` (one of example_names()); std::invalid_argument otherwise.
+PlcInput example(std::string_view name);
 
 }  // namespace sharpmesh::gen
