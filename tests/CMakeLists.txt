@@ -8,14 +8,31 @@ add_library(sharpmesh_test_gmp INTERFACE)
 target_include_directories(sharpmesh_test_gmp INTERFACE ${GMPXX_INCLUDE_DIR})
 target_link_libraries(sharpmesh_test_gmp INTERFACE ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 
-add_library(sharpmesh_test_main STATIC test_main.cpp)
-target_link_libraries(sharpmesh_test_main PUBLIC doctest::doctest)
+# Where the third-party test corpus lives (a directory holding real/): optional. The
+# default is ../shared/corpus beside the checkout where it exists. The test cases that need
+# it (doctest suite "needs:corpus") are reported as skipped where it is absent.
+if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/corpus/real")
+  get_filename_component(_corpus_default "${PROJECT_SOURCE_DIR}/../shared/corpus" ABSOLUTE)
+else()
+  set(_corpus_default "")
+endif()
+set(SHARPMESH_CORPUS_DIR "${_corpus_default}" CACHE PATH
+    "Third-party test corpus (a directory holding real/); empty: those tests are skipped")
 
-# Where the shared test corpus lives (../shared/corpus beside the checkout).
-set(SHARPMESH_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus" CACHE PATH "Test corpus")
+# The test main (skips the needs:<resource> runs whose resource is missing) and the test
+# inputs (tests/test_inputs.hpp: generated inputs, corpus paths, optional resources).
+add_library(sharpmesh_test_main STATIC test_main.cpp test_inputs.cpp)
+target_link_libraries(sharpmesh_test_main PUBLIC doctest::doctest sharpmesh::sharpmesh sharpmesh_gen)
+target_include_directories(sharpmesh_test_main PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sharpmesh_test_main PRIVATE SHARPMESH_CORPUS_DIR="${SHARPMESH_CORPUS_DIR}")
+sharpmesh_warnings(sharpmesh_test_main)
 
 # One executable per test file, mirroring the source tree:
 # tests/kernels/predicates.test.cpp -> test_kernels_predicates, ctest name kernels/predicates.
+# Test cases in a doctest suite "needs:<resource>" (corpus, gmsh, meshio, vtk, tetgen) run
+# as their own ctest test, <name>/needs:<resource>, which the test main ends with exit
+# code 77 (reported as skipped) where the resource is missing; the plain <name> test runs
+# every other case.
 file(GLOB_RECURSE _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.test.cpp)
 foreach(_t ${_tests})
   file(RELATIVE_PATH _rel ${CMAKE_CURRENT_SOURCE_DIR} ${_t})
@@ -23,15 +40,11 @@ foreach(_t ${_tests})
   string(REPLACE "/" "_" _exe "test_${_name}")
   add_executable(${_exe} ${_t})
   target_link_libraries(${_exe} PRIVATE sharpmesh_test_main sharpmesh::sharpmesh sharpmesh_test_gmp)
-  target_include_directories(${_exe} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${_exe} PRIVATE
     SHARPMESH_CORPUS_DIR="${SHARPMESH_CORPUS_DIR}"
     SHARPMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SHARPMESH_BINARY_DIR="${PROJECT_BINARY_DIR}")
   sharpmesh_warnings(${_exe})
-  if(TARGET sharpmesh_gen AND _name MATCHES "^tools/")
-    target_link_libraries(${_exe} PRIVATE sharpmesh_gen)
-  endif()
   # Only the tool's own tests run the built executable (so a broken tool never blocks
   # building the unit tests of the libraries).
   if(TARGET sharpmesh_tool AND _name MATCHES "^tools/")
@@ -43,8 +56,20 @@ foreach(_t ${_tests})
     add_dependencies(${_exe} sharpmesh_bench)
     target_compile_definitions(${_exe} PRIVATE SHARPMESH_BENCH="$<TARGET_FILE:sharpmesh_bench>")
   endif()
-  add_test(NAME ${_name} COMMAND ${_exe})
+  file(READ ${_t} _text)
+  string(REGEX MATCHALL "\"needs:[a-z0-9_]+\"" _suites "${_text}")
+  set(_needs "")
+  foreach(_s ${_suites})
+    string(REGEX REPLACE ".*needs:([a-z0-9_]+).*" "\\1" _r "${_s}")
+    list(APPEND _needs ${_r})
+  endforeach()
+  list(REMOVE_DUPLICATES _needs)
+  add_test(NAME ${_name} COMMAND ${_exe} --test-suite-exclude=needs:*)
   set_tests_properties(${_name} PROPERTIES TIMEOUT 600)
+  foreach(_r ${_needs})
+    add_test(NAME ${_name}/needs:${_r} COMMAND ${_exe} --test-suite=needs:${_r})
+    set_tests_properties(${_name}/needs:${_r} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+  endforeach()
 endforeach()
 
 # The installed package works for a separate project (find_package + target_link_libraries).

@@ -1,12 +1,3 @@
-# Generators of the paper's example inputs (used by the tool and the tests).
-file(GLOB _gen_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gen/*.cpp)
-if(_gen_src)
-  add_library(sharpmesh_gen STATIC ${_gen_src})
-  target_include_directories(sharpmesh_gen PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(sharpmesh_gen PUBLIC sharpmesh::sharpmesh)
-  sharpmesh_warnings(sharpmesh_gen)
-endif()
-
 # The sharpmesh command line tool.
 find_package(CLI11 REQUIRED)
 file(GLOB _tool_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sharpmesh/*.cpp)

@@ -1,11 +1,14 @@
 // The written files open in the tools people load them into: gmsh (-check, on .msh and
 // .mesh), meshio (all four formats: counts, data, exact coordinates, positive volumes),
 // TetGen (-r reconstructs the mesh from .node/.ele/.face/.edge) and VTK's XML reader (what
-// ParaView uses). A tool that is not installed is reported and its case checks nothing
-// else; tools/install-deps.sh installs gmsh, meshio and tetgen.
+// ParaView uses). Each case is in the doctest suite needs:<tool>, reported as skipped by
+// ctest where the tool is missing (tests/test_inputs.hpp); tools/install-deps.sh installs
+// them all.
 #include "sharpmesh/io/write_mesh.hpp"
 
 #include "tests/io/writer_fixture.hpp"
+
+#include "tests/test_inputs.hpp"
 
 #include <doctest/doctest.h>
 #include <sys/wait.h>
@@ -17,6 +20,7 @@
 #include <sstream>
 
 using namespace writer_test;
+using sharpmesh::test::python_with;
 using sharpmesh::TetMesh;
 
 namespace {
@@ -26,18 +30,6 @@ int run(const std::string& command, const std::string& out, const std::string& e
   const std::string full = command + " >'" + out + "' 2>'" + err + "' </dev/null";
   const int status = std::system(full.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-bool succeeds(const std::string& command) {
-  return std::system((command + " >/dev/null 2>&1 </dev/null").c_str()) == 0;
-}
-
-// The first Python that can import `module` (Debian's python3-* packages live in the
-// system interpreter, which another python3 on PATH may hide).
-std::optional<std::string> python_with(const std::string& module) {
-  for (std::string py : {"python3", "/usr/bin/python3"})
-    if (succeeds(py + " -c 'import " + module + "'")) return py;
-  return std::nullopt;
 }
 
 // The test mesh with its isolated point at an ordinary position (gmsh's duplicate-node
@@ -64,11 +56,7 @@ std::vector<std::string> error_lines(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("gmsh -check accepts the .msh and the .mesh file") {
-  if (!succeeds("command -v gmsh")) {
-    MESSAGE("gmsh is not installed (apt-get install gmsh): skipped");
-    return;
-  }
+TEST_CASE("gmsh -check accepts the .msh and the .mesh file" * doctest::test_suite("needs:gmsh")) {
   Written w;
   for (const std::string name : {"m.msh", "m.mesh"}) {
     CAPTURE(name);
@@ -89,12 +77,10 @@ TEST_CASE("gmsh -check accepts the .msh and the .mesh file") {
   }
 }
 
-TEST_CASE("meshio reads all four formats: counts, markers, exact coordinates, positive volumes") {
+TEST_CASE("meshio reads all four formats: counts, markers, exact coordinates, positive volumes"
+          * doctest::test_suite("needs:meshio")) {
   const auto py = python_with("meshio");
-  if (!py) {
-    MESSAGE("Python's meshio is not installed (apt-get install python3-meshio): skipped");
-    return;
-  }
+  REQUIRE(py);
   Written w;
   const std::string script = R"PY(
 import sys, meshio, numpy as np
@@ -189,11 +175,8 @@ print("msh-names", " ".join(sorted(g.field_data.keys())))
   CHECK(std::find(names.begin(), names.end(), "segment_11") != names.end());
 }
 
-TEST_CASE("TetGen reconstructs the mesh from .node/.ele/.face/.edge (tetgen -r)") {
-  if (!succeeds("command -v tetgen")) {
-    MESSAGE("tetgen is not installed (apt-get install tetgen): skipped");
-    return;
-  }
+TEST_CASE("TetGen reconstructs the mesh from .node/.ele/.face/.edge (tetgen -r)"
+          * doctest::test_suite("needs:tetgen")) {
   Written w;
   const int rc = run("cd '" + w.dir.path().string() + "' && tetgen -rNEF m", w.dir / "tg.out", w.dir / "tg.err");
   const std::string log = read_file(w.dir / "tg.out") + read_file(w.dir / "tg.err");
@@ -204,12 +187,10 @@ TEST_CASE("TetGen reconstructs the mesh from .node/.ele/.face/.edge (tetgen -r)"
     CHECK(log.find(f) != std::string::npos);
 }
 
-TEST_CASE("VTK's XML reader (ParaView's) reads the .vtu: counts, cell type, arrays, positive volumes") {
+TEST_CASE("VTK's XML reader (ParaView's) reads the .vtu: counts, cell type, arrays, positive volumes"
+          * doctest::test_suite("needs:vtk")) {
   const auto py = python_with("vtk");
-  if (!py) {
-    MESSAGE("Python's vtk is not installed (apt-get install python3-vtk9): skipped");
-    return;
-  }
+  REQUIRE(py);
   Written w;
   const std::string script = R"PY(
 import sys, vtk

@@ -10,6 +10,8 @@
 #include "tests/io/check_fixture.hpp"
 
 #include <Eigen/Geometry>
+#include "tests/test_inputs.hpp"
+
 #include <doctest/doctest.h>
 #include <unistd.h>
 
@@ -434,41 +436,39 @@ TEST_CASE("options out of range are refused") {
 
 namespace {
 
-// Runs `tetgen SWITCHES` on a corpus input in a scratch directory and reads the result.
-bool run_tetgen(const std::string& input, const std::string& switches, TetgenMesh& out, Plc& plc) {
-  if (std::system("command -v tetgen >/dev/null 2>&1") != 0) return false;
+// Runs `tetgen SWITCHES` on generated input `name` in a scratch directory and reads the
+// result.
+void run_tetgen(const std::string& name, const std::string& switches, TetgenMesh& out, Plc& plc) {
+  const std::string input = name + ".poly";
   const auto dir = std::filesystem::temp_directory_path() /
                    ("sharpmesh-mesh-check-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  const std::string corpus = std::string(SHARPMESH_CORPUS_DIR) + "/generated/" + input;
-  std::filesystem::copy_file(corpus, dir / input, std::filesystem::copy_options::overwrite_existing);
+  const std::string file = sharpmesh::test::input_file(name);
+  std::filesystem::copy_file(file, dir / input, std::filesystem::copy_options::overwrite_existing);
   const std::string cmd = "cd '" + dir.string() + "' && tetgen " + switches + " " + input + " >/dev/null 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);
   const std::string stem = input.substr(0, input.rfind('.'));
   out = read_tetgen_mesh((dir / (stem + ".1")).string());
-  plc = build(read_input(corpus));
+  plc = build(read_input(file));
   std::filesystem::remove_all(dir);
-  return true;
 }
 
 }  // namespace
 
-TEST_CASE("TetGen's own output (tetgen -pq, -pqa): (a) and (c) pass") {
+TEST_CASE("TetGen's own output (tetgen -pq, -pqa): (a) and (c) pass"
+          * doctest::test_suite("needs:tetgen")) {
   struct Case {
     const char* input;
     const char* switches;
   };
-  for (const Case c : {Case{"cube.poly", "-pq"}, Case{"pyramid.poly", "-pq"},
-                       Case{"cube.poly", "-pqa0.01"}, Case{"pyramid.poly", "-pqa0.005"},
-                       Case{"nested_cubes.poly", "-pq"}, Case{"tjunction.poly", "-pqa0.01"},
-                       Case{"cube.poly", "-pqO0a0.01"}, Case{"pyramid.poly", "-pqO0a0.005"},
-                       Case{"nested_cubes.poly", "-pqO0"}}) {
+  for (const Case c : {Case{"cube", "-pq"}, Case{"pyramid", "-pq"},
+                       Case{"cube", "-pqa0.01"}, Case{"pyramid", "-pqa0.005"},
+                       Case{"nested_cubes", "-pq"}, Case{"tjunction", "-pqa0.01"},
+                       Case{"cube", "-pqO0a0.01"}, Case{"pyramid", "-pqO0a0.005"},
+                       Case{"nested_cubes", "-pqO0"}}) {
     TetgenMesh tg;
     Plc plc = cube_with_square();
-    if (!run_tetgen(c.input, c.switches, tg, plc)) {
-      MESSAGE("tetgen not installed; skipped");
-      return;
-    }
+    run_tetgen(c.input, c.switches, tg, plc);
     CheckOptions o;
     o.id_base = tg.index_base;
     const CheckReport r = check_mesh(plc, tg.mesh, o);

@@ -4,6 +4,8 @@
 #include "sharpmesh/kernels/predicates.hpp"
 #include "sharpmesh/modules/errors.hpp"
 
+#include "tests/test_inputs.hpp"
+
 #include <doctest/doctest.h>
 
 #include <Eigen/Geometry>
@@ -21,7 +23,8 @@ using P = PlcInput::Point;
 
 namespace {
 
-const std::string kReal = std::string(SHARPMESH_CORPUS_DIR) + "/real/";
+// A third-party surface of the corpus (only in needs:corpus test cases).
+std::string real(const std::string& file) { return sharpmesh::test::corpus_path("real/" + file); }
 
 bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
@@ -256,7 +259,8 @@ int orient(const P& a, const P& b, const P& c, const P& d) {
 
 }  // namespace
 
-TEST_CASE("every real surface of the corpus reads with the counts of SOURCES.md") {
+TEST_CASE("every real surface of the corpus reads with the counts of SOURCES.md"
+          * doctest::test_suite("needs:corpus")) {
   struct Case {
     const char* file;
     std::size_t faces;
@@ -268,7 +272,7 @@ TEST_CASE("every real surface of the corpus reads with the counts of SOURCES.md"
                        Case{"520644.stl", 7834, 3919}, Case{"472042.stl", 3632, 1814},
                        Case{"Offset2.obj", 1116, 648}, Case{"c22.mesh", 316, 160}}) {
     CAPTURE(c.file);
-    const std::string path = kReal + c.file;
+    const std::string path = real(c.file);
     SurfaceStats plain;
     const PlcInput in = read_surface(path, format_of(path), merge(false), &plain);
     CHECK(in.source == path);
@@ -311,15 +315,19 @@ TEST_CASE("every real surface of the corpus reads with the counts of SOURCES.md"
     }
   }
   // The Schönhardt prism's winding is inconsistent; it must not matter.
-  const PlcInput s = read_input(kReal + "schonhardt.off");
+  const PlcInput s = read_input(real("schonhardt.off"));
   CHECK(s.facets.size() == 8);
   CHECK(s.points.size() == 6);
 }
 
-TEST_CASE("binary STL whose header begins with 'solid' is read as binary") {
-  const PlcInput lever = read_input(kReal + "lever.stl", merge(false));
+TEST_CASE("a real binary STL whose header begins with 'solid' is read as binary"
+          * doctest::test_suite("needs:corpus")) {
+  const PlcInput lever = read_input(real("lever.stl"), merge(false));
   CHECK(lever.points.size() == 377);
   CHECK(lever.facets.size() + 0 <= 774);
+}
+
+TEST_CASE("binary STL whose header begins with 'solid' is read as binary") {
   const std::string data = binary_stl("solid trap facet endsolid",
                                       {{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}},
                                        {{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}}}});
@@ -548,9 +556,12 @@ TEST_CASE("Medit .mesh: Triangles and Quadrilaterals with references; other sect
   CHECK(in.facets[0].polygons[0] == std::vector<std::uint32_t>{0, 1, 2, 3});
   CHECK(in.facets[1].marker == 4);
   CHECK(in.facets[1].line == 19);
-  // c22.mesh: surface references 1..7 become facet markers.
+}
+
+TEST_CASE("Medit .mesh: c22.mesh's surface references 1..7 become facet markers"
+          * doctest::test_suite("needs:corpus")) {
   std::set<int> markers;
-  for (const auto& f : read_input(kReal + "c22.mesh").facets) markers.insert(f.marker);
+  for (const auto& f : read_input(real("c22.mesh")).facets) markers.insert(f.marker);
   CHECK(markers == std::set<int>{1, 2, 3, 4, 5, 6, 7});
 }
 

@@ -2,6 +2,9 @@
 
 #include "sharpmesh/modules/errors.hpp"
 
+#include "tests/test_inputs.hpp"
+#include "tools/gen/generators.hpp"
+
 #include <doctest/doctest.h>
 
 #include <filesystem>
@@ -14,7 +17,8 @@ using namespace sharpmesh;
 
 namespace {
 
-const std::string kCorpus = SHARPMESH_CORPUS_DIR;
+// A third-party input of the corpus (only in needs:corpus test cases).
+std::string real(const std::string& file) { return sharpmesh::test::corpus_path("real/" + file); }
 
 std::size_t count_polygons(const PlcInput& in) {
   std::size_t n = 0;
@@ -78,8 +82,8 @@ const char* kCube1 = R"(# unit cube, 1-based
 
 }  // namespace
 
-TEST_CASE("every generated .poly of the corpus reads with the documented counts") {
-  // From generated/README.md: vertices and faces (= facets) per file.
+TEST_CASE("every generated input, written as .poly, reads with its counts") {
+  // Vertices and faces (= facets) of each generated input (tools/gen/generators.hpp).
   const std::map<std::string, std::pair<std::size_t, std::size_t>> expected = {
       {"pyramid", {5, 5}},       {"wheel20", {46, 21}},
       {"multiwheel", {1556, 678}}, {"needle", {4, 4}},
@@ -92,16 +96,15 @@ TEST_CASE("every generated .poly of the corpus reads with the documented counts"
       {"coplanar_squares_1e-3", {8, 2}},
   };
   std::size_t seen = 0;
-  for (const auto& entry : fs::directory_iterator(kCorpus + "/generated")) {
-    if (entry.path().extension() != ".poly") continue;
-    const std::string stem = entry.path().stem().string();
+  for (const std::string& stem : sharpmesh::gen::example_names()) {
     CAPTURE(stem);
-    const PlcInput in = read_poly(entry.path().string());
+    const std::string path = sharpmesh::test::input_file(stem);
+    const PlcInput in = read_poly(path);
     REQUIRE(expected.count(stem) == 1);
     CHECK(in.points.size() == expected.at(stem).first);
     CHECK(in.facets.size() == expected.at(stem).second);
     CHECK(in.point_lines.size() == in.points.size());
-    CHECK(in.source == entry.path().string());
+    CHECK(in.source == path);
     for (const auto& f : in.facets) {
       CHECK(f.line > 0);
       for (const auto& poly : f.polygons) {
@@ -113,9 +116,10 @@ TEST_CASE("every generated .poly of the corpus reads with the documented counts"
   CHECK(seen == expected.size());
 }
 
-TEST_CASE("the real TetGen inputs read with the counts of SOURCES.md") {
+TEST_CASE("the real TetGen inputs read with the counts of SOURCES.md"
+          * doctest::test_suite("needs:corpus")) {
   SUBCASE("example.poly") {
-    const PlcInput in = read_poly(kCorpus + "/real/example.poly");
+    const PlcInput in = read_poly(real("example.poly"));
     CHECK(in.points.size() == 28);
     CHECK(in.facets.size() == 23);
     CHECK(count_polygons(in) == 24);
@@ -141,7 +145,7 @@ TEST_CASE("the real TetGen inputs read with the counts of SOURCES.md") {
     CHECK(in.point_lines[0] == 2);
   }
   SUBCASE("pittest1.poly") {
-    const PlcInput in = read_poly(kCorpus + "/real/pittest1.poly");
+    const PlcInput in = read_poly(real("pittest1.poly"));
     CHECK(in.points.size() == 416);
     CHECK(in.facets.size() == 422);
     CHECK(count_polygons(in) == 424);
@@ -157,7 +161,7 @@ TEST_CASE("the real TetGen inputs read with the counts of SOURCES.md") {
   for (const Smesh s : {Smesh{"spike-1-10.smesh", 11, 11}, Smesh{"wedge-1.smesh", 6, 5},
                         Smesh{"slit-1.smesh", 14, 13}}) {
     CAPTURE(s.file);
-    const PlcInput in = read_smesh(kCorpus + "/real/" + s.file);
+    const PlcInput in = read_smesh(real(s.file));
     CHECK(in.points.size() == s.points);
     CHECK(in.facets.size() == s.facets);
     CHECK(count_polygons(in) == s.facets);
@@ -165,7 +169,7 @@ TEST_CASE("the real TetGen inputs read with the counts of SOURCES.md") {
     CHECK(in.regions.empty());
   }
   // slit-1.smesh is 0-based with markers: "4 0 1 2 3 1" is the first facet, marker 1.
-  const PlcInput slit = read_smesh(kCorpus + "/real/slit-1.smesh");
+  const PlcInput slit = read_smesh(real("slit-1.smesh"));
   CHECK(slit.facets[0].polygons[0] == std::vector<std::uint32_t>{0, 1, 2, 3});
   CHECK(slit.facets[0].marker == 1);
   CHECK(slit.facets[7].polygons[0] == std::vector<std::uint32_t>{8, 10, 12});

@@ -7,6 +7,8 @@
 #include "sharpmesh/modules/errors.hpp"
 #include "tests/io/writer_fixture.hpp"
 
+#include "tests/test_inputs.hpp"
+
 #include <doctest/doctest.h>
 
 #include <cstdlib>
@@ -290,16 +292,12 @@ TEST_CASE("read_tetgen_mesh: files on disk, .face/.edge optional, missing .ele a
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("TetGen's own output reads (Debian tetgen, when installed)") {
-  if (std::system("command -v tetgen >/dev/null 2>&1") != 0) {
-    MESSAGE("tetgen not installed; skipped");
-    return;
-  }
+TEST_CASE("TetGen's own output reads (Debian tetgen)" * doctest::test_suite("needs:tetgen")) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("sharpmesh-read-tetgen-mesh-tg-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto poly = dir / "cube.poly";
-  std::filesystem::copy_file(std::string(SHARPMESH_CORPUS_DIR) + "/generated/cube.poly", poly);
+  std::filesystem::copy_file(sharpmesh::test::input_file("cube"), poly);
   const std::string cmd = "cd '" + dir.string() + "' && tetgen -pqa0.05 cube.poly >/dev/null 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);
   const TetgenMesh r = sharpmesh::read_tetgen_mesh((dir / "cube.1").string());

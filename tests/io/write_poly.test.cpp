@@ -6,6 +6,9 @@
 #include "sharpmesh/modules/errors.hpp"
 #include "sharpmesh/modules/plc.hpp"
 
+#include "tests/test_inputs.hpp"
+#include "tools/gen/generators.hpp"
+
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -21,7 +24,8 @@ using namespace sharpmesh;
 
 namespace {
 
-const std::string kCorpus = SHARPMESH_CORPUS_DIR;
+// A third-party input of the corpus (only in needs:corpus test cases).
+std::string real(const std::string& file) { return sharpmesh::test::corpus_path("real/" + file); }
 
 fs::path output_dir() {
   const fs::path dir = fs::path(SHARPMESH_BINARY_DIR) / "test-output" / "write_poly";
@@ -70,10 +74,9 @@ std::set<std::pair<Index, Index>> input_segments(const Plc& plc) {
 }
 
 // read -> build -> write_poly -> read -> build: the same points, segments and faces.
-void check_round_trip(const std::string& path, const ReadOptions& options = {}) {
-  CAPTURE(path);
-  const Plc first = Plc::build(read_input(path, options));
-  const fs::path out = output_dir() / (fs::path(path).stem().string() + ".roundtrip.poly");
+void check_round_trip(const Plc& first, const std::string& stem) {
+  CAPTURE(stem);
+  const fs::path out = output_dir() / (stem + ".roundtrip.poly");
   write_poly(first, out.string());
   const PlcInput reread = read_poly(out.string());
   const Plc second = Plc::build(reread);
@@ -106,38 +109,31 @@ void check_round_trip(const std::string& path, const ReadOptions& options = {}) 
 
 }
 
-}  // namespace
-
-TEST_CASE("round trip through write_poly of every corpus PLC that builds") {
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(kCorpus + "/generated")) {
-    if (e.path().extension() == ".poly") files.push_back(e.path().string());
-  }
-  for (const char* f : {"example.poly", "pittest1.poly", "spike-1-10.smesh", "wedge-1.smesh",
-                        "slit-1.smesh"}) {
-    files.push_back(kCorpus + "/real/" + f);
-  }
-  std::sort(files.begin(), files.end());
-  std::size_t built = 0;
-  for (const auto& path : files) {
-    try {
-      Plc::build(read_input(path));
-    } catch (const InputError& e) {
-      MESSAGE("not a valid PLC, skipped: " << e.what());
-      continue;
-    }
-    check_round_trip(path);
-    ++built;
-  }
-  // Every generated file is a valid PLC, and so are the TetGen examples.
-  CHECK(built >= 17 + 3);
+void check_round_trip(const std::string& path, const ReadOptions& options = {}) {
+  CAPTURE(path);
+  check_round_trip(Plc::build(read_input(path, options)), fs::path(path).stem().string());
 }
 
-TEST_CASE("round trip of merged surfaces (facets with hole loops)") {
+}  // namespace
+
+TEST_CASE("round trip through write_poly of every generated input") {
+  for (const std::string& name : gen::example_names())
+    check_round_trip(Plc::build(gen::example(name)), name);
+}
+
+TEST_CASE("round trip through write_poly of the real TetGen inputs"
+          * doctest::test_suite("needs:corpus")) {
+  for (const char* f : {"example.poly", "pittest1.poly", "spike-1-10.smesh", "wedge-1.smesh",
+                        "slit-1.smesh"})
+    check_round_trip(real(f));
+}
+
+TEST_CASE("round trip of merged surfaces (facets with hole loops)"
+          * doctest::test_suite("needs:corpus")) {
   std::set<std::string> built;
   for (const char* f : {"schonhardt.off", "step.off", "fandisk.off", "couplingdown.off", "hinge.stl",
                         "lever.stl", "520644.stl", "472042.stl", "Offset2.obj", "c22.mesh"}) {
-    const std::string path = kCorpus + "/real/" + f;
+    const std::string path = real(f);
     try {
       Plc::build(read_input(path));
     } catch (const InputError& e) {
@@ -154,7 +150,7 @@ TEST_CASE("round trip of merged surfaces (facets with hole loops)") {
 }
 
 TEST_CASE("write_poly writes 1-based nodes with 17 digits, no box, and hole points inside holes") {
-  const Plc plc = Plc::build(read_poly(kCorpus + "/generated/lshape_hole.poly"));
+  const Plc plc = Plc::build(gen::lshape_hole());
   std::ostringstream text;
   write_poly(plc, text);
   const std::string s = text.str();
@@ -172,7 +168,7 @@ TEST_CASE("write_poly writes 1-based nodes with 17 digits, no box, and hole poin
   CHECK(h.z() == 0);
 
   // 0.1 needs 17 digits to round-trip.
-  PlcInput in = read_poly(kCorpus + "/generated/cube.poly");
+  PlcInput in = gen::cube();
   for (auto& p : in.points) p = Vec3(0.1 * p.x(), p.y() / 3, p.z());  // still axis-aligned
   std::ostringstream cube;
   write_poly(Plc::build(in), cube);
@@ -180,11 +176,10 @@ TEST_CASE("write_poly writes 1-based nodes with 17 digits, no box, and hole poin
 }
 
 TEST_CASE("write_poly writes interior segments, isolated points and standalone segments") {
-  // comb.poly: the base facet carries 8 segments; tjunction and cube_slit2deg: a face
+  // comb: the base facet carries 8 segments; tjunction and cube_slit2deg: a face
   // hanging from another (an interior segment of it).
-  for (const char* f : {"comb.poly", "tjunction.poly", "cube_slit2deg.poly", "fan.poly"}) {
-    check_round_trip(kCorpus + "/generated/" + f);
-  }
+  for (const char* f : {"comb", "tjunction", "cube_slit2deg", "fan"})
+    check_round_trip(Plc::build(gen::example(f)), f);
   // A square facet with an isolated point inside, a standalone segment, and a point in
   // the volume.
   PlcInput in;
@@ -210,7 +205,7 @@ TEST_CASE("write_poly writes interior segments, isolated points and standalone s
 }
 
 TEST_CASE("a write_poly that cannot write leaves nothing behind") {
-  const Plc plc = Plc::build(read_poly(kCorpus + "/generated/cube.poly"));
+  const Plc plc = Plc::build(gen::cube());
   const fs::path dir = output_dir() / "no-such-dir";
   fs::remove_all(dir);
   CHECK_THROWS_AS(write_poly(plc, (dir / "x.poly").string()), std::system_error);

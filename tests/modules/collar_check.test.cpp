@@ -2,10 +2,10 @@
 // each property reported when a store is made to break it.
 #include "sharpmesh/modules/collar_check.hpp"
 
-#include "sharpmesh/io/read_input.hpp"
 #include "sharpmesh/kernels/face_triangulation.hpp"
 #include "sharpmesh/stages/default_pipeline.hpp"
 #include "sharpmesh/stages/stage2c_collar.hpp"
+#include "tools/gen/generators.hpp"
 
 #include <Eigen/Geometry>
 #include <doctest/doctest.h>
@@ -27,8 +27,7 @@ MeshOptions quiet() {
 
 // The pyramid through Step 2c (collar everywhere).
 Pipeline pyramid_2c() {
-  const Plc plc =
-      Plc::build(read_input(std::string(SHARPMESH_CORPUS_DIR) + "/generated/pyramid.poly"));
+  const Plc plc = Plc::build(gen::pyramid());
   const MeshOptions o = quiet();
   Pipeline p = make_default_pipeline(plc, o, "2b");
   p.add(make_stage2c(o.collar));

@@ -82,28 +82,35 @@ void check_face_meshes(const MeshStore& store) {
   CHECK_NOTHROW(fm.check(store));
 }
 
-}  // namespace
+// The runner checks the store's invariants after every stage (quiet_options:
+// check_invariants), which include FaceMeshes::check (is_valid: exact CDT, constraints,
+// classification); the independent check runs after Step 0 and after 2b.
 
-TEST_CASE("face meshes are valid and match the store after every stage") {
-  // The runner checks the store's invariants after every stage (quiet_options:
-  // check_invariants), which include FaceMeshes::check (is_valid: exact CDT, constraints,
-  // classification); the independent check runs after Step 0 and after 2b.
-  for (const std::string name :
-       {"generated/pyramid.poly", "generated/cube.poly", "generated/wheel12.poly",
-        "generated/lshape_hole.poly", "generated/coplanar_squares_1e-2.poly",
-        "generated/tjunction.poly", "real/example.poly"}) {
-    CAPTURE(name);
-    const Plc plc = load_plc(name);
-    for (const std::string until : {"0", "2b"}) {
-      CAPTURE(until);
-      Pipeline p = run_until(plc, until);
-      check_face_meshes(p.store());
-    }
+void check_face_meshes_after_stages(const std::string& name) {
+  CAPTURE(name);
+  const Plc plc = load_plc(name);
+  for (const std::string until : {"0", "2b"}) {
+    CAPTURE(until);
+    Pipeline p = run_until(plc, until);
+    check_face_meshes(p.store());
   }
 }
 
+}  // namespace
+
+TEST_CASE("face meshes are valid and match the store after every stage") {
+  for (const std::string name :
+       {"pyramid", "cube", "wheel12", "lshape_hole", "coplanar_squares_1e-2", "tjunction"})
+    check_face_meshes_after_stages(name);
+}
+
+TEST_CASE("face meshes are valid and match the store after every stage (real inputs)"
+          * doctest::test_suite("needs:corpus")) {
+  check_face_meshes_after_stages("real/example.poly");
+}
+
 TEST_CASE("face queries: incident triangles, position, owning face") {
-  const Plc plc = load_plc("generated/cube.poly");
+  const Plc plc = load_plc("cube");
   Pipeline p = run_until(plc, "2a");
   const MeshStore& store = p.store();
   const FaceMeshes& fm = store.face_meshes();

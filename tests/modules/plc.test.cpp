@@ -5,6 +5,8 @@
 #include "sharpmesh/io/read_tetgen.hpp"
 #include "sharpmesh/modules/errors.hpp"
 #include "tests/modules/plc_fixture.hpp"
+#include "tests/test_inputs.hpp"
+#include "tools/gen/generators.hpp"
 
 #include <doctest/doctest.h>
 
@@ -418,7 +420,7 @@ TEST_CASE("disjoint: a fan of 40 triangles on a hub vertex, plus strays") {
   check_disjoint_brute_force(plc);
 }
 
-TEST_CASE("corpus: counts of the generated inputs (corpus/generated/README.md)") {
+TEST_CASE("counts of the generated inputs (tools/gen/generators.hpp)") {
   struct Row {
     const char* file;
     Index vertices, segments, faces;
@@ -436,8 +438,7 @@ TEST_CASE("corpus: counts of the generated inputs (corpus/generated/README.md)")
   };
   for (const Row& r : rows) {
     CAPTURE(r.file);
-    const Plc plc = Plc::build(
-        read_poly(std::string(SHARPMESH_CORPUS_DIR) + "/generated/" + r.file + ".poly"));
+    const Plc plc = Plc::build(gen::example(r.file));
     Index segs = 0, faces = 0;
     for (const auto& s : plc.segments()) segs += !s.box;
     for (const auto& f : plc.faces()) faces += !f.box;
@@ -448,10 +449,11 @@ TEST_CASE("corpus: counts of the generated inputs (corpus/generated/README.md)")
   }
 }
 
-TEST_CASE("corpus: TetGen's example.poly and pittest1.poly (facet holes, nested polygons)") {
+TEST_CASE("corpus: TetGen's example.poly and pittest1.poly (facet holes, nested polygons)"
+          * doctest::test_suite("needs:corpus")) {
   for (const char* file : {"example.poly", "pittest1.poly"}) {
     CAPTURE(file);
-    const Plc plc = Plc::build(read_poly(std::string(SHARPMESH_CORPUS_DIR) + "/real/" + file));
+    const Plc plc = Plc::build(read_poly(test::corpus_path(std::string("real/") + file)));
     check_faces(plc);
     std::size_t holes = 0;
     for (Index f = 0; f < plc.num_faces(); ++f)

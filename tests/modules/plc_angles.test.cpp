@@ -1,9 +1,10 @@
 // Plc angles: segment-segment, segment-face and face-face (dihedral) minima, overall and
-// per feature, on hand-made cases with known angles and on the corpus (README values).
+// per feature, on hand-made cases with known angles and on the generated inputs (the angles they are designed with).
 #include "sharpmesh/modules/plc.hpp"
 
 #include "sharpmesh/io/read_tetgen.hpp"
 #include "tests/modules/plc_fixture.hpp"
+#include "tools/gen/generators.hpp"
 
 #include <doctest/doctest.h>
 
@@ -152,8 +153,8 @@ TEST_CASE("a segment pointing away from a face at its corner: only segment-segme
   CHECK(over.angles().min_segment_face == doctest::Approx(deg(std::atan(1 / std::sqrt(2.0)))));
 }
 
-TEST_CASE("corpus: minimum angles match corpus/generated/README.md") {
-  // README gives nan where no pair of that kind exists; we give 180. It also gives 90
+TEST_CASE("the generated inputs' minimum angles are as designed (tools/gen/generators.hpp)") {
+  // The corpus description gives nan where no pair of that kind exists; we give 180. It also gives 90
   // segment-face for lshape_hole and coplanar_squares, which have no segment leaving a
   // face at a shared vertex (our 180).
   struct Row {
@@ -181,8 +182,7 @@ TEST_CASE("corpus: minimum angles match corpus/generated/README.md") {
   };
   for (const Row& r : rows) {
     CAPTURE(r.file);
-    const Plc plc = Plc::build(
-        read_poly(std::string(SHARPMESH_CORPUS_DIR) + "/generated/" + r.file + ".poly"));
+    const Plc plc = Plc::build(gen::example(r.file));
     const PlcAngles& a = plc.angles();
     CHECK(a.min_face_face == doctest::Approx(r.dihedral).epsilon(1e-5));
     CHECK(a.min_segment_segment == doctest::Approx(r.seg_seg).epsilon(1e-5));
@@ -192,8 +192,7 @@ TEST_CASE("corpus: minimum angles match corpus/generated/README.md") {
 }
 
 TEST_CASE("the per-face minimum of a wheel's spokes is the spoke spacing") {
-  const Plc plc =
-      Plc::build(read_poly(std::string(SHARPMESH_CORPUS_DIR) + "/generated/wheel20.poly"));
+  const Plc plc = Plc::build(gen::example("wheel20"));
   for (Index f = 0; f < plc.num_faces(); ++f) {
     if (plc.face(f).box) continue;
     const bool spoke = plc.face(f).vertices.size() == 4 && plc.face_has_vertex(f, 0);

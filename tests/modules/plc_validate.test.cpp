@@ -6,6 +6,8 @@
 #include "sharpmesh/modules/errors.hpp"
 #include "sharpmesh/modules/detail/plc_exact.hpp"
 #include "tests/modules/plc_fixture.hpp"
+#include "tests/test_inputs.hpp"
+#include "tools/gen/generators.hpp"
 
 #include <doctest/doctest.h>
 
@@ -359,28 +361,30 @@ TEST_CASE("slightly non-planar faces (within tolerance) meeting at shared edges 
   CHECK_ACCEPTED(build(b.in));
 }
 
-TEST_CASE("corpus: every generated input and the TetGen/user .poly files validate") {
-  for (const auto& entry :
-       std::filesystem::directory_iterator(std::string(SHARPMESH_CORPUS_DIR) + "/generated")) {
-    if (entry.path().extension() != ".poly") continue;
-    CAPTURE(entry.path().string());
-    CHECK_ACCEPTED(build(read_poly(entry.path().string())));
-  }
-  for (const char* f : {"example.poly", "pittest1.poly"}) {
-    CAPTURE(f);
-    CHECK_ACCEPTED(build(read_poly(std::string(SHARPMESH_CORPUS_DIR) + "/real/" + f)));
+TEST_CASE("every generated input validates") {
+  for (const std::string& name : gen::example_names()) {
+    CAPTURE(name);
+    CHECK_ACCEPTED(build(gen::example(name)));
   }
 }
 
-TEST_CASE("pittest1.poly: its quads are ~3e-5 off planar, refused with a tight tolerance") {
-  const PlcInput in = read_poly(std::string(SHARPMESH_CORPUS_DIR) + "/real/pittest1.poly");
+TEST_CASE("corpus: the TetGen/user .poly files validate" * doctest::test_suite("needs:corpus")) {
+  for (const char* f : {"example.poly", "pittest1.poly"}) {
+    CAPTURE(f);
+    CHECK_ACCEPTED(build(read_poly(test::corpus_path(std::string("real/") + f))));
+  }
+}
+
+TEST_CASE("pittest1.poly: its quads are ~3e-5 off planar, refused with a tight tolerance"
+          * doctest::test_suite("needs:corpus")) {
+  const PlcInput in = read_poly(test::corpus_path("real/pittest1.poly"));
   Plc::Options tight;
   tight.planarity_tolerance = 1e-9;
   CHECK_REFUSED(build(in, tight), "pittest1.poly:", "off the facet's plane");
 }
 
-TEST_CASE("a corrupted corpus input is refused: multiwheel with one spoke pushed into another") {
-  PlcInput in = read_poly(std::string(SHARPMESH_CORPUS_DIR) + "/generated/multiwheel.poly");
+TEST_CASE("a corrupted input is refused: multiwheel with one spoke pushed into another") {
+  PlcInput in = gen::multiwheel();
   CHECK_ACCEPTED(build(in));
   // Move a vertex of the first facet onto the centroid of another facet's first triangle.
   const auto& f1 = in.facets[1].polygons[0];

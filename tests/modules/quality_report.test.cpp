@@ -5,7 +5,7 @@
 #include "sharpmesh/kernels/constructions.hpp"
 #include "sharpmesh/kernels/face_triangulation.hpp"
 #include "sharpmesh/modules/collar.hpp"
-#include "sharpmesh/io/read_input.hpp"
+#include "tools/gen/generators.hpp"
 #include "sharpmesh/stages/default_pipeline.hpp"
 
 #include <doctest/doctest.h>
@@ -21,15 +21,13 @@ using namespace sharpmesh;
 
 namespace {
 
-Plc corpus_plc(const std::string& name) {
-  return Plc::build(read_input(std::string(SHARPMESH_CORPUS_DIR) + "/" + name), Plc::Options());
-}
+Plc input_plc(const std::string& name) { return Plc::build(gen::example(name), Plc::Options()); }
 
 Pipeline run_until(const std::string& name, const std::string& until) {
   MeshOptions o;
   o.pipeline.log_progress = false;
   o.pipeline.check_invariants = false;
-  Pipeline p = make_default_pipeline(corpus_plc(name), o, until);
+  Pipeline p = make_default_pipeline(input_plc(name), o, until);
   p.run();
   return p;
 }
@@ -106,7 +104,7 @@ void check_against_brute(const MeshStore& store, double kappa) {
 }  // namespace
 
 TEST_CASE("quality_report without a collar: counts as by brute force, nothing near the collar") {
-  const Pipeline p = run_until("generated/pyramid.poly", "1a");
+  const Pipeline p = run_until("pyramid", "1a");
   for (double kappa : {2.0, 4.0, 8.0}) {
     CAPTURE(kappa);
     check_against_brute(p.store(), kappa);
@@ -121,7 +119,7 @@ TEST_CASE("quality_report without a collar: counts as by brute force, nothing ne
 }
 
 TEST_CASE("quality_report finds every tetrahedron near a collared subsegment (brute force)") {
-  Pipeline p = run_until("generated/pyramid.poly", "2a");
+  Pipeline p = run_until("pyramid", "2a");
   MeshStore& store = p.store();
   const Plc& plc = store.plc();
   std::vector<std::uint8_t> segs(plc.num_segments(), 0), verts(plc.num_points(), 0);
@@ -142,7 +140,7 @@ TEST_CASE("quality_report finds every tetrahedron near a collared subsegment (br
 }
 
 TEST_CASE("quality_report's JSON names every field") {
-  const Pipeline p = run_until("generated/cube.poly", "0");
+  const Pipeline p = run_until("cube", "0");
   const QualityReport q = quality_report(p.store(), 2.0);
   const std::string j = q.to_json();
   for (const char* key : {"\"kappa\": 2", "\"tets\": ", "\"collar_triangles\": 0", "\"collar_subsegments\": 0",
@@ -158,7 +156,7 @@ TEST_CASE("quality_report's JSON names every field") {
 }
 
 TEST_CASE("quality_report refuses a kappa that is not positive and finite") {
-  const Pipeline p = run_until("generated/cube.poly", "0");
+  const Pipeline p = run_until("cube", "0");
   CHECK_THROWS_AS(quality_report(p.store(), 0.0), std::invalid_argument);
   CHECK_THROWS_AS(quality_report(p.store(), std::nan("")), std::invalid_argument);
   CHECK_THROWS_AS(quality_report(p.store(), HUGE_VAL), std::invalid_argument);

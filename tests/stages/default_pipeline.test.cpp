@@ -47,39 +47,46 @@ Snapshot mesh_with_threads(const Plc& plc, int threads, int parts) {
   return snap;
 }
 
-}  // namespace
-
-TEST_CASE("the same mesh with 1 and 2 threads") {
-  for (const char* name : {"generated/wheel20.poly", "generated/fan.poly", "real/example.poly"}) {
-    CAPTURE(name);
-    const Plc plc = load_plc(name);
-    for (const int parts : {4, 2}) {
-      Snapshot one, two;
-      {
-        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
-        one = mesh_with_threads(plc, 1, parts);
-      }
-      {
-        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
-        two = mesh_with_threads(plc, 2, parts);
-      }
-      CHECK(one.counts == two.counts);
-      REQUIRE(one.points.size() == two.points.size());
-      bool same_points = true, same_records = true;
-      for (std::size_t i = 0; i < one.points.size(); ++i) {
-        same_points &= one.points[i] == two.points[i];
-        const VertexRecord &x = one.records[i], &y = two.records[i];
-        same_records &= x.owner == y.owner && x.kind == y.kind && x.stage == y.stage && x.t == y.t;
-      }
-      CHECK(same_points);
-      CHECK(same_records);
-      CHECK(one.tets == two.tets);
+void check_thread_independence(const std::string& name) {
+  CAPTURE(name);
+  const Plc plc = load_plc(name);
+  for (const int parts : {4, 2}) {
+    Snapshot one, two;
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+      one = mesh_with_threads(plc, 1, parts);
     }
+    {
+      tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+      two = mesh_with_threads(plc, 2, parts);
+    }
+    CHECK(one.counts == two.counts);
+    REQUIRE(one.points.size() == two.points.size());
+    bool same_points = true, same_records = true;
+    for (std::size_t i = 0; i < one.points.size(); ++i) {
+      same_points &= one.points[i] == two.points[i];
+      const VertexRecord &x = one.records[i], &y = two.records[i];
+      same_records &= x.owner == y.owner && x.kind == y.kind && x.stage == y.stage && x.t == y.t;
+    }
+    CHECK(same_points);
+    CHECK(same_records);
+    CHECK(one.tets == two.tets);
   }
 }
 
+}  // namespace
+
+TEST_CASE("the same mesh with 1 and 2 threads") {
+  for (const std::string name : {"wheel20", "fan"}) check_thread_independence(name);
+}
+
+TEST_CASE("the same mesh with 1 and 2 threads (real inputs)"
+          * doctest::test_suite("needs:corpus")) {
+  check_thread_independence("real/example.poly");
+}
+
 TEST_CASE("the vertex limit stops a stage with the documented error and a consistent mesh") {
-  const Plc plc = load_plc("generated/pyramid.poly");
+  const Plc plc = load_plc("pyramid");
   // Step 0 gives 5 + 26 = 31 vertices, Step 1a 16 more (47); 1b needs more than 60.
   MeshOptions o = quiet_options();
   o.pipeline.max_vertices = 60;
@@ -109,7 +116,7 @@ TEST_CASE("the vertex limit stops a stage with the documented error and a consis
 }
 
 TEST_CASE("a pipeline without 1b runs: 0, 1a, 2a") {
-  const Plc plc = load_plc("generated/wheel12.poly");
+  const Plc plc = load_plc("wheel12");
   PipelineOptions o;
   o.log_progress = false;
   o.check_invariants = true;
@@ -126,7 +133,7 @@ TEST_CASE("a pipeline without 1b runs: 0, 1a, 2a") {
 }
 
 TEST_CASE("--until names a default stage") {
-  const Plc plc = load_plc("generated/cube.poly");
+  const Plc plc = load_plc("cube");
   CHECK(default_stage_names() == std::vector<std::string>{"0", "1a", "1b", "2a", "2b", "2c", "3"});
   CHECK_THROWS_AS(make_default_pipeline(plc, quiet_options(), "4"), InputError);
   CHECK_THROWS_AS(make_default_pipeline(plc, quiet_options(), "2"), InputError);

@@ -9,9 +9,9 @@
 // and far below any real violation).
 #pragma once
 
-#include "sharpmesh/io/read_input.hpp"
 #include "sharpmesh/modules/mesh_store.hpp"
 #include "sharpmesh/modules/plc.hpp"
+#include "tests/test_inputs.hpp"
 
 #include <Eigen/Geometry>
 
@@ -26,10 +26,9 @@ namespace sharpmesh::test {
 
 inline constexpr double kLemmaSlack = 1e-9;
 
-inline Plc load_plc(const std::string& relative_path, double box_margin = 0.1) {
-  Plc::Options o;
-  o.box_margin = box_margin;
-  return Plc::build(read_input(std::string(SHARPMESH_CORPUS_DIR) + "/" + relative_path), o);
+// Input `name` (a generator name, or "real/<file>" of the corpus: tests/test_inputs.hpp).
+inline Plc load_plc(const std::string& name, double box_margin = 0.1) {
+  return test_plc(name, box_margin);
 }
 
 inline double point_segment_distance(const Vec3& x, const Vec3& a, const Vec3& b) {

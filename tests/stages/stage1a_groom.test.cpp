@@ -22,37 +22,44 @@ double step0_nearest(const MeshStore& store, Index q) {
   return best;
 }
 
-}  // namespace
-
-TEST_CASE("after 1a each end segment has length N(q)/3 and is an edge of the 3D mesh") {
-  for (const std::string& name : small_corpus()) {
-    CAPTURE(name);
-    const Plc plc = load_plc(name);
-    Pipeline p = run_until(plc, "1a");
-    const MeshStore& store = p.store();
-    std::vector<Index> nb;
-    for (Index s = 0; s < plc.num_segments(); ++s) {
-      if (plc.segment(s).box) continue;
-      CAPTURE(s);
-      REQUIRE(store.num_interior_vertices(s) == 2);
-      for (Index pv : {plc.segment(s).a, plc.segment(s).b}) {
-        const Subsegment e = store.end_subsegment(s, pv);
-        const Index q = store.mesh_vertex(pv);
-        const Index w = e.a == q ? e.b : e.a;
-        CHECK(store.vertex(w).kind == VertexKind::steiner);
-        CHECK(store.stage_names()[store.vertex(w).stage] == "1a");
-        const double n0 = step0_nearest(store, q);
-        CHECK(std::abs(store.length(e) - n0 / 3) <= kLemmaSlack * n0);
-        store.neighbors(q, nb);
-        CHECK_MESSAGE(std::binary_search(nb.begin(), nb.end(), w),
-                      "end segment of segment " << s << " at vertex " << pv << " is not a mesh edge");
-      }
+void check_groomed(const std::string& name) {
+  CAPTURE(name);
+  const Plc plc = load_plc(name);
+  Pipeline p = run_until(plc, "1a");
+  const MeshStore& store = p.store();
+  std::vector<Index> nb;
+  for (Index s = 0; s < plc.num_segments(); ++s) {
+    if (plc.segment(s).box) continue;
+    CAPTURE(s);
+    REQUIRE(store.num_interior_vertices(s) == 2);
+    for (Index pv : {plc.segment(s).a, plc.segment(s).b}) {
+      const Subsegment e = store.end_subsegment(s, pv);
+      const Index q = store.mesh_vertex(pv);
+      const Index w = e.a == q ? e.b : e.a;
+      CHECK(store.vertex(w).kind == VertexKind::steiner);
+      CHECK(store.stage_names()[store.vertex(w).stage] == "1a");
+      const double n0 = step0_nearest(store, q);
+      CHECK(std::abs(store.length(e) - n0 / 3) <= kLemmaSlack * n0);
+      store.neighbors(q, nb);
+      CHECK_MESSAGE(std::binary_search(nb.begin(), nb.end(), w),
+                    "end segment of segment " << s << " at vertex " << pv << " is not a mesh edge");
     }
   }
 }
 
+}  // namespace
+
+TEST_CASE("after 1a each end segment has length N(q)/3 and is an edge of the 3D mesh") {
+  for (const std::string& name : small_generated()) check_groomed(name);
+}
+
+TEST_CASE("after 1a each end segment has length N(q)/3 and is an edge of the 3D mesh (real inputs)"
+          * doctest::test_suite("needs:corpus")) {
+  for (const std::string& name : small_real()) check_groomed(name);
+}
+
 TEST_CASE("1a adds two points on every input segment and none on the box") {
-  const Plc plc = load_plc("generated/wheel20.poly");
+  const Plc plc = load_plc("wheel20");
   Pipeline p = run_until(plc, "1a");
   std::size_t input_segments = 0;
   for (Index s = 0; s < plc.num_segments(); ++s) input_segments += plc.segment(s).box ? 0 : 1;

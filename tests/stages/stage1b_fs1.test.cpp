@@ -46,57 +46,92 @@ Pipeline run_1b_variant(const std::string& name, const SubsegmentLevelOptions& o
   return p;
 }
 
-std::vector<std::string> small_and_sharp() {
-  std::vector<std::string> v = small_corpus();
-  for (const std::string& s : sharp_corpus()) v.push_back(s);
+std::vector<std::string> small_and_sharp_generated() {
+  std::vector<std::string> v = small_generated();
+  for (const std::string& s : sharp_generated()) v.push_back(s);
   return v;
+}
+
+std::vector<std::string> small_and_sharp_real() {
+  std::vector<std::string> v = small_real();
+  for (const std::string& s : sharp_real()) v.push_back(s);
+  return v;
+}
+
+void check_lemma4(const std::string& name) {
+  CAPTURE(name);
+  const Pipeline& p = cached_run(name, "1b");
+  const Plc& plc = p.store().plc();
+  const MeshStore& store = p.store();
+  const std::vector<Feature> features = dim1_features(plc);
+  std::size_t violations = 0;
+  double worst = 0;
+  for (const Subsegment& s : all_subsegments(store)) {
+    const double ratio = store.length(s) / fs1(store, features, s);
+    worst = std::max(worst, ratio);
+    if (ratio > std::sqrt(2.0) * (1 + kLemmaSlack)) ++violations;
+  }
+  CAPTURE(worst);
+  CHECK(violations == 0);
 }
 
 }  // namespace
 
 TEST_CASE("after 1b every subsegment satisfies Lemma 4: |s| <= sqrt(2) fs_1(s)") {
-  for (const std::string& name : small_and_sharp()) {
-    CAPTURE(name);
-    const Pipeline& p = cached_run(name, "1b");
-    const Plc& plc = p.store().plc();
-    const MeshStore& store = p.store();
-    const std::vector<Feature> features = dim1_features(plc);
-    std::size_t violations = 0;
-    double worst = 0;
-    for (const Subsegment& s : all_subsegments(store)) {
-      const double ratio = store.length(s) / fs1(store, features, s);
-      worst = std::max(worst, ratio);
-      if (ratio > std::sqrt(2.0) * (1 + kLemmaSlack)) ++violations;
-    }
-    CAPTURE(worst);
-    CHECK(violations == 0);
-  }
+  for (const std::string& name : small_and_sharp_generated()) check_lemma4(name);
 }
+
+TEST_CASE("after 1b every subsegment satisfies Lemma 4: |s| <= sqrt(2) fs_1(s) (real inputs)"
+          * doctest::test_suite("needs:corpus")) {
+  for (const std::string& name : small_and_sharp_real()) check_lemma4(name);
+}
+
+namespace {
+
+void check_nothing_encroached(const std::string& name) {
+  CAPTURE(name);
+  const Pipeline& p = cached_run(name, "1b");
+  const MeshStore& store = p.store();
+  std::size_t encroached = 0;
+  for (const Subsegment& s : all_subsegments(store)) encroached += brute_1b_encroached(store, s);
+  CHECK(encroached == 0);
+}
+
+}  // namespace
 
 TEST_CASE("after 1b no subsegment is still encroached") {
-  for (const std::string& name : small_and_sharp()) {
-    CAPTURE(name);
-    const Pipeline& p = cached_run(name, "1b");
-    const MeshStore& store = p.store();
-    std::size_t encroached = 0;
-    for (const Subsegment& s : all_subsegments(store)) encroached += brute_1b_encroached(store, s);
-    CHECK(encroached == 0);
+  for (const std::string& name : small_and_sharp_generated()) check_nothing_encroached(name);
+}
+
+TEST_CASE("after 1b no subsegment is still encroached (real inputs)"
+          * doctest::test_suite("needs:corpus")) {
+  for (const std::string& name : small_and_sharp_real()) check_nothing_encroached(name);
+}
+
+namespace {
+
+void check_end_lengths(const std::string& name) {
+  CAPTURE(name);
+  const Pipeline& p = cached_run(name, "1b");
+  const Plc& plc = p.store().plc();
+  const auto lengths = end_lengths(p.store());
+  for (Index v = 0; v < plc.num_input_points(); ++v) {
+    if (lengths[v].empty()) continue;
+    CAPTURE(v);
+    const auto [lo, hi] = std::minmax_element(lengths[v].begin(), lengths[v].end());
+    CHECK(*hi - *lo <= kLemmaSlack * *hi);
   }
 }
 
+}  // namespace
+
 TEST_CASE("after 1b the end segments at each input vertex have one common length") {
-  for (const std::string& name : small_and_sharp()) {
-    CAPTURE(name);
-    const Pipeline& p = cached_run(name, "1b");
-    const Plc& plc = p.store().plc();
-    const auto lengths = end_lengths(p.store());
-    for (Index v = 0; v < plc.num_input_points(); ++v) {
-      if (lengths[v].empty()) continue;
-      CAPTURE(v);
-      const auto [lo, hi] = std::minmax_element(lengths[v].begin(), lengths[v].end());
-      CHECK(*hi - *lo <= kLemmaSlack * *hi);
-    }
-  }
+  for (const std::string& name : small_and_sharp_generated()) check_end_lengths(name);
+}
+
+TEST_CASE("after 1b the end segments at each input vertex have one common length (real inputs)"
+          * doctest::test_suite("needs:corpus")) {
+  for (const std::string& name : small_and_sharp_real()) check_end_lengths(name);
 }
 
 TEST_CASE("1b's witness rule is sharp at Proposition 1's configuration") {
@@ -125,7 +160,7 @@ TEST_CASE("1b's witness rule is sharp at Proposition 1's configuration") {
 }
 
 TEST_CASE("1b splits at midpoints and records itself as the inserting stage") {
-  const Plc plc = load_plc("generated/needle.poly");
+  const Plc plc = load_plc("needle");
   Pipeline p = run_until(plc, "1b");
   const MeshStore& store = p.store();
   const StageReport& r = p.reports()[2];
@@ -159,7 +194,7 @@ TEST_CASE("1b variants that keep Lemma 4: no re-check on pop, descending ties") 
   SubsegmentLevelOptions eager = stage1b_level_options(), descending = eager;
   eager.recheck_on_pop = false;
   descending.ties = TieOrder::descending;
-  for (const std::string name : {"generated/needle.poly", "generated/fan.poly", "generated/wheel12.poly"}) {
+  for (const std::string name : {"needle", "fan", "wheel12"}) {
     CAPTURE(name);
     for (const SubsegmentLevelOptions& o : {eager, descending}) {
       const Pipeline p = run_1b_variant(name, o);
@@ -187,7 +222,7 @@ TEST_CASE("1b variants: the box's subsegments left alone, box points not witness
       if (store.plc().segment(s).box) n += store.num_interior_vertices(s);
     return n;
   };
-  const std::string name = "generated/pyramid.poly";
+  const std::string name = "pyramid";
   const Pipeline with = run_1b_variant(name, paper);
   const Pipeline without = run_1b_variant(name, no_box);
   // Step 0 puts the 12 box edge midpoints on the box segments; 1b adds to them only
@@ -197,7 +232,7 @@ TEST_CASE("1b variants: the box's subsegments left alone, box points not witness
 }
 
 TEST_CASE("1b's split observer sees every split with its reason and witness") {
-  const Plc plc = load_plc("generated/needle.poly");
+  const Plc plc = load_plc("needle");
   PipelineOptions po;
   po.log_progress = false;
   Pipeline p(plc, po);

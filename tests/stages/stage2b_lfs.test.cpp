@@ -15,13 +15,13 @@ using namespace sharpmesh::test;
 namespace {
 
 // Inputs small enough for 2b and the brute-force lfs in Release (2b in about a second
-// each on the shared 2-core machine; the heavier corpus inputs -- fan, comb,
+// each on the shared 2-core machine; the heavier inputs -- fan, comb,
 // cube_slit2deg, coplanar squares, the wheels -- take 10 to 90 s and are left to the
 // benchmarks). Each is run once per test executable (cached_run) and checked by several
 // test cases.
-std::vector<std::string> corpus_2b() {
-  return {"generated/pyramid.poly", "generated/tjunction.poly", "generated/cube.poly",
-          "generated/lshape_hole.poly", "generated/nested_cubes.poly"};
+std::vector<std::string> inputs_2b() {
+  return {"pyramid", "tjunction", "cube",
+          "lshape_hole", "nested_cubes"};
 }
 constexpr double kMargin = 0.1;  // cached_run's (load_plc's default)
 
@@ -90,7 +90,7 @@ Lemma6 check_lemma6(const MeshStore& store) {
 }
 
 TEST_CASE("after 2b every subsegment satisfies Lemma 6") {
-  for (const std::string& name : corpus_2b()) {
+  for (const std::string& name : inputs_2b()) {
     CAPTURE(name);
     const Lemma6 l = check_lemma6(cached_run(name, "2b").store());
     CAPTURE(l.worst_lfs);
@@ -101,7 +101,7 @@ TEST_CASE("after 2b every subsegment satisfies Lemma 6") {
 }
 
 TEST_CASE("after 2b nothing is still encroached, end segments share one length") {
-  for (const std::string& name : corpus_2b()) {
+  for (const std::string& name : inputs_2b()) {
     CAPTURE(name);
     const Pipeline& p = cached_run(name, "2b");
     const MeshStore& store = p.store();
@@ -139,7 +139,7 @@ TEST_CASE("after 2b nothing is still encroached, end segments share one length")
 }
 
 TEST_CASE("2b splits faces and records face points; the wheel with its near base terminates") {
-  for (const std::string name : {"generated/wheel12.poly"}) {
+  for (const std::string name : {"wheel12"}) {
     CAPTURE(name);
     const Plc plc = load_plc(name);
     MeshOptions o = quiet_options();
@@ -167,7 +167,7 @@ TEST_CASE("2b splits faces and records face points; the wheel with its near base
 }
 
 TEST_CASE("2b's result does not depend on the thread count") {
-  for (const std::string name : {"generated/pyramid.poly"}) {
+  for (const std::string name : {"pyramid"}) {
     CAPTURE(name);
     const Plc plc = load_plc(name, kMargin);
     for (const int parts : {4, 2}) {
@@ -229,7 +229,7 @@ TEST_CASE("2b's remembered rejections decide as a new conflict region would") {
   // A triangle rejected before comes back whenever a new vertex encroaches it; the level
   // reuses its verdict while the rejecting endpoint is still a prospective neighbour.
   // Against the level that recomputes every time: the same points and the same counts.
-  for (const std::string name : {"generated/pyramid.poly", "generated/lshape_hole.poly"}) {
+  for (const std::string name : {"pyramid", "lshape_hole"}) {
     CAPTURE(name);
     auto run = [&](bool remember) { return run_2b_with(name, remember, true); };
     const Pipeline with = run(true), without = run(false);
@@ -255,8 +255,8 @@ TEST_CASE("2b's shortcuts decide as the plain level does") {
   // is not on) change no decision: against the level without them, the same points in
   // the same order and the same counts. coplanar_squares_1e-2 has wide face interiors
   // (the far-from-segments case), the pyramid and the L with a hole sharp corners.
-  for (const std::string name : {"generated/pyramid.poly", "generated/lshape_hole.poly",
-                                 "generated/coplanar_squares_1e-2.poly"}) {
+  for (const std::string name : {"pyramid", "lshape_hole",
+                                 "coplanar_squares_1e-2"}) {
     CAPTURE(name);
     auto run = [&](bool shortcuts) { return run_2b_with(name, true, shortcuts); };
     const Pipeline with = run(true), without = run(false);
@@ -281,7 +281,7 @@ TEST_CASE("SegmentBounds: far from every segment means no endpoint can reject") 
   // Against the definition on a real 2b mesh: wherever far_from_segments says yes, no
   // subsegment endpoint p of the face has |c - p| < |s| (over all subsegments, not only
   // prospective neighbours); and near a segment it says no.
-  const Pipeline& p = cached_run("generated/lshape_hole.poly", "2b");
+  const Pipeline& p = cached_run("lshape_hole", "2b");
   const MeshStore& store = p.store();
   const Plc& plc = store.plc();
   FaceTriangleLevel::SegmentBounds bounds;
@@ -327,9 +327,9 @@ TEST_CASE("2b with FaceWitnesses::disjoint: Lemma 6, and nothing encroached unde
   // rule 2b makes 865,056 vertices (the wedge's faces refined to the distance between
   // them); counting only witnesses on features disjoint from the face, 2b stays small and
   // Lemma 6 still holds by brute force. The other inputs as in the Lemma 6 test.
-  std::vector<std::string> names = corpus_2b();
-  names.push_back("generated/needle.poly");
-  names.push_back("generated/wheel12.poly");
+  std::vector<std::string> names = inputs_2b();
+  names.push_back("needle");
+  names.push_back("wheel12");
   for (const std::string& name : names) {
     CAPTURE(name);
     MeshOptions o = quiet_options();
@@ -341,7 +341,7 @@ TEST_CASE("2b with FaceWitnesses::disjoint: Lemma 6, and nothing encroached unde
     const MeshStore& store = p.store();
     const StageReport& r = p.reports().back();
     CHECK(r.completed);
-    if (name == "generated/needle.poly") CHECK(r.vertices < 50'000);
+    if (name == "needle") CHECK(r.vertices < 50'000);
     const Lemma6 l = check_lemma6(store);
     CAPTURE(l.worst_lfs);
     CAPTURE(l.worst_fs1);
@@ -367,7 +367,7 @@ TEST_CASE("2b with FaceWitnesses::disjoint: Lemma 6, and nothing encroached unde
         CHECK(FaceTriangleLevel::encroached(store, ref));
         if (!brute_rejected(store, ref)) ++bad;
       });
-    if (name != "generated/wheel12.poly") CHECK(bad == 0);
+    if (name != "wheel12") CHECK(bad == 0);
     CHECK(disjoint_encroached <= paper_encroached);
   }
 }
@@ -376,7 +376,7 @@ TEST_CASE("FaceWitnesses::disjoint counts exactly the features disjoint from the
   // Every 7th vertex of the pyramid after 2a (input, segment and face owners, box
   // included) against every face: a witness iff the closure of its feature shares no Plc
   // vertex with the face.
-  const Pipeline& p = cached_run("generated/pyramid.poly", "2a");
+  const Pipeline& p = cached_run("pyramid", "2a");
   const MeshStore& store = p.store();
   const Plc& plc = store.plc();
   std::size_t checked = 0;

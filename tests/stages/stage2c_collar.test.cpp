@@ -19,14 +19,12 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-// Corpus inputs that reach 2b in about a second each (Release): a sharp dihedral angle
+// Inputs that reach 2b in about a second each (Release): a sharp dihedral angle
 // (pyramid), a non-convex face with a hole (reflex wedges), a T-junction (an interior
 // segment of the top face: collars on both of its sides), a twisted prism with
 // non-convex sides (schonhardt) and TetGen's example.
-std::vector<std::string> corpus_2c() {
-  return {"generated/pyramid.poly", "generated/lshape_hole.poly", "generated/tjunction.poly",
-          "real/schonhardt.off", "real/example.poly"};
-}
+std::vector<std::string> inputs_2c_generated() { return {"pyramid", "lshape_hole", "tjunction"}; }
+std::vector<std::string> inputs_2c_real() { return {"real/schonhardt.off", "real/example.poly"}; }
 
 CollarOptions collar_options(CollarPolicy policy, bool rebuild = true) {
   CollarOptions c;
@@ -124,7 +122,7 @@ void check_collar_result(const MeshStore& store, bool rebuild = true) {
 
 TEST_CASE(
     "2c placement: segment angles of the pyramid, where-needed at the paper's and our thresholds") {
-  const Plc plc = load_plc("generated/pyramid.poly");
+  const Plc plc = load_plc("pyramid");
   const std::vector<SegmentAngles> angles = segment_angles(plc);
   // The pyramid: base [0,1]^2 at z = 0, apex (0.5, 0.5, 1). Base edges: dihedral with the
   // side atan(2) = 63.43 deg, angle with a side edge acos(0.5 / sqrt(1.5)) = 65.91 deg, no
@@ -263,77 +261,88 @@ TEST_CASE("2c placement on hand-made PLCs: a hinge, a sharp corner, a segment st
   }
 }
 
-TEST_CASE("after 2c Lemma 7 holds (both policies, split parts 4 and 2, rebuild or keep)") {
-  for (const std::string& name : corpus_2c()) {
-    const Plc plc = load_plc(name);
-    for (const CollarPolicy policy : {CollarPolicy::everywhere, CollarPolicy::where_needed}) {
-      for (const int parts : {4, 2}) {
-        for (const bool rebuild : {true, false}) {
-          // The whole matrix on the pyramid; on the others split parts 4, and the 2b mesh
-          // kept only with the collar everywhere.
-          if (name != "generated/pyramid.poly" &&
-              (parts == 2 || (!rebuild && policy != CollarPolicy::everywhere)))
-            continue;
-          CAPTURE(name);
-          CAPTURE(policy_name(policy));
-          CAPTURE(parts);
-          CAPTURE(rebuild);
-          const Pipeline p = run_2c(plc, collar_options(policy, rebuild), parts);
-          const MeshStore& store = p.store();
-          const StageReport& r = p.reports().back();
-          REQUIRE(r.stage == "2c");
-          REQUIRE(r.completed);
-          check_collar_result(store, rebuild);
-          const CollarPlacement placement = collar_placement(plc, collar_options(policy));
-          CHECK(r.counter("collared segments") == placement.num_segments());
-          CHECK(r.counter("collar points") ==
-                r.counter("rule 1 points") + r.counter("rule 2 points") + r.counter("arc points"));
-          CHECK(r.counter("strips") + r.counter("sectors") == store.collar().num_pieces());
-          CHECK(r.counter("collar segments") == store.collar().num_collar_segments());
-          CHECK(r.counter("vertices with unequal end lengths") == 0);
-          CHECK(r.counter("sector end arcs left with a vertex in their ball") == 0);
-          CHECK(r.counter("arc points mirrored across a shared segment") <=
-                r.counter("arc points for empty circumballs"));
-          if (placement.num_segments() > 0) CHECK(r.counter("collar points") > 0);
-          CHECK(r.counter("collar points") == store_collar_points(store));
-          if (policy == CollarPolicy::everywhere) {  // every input face has a segment here
-            std::size_t faces = 0;
-            for (Index f = 0; f < plc.num_faces(); ++f) faces += plc.face(f).box ? 0 : 1;
-            CHECK(r.counter("faces with a collar") == faces);
-          }
-          if (parts == 4 && rebuild)  // the measured sizes of docs/collar.md
-            MESSAGE(name << " " << policy_name(policy) << ": vertices after 2b "
-                         << p.reports()[p.reports().size() - 2].vertices << ", after 2c "
-                         << r.vertices << "; collared segments " << r.counter("collared segments")
-                         << ", vertices " << r.counter("collared vertices") << "; collar points "
-                         << r.counter("collar points") << " (rule 1 " << r.counter("rule 1 points")
-                         << ", rule 2 " << r.counter("rule 2 points") << ", arc "
-                         << r.counter("arc points") << ", of which for empty circumballs "
-                         << r.counter("arc points for empty circumballs") << ", mirrored "
-                         << r.counter("arc points mirrored across a shared segment")
-                         << "); strips "
-                         << r.counter("strips") << ", sectors " << r.counter("sectors")
-                         << ", collar segments " << r.counter("collar segments")
-                         << "; 2b points discarded " << r.counter("2b points discarded"));
-          // Rebuild: no face or volume point of 2b is left, apart from the box's.
-          std::size_t steiner_on_faces = 0;
-          for (Index v = 0; v < store.num_vertices(); ++v) {
-            const VertexRecord& rec = store.vertex(v);
-            if ((rec.owner.dim == FeatureDim::face || rec.owner.dim == FeatureDim::volume) &&
-                rec.kind == VertexKind::steiner)
-              ++steiner_on_faces;
-          }
-          if (rebuild) CHECK(steiner_on_faces == 0);
-          if (rebuild) CHECK(r.counter("2b points discarded") > 0);
-          if (!rebuild) CHECK(r.counter("2b points discarded") == 0);
+namespace {
+
+void check_lemma7(const std::string& name) {
+  const Plc plc = load_plc(name);
+  for (const CollarPolicy policy : {CollarPolicy::everywhere, CollarPolicy::where_needed}) {
+    for (const int parts : {4, 2}) {
+      for (const bool rebuild : {true, false}) {
+        // The whole matrix on the pyramid; on the others split parts 4, and the 2b mesh
+        // kept only with the collar everywhere.
+        if (name != "pyramid" &&
+            (parts == 2 || (!rebuild && policy != CollarPolicy::everywhere)))
+          continue;
+        CAPTURE(name);
+        CAPTURE(policy_name(policy));
+        CAPTURE(parts);
+        CAPTURE(rebuild);
+        const Pipeline p = run_2c(plc, collar_options(policy, rebuild), parts);
+        const MeshStore& store = p.store();
+        const StageReport& r = p.reports().back();
+        REQUIRE(r.stage == "2c");
+        REQUIRE(r.completed);
+        check_collar_result(store, rebuild);
+        const CollarPlacement placement = collar_placement(plc, collar_options(policy));
+        CHECK(r.counter("collared segments") == placement.num_segments());
+        CHECK(r.counter("collar points") ==
+              r.counter("rule 1 points") + r.counter("rule 2 points") + r.counter("arc points"));
+        CHECK(r.counter("strips") + r.counter("sectors") == store.collar().num_pieces());
+        CHECK(r.counter("collar segments") == store.collar().num_collar_segments());
+        CHECK(r.counter("vertices with unequal end lengths") == 0);
+        CHECK(r.counter("sector end arcs left with a vertex in their ball") == 0);
+        CHECK(r.counter("arc points mirrored across a shared segment") <=
+              r.counter("arc points for empty circumballs"));
+        if (placement.num_segments() > 0) CHECK(r.counter("collar points") > 0);
+        CHECK(r.counter("collar points") == store_collar_points(store));
+        if (policy == CollarPolicy::everywhere) {  // every input face has a segment here
+          std::size_t faces = 0;
+          for (Index f = 0; f < plc.num_faces(); ++f) faces += plc.face(f).box ? 0 : 1;
+          CHECK(r.counter("faces with a collar") == faces);
         }
+        if (parts == 4 && rebuild)  // the measured sizes of docs/collar.md
+          MESSAGE(name << " " << policy_name(policy) << ": vertices after 2b "
+                       << p.reports()[p.reports().size() - 2].vertices << ", after 2c "
+                       << r.vertices << "; collared segments " << r.counter("collared segments")
+                       << ", vertices " << r.counter("collared vertices") << "; collar points "
+                       << r.counter("collar points") << " (rule 1 " << r.counter("rule 1 points")
+                       << ", rule 2 " << r.counter("rule 2 points") << ", arc "
+                       << r.counter("arc points") << ", of which for empty circumballs "
+                       << r.counter("arc points for empty circumballs") << ", mirrored "
+                       << r.counter("arc points mirrored across a shared segment")
+                       << "); strips "
+                       << r.counter("strips") << ", sectors " << r.counter("sectors")
+                       << ", collar segments " << r.counter("collar segments")
+                       << "; 2b points discarded " << r.counter("2b points discarded"));
+        // Rebuild: no face or volume point of 2b is left, apart from the box's.
+        std::size_t steiner_on_faces = 0;
+        for (Index v = 0; v < store.num_vertices(); ++v) {
+          const VertexRecord& rec = store.vertex(v);
+          if ((rec.owner.dim == FeatureDim::face || rec.owner.dim == FeatureDim::volume) &&
+              rec.kind == VertexKind::steiner)
+            ++steiner_on_faces;
+        }
+        if (rebuild) CHECK(steiner_on_faces == 0);
+        if (rebuild) CHECK(r.counter("2b points discarded") > 0);
+        if (!rebuild) CHECK(r.counter("2b points discarded") == 0);
       }
     }
   }
 }
 
+}  // namespace
+
+TEST_CASE("after 2c Lemma 7 holds (both policies, split parts 4 and 2, rebuild or keep)") {
+  for (const std::string& name : inputs_2c_generated()) check_lemma7(name);
+}
+
+TEST_CASE("after 2c Lemma 7 holds (both policies, split parts 4 and 2, rebuild or keep) (real inputs)"
+          * doctest::test_suite("needs:corpus")) {
+  for (const std::string& name : inputs_2c_real()) check_lemma7(name);
+}
+
 TEST_CASE("after 2c's halving every subsegment has |s| < fs_1(s)") {
-  for (const std::string name : {"generated/pyramid.poly", "generated/tjunction.poly"}) {
+  for (const std::string name : {"pyramid", "tjunction"}) {
     for (const int parts : {4, 2}) {
       CAPTURE(name);
       CAPTURE(parts);
@@ -358,7 +367,7 @@ TEST_CASE("after 2c's halving every subsegment has |s| < fs_1(s)") {
 }
 
 TEST_CASE("2c halves exactly the non-end subsegments; policy none adds no collar") {
-  const Plc plc = load_plc("generated/pyramid.poly");
+  const Plc plc = load_plc("pyramid");
   MeshOptions o = quiet_options();
   Pipeline before = make_default_pipeline(plc, o, "2b");
   before.run();
@@ -386,9 +395,9 @@ TEST_CASE("2c halves exactly the non-end subsegments; policy none adds no collar
 }
 
 TEST_CASE("2c's result does not depend on the thread count") {
-  for (const std::string name : {"generated/pyramid.poly", "generated/tjunction.poly"}) {
+  for (const std::string name : {"pyramid", "tjunction"}) {
     for (const CollarPolicy policy : {CollarPolicy::everywhere, CollarPolicy::where_needed}) {
-      if (name != "generated/pyramid.poly" && policy != CollarPolicy::everywhere) continue;
+      if (name != "pyramid" && policy != CollarPolicy::everywhere) continue;
       CAPTURE(name);
       CAPTURE(policy_name(policy));
       const Plc plc = load_plc(name);
@@ -415,7 +424,7 @@ TEST_CASE("2c's result does not depend on the thread count") {
 }
 
 TEST_CASE("2c on the pyramid: the collar's shape") {
-  const Plc plc = load_plc("generated/pyramid.poly");
+  const Plc plc = load_plc("pyramid");
   const Pipeline p = run_2c(plc, collar_options(CollarPolicy::everywhere));
   const MeshStore& store = p.store();
   const CollarRecords& collar = store.collar();
@@ -461,7 +470,7 @@ TEST_CASE("2c on the pyramid: the collar's shape") {
 TEST_CASE("2c refuses segments without a non-end subsegment, naming the segment") {
   // Step 0 then 2c directly: every segment is one subsegment, both of whose ends are input
   // points.
-  const Plc plc = load_plc("generated/pyramid.poly");
+  const Plc plc = load_plc("pyramid");
   MeshOptions o = quiet_options();
   Pipeline p = make_default_pipeline(plc, o, "0");
   p.add(make_stage2c(collar_options(CollarPolicy::everywhere)));
@@ -578,7 +587,7 @@ TEST_CASE("2c at a hinge of a few degrees: Lemma 7 with arcs mirrored across the
     Plc plc;
   };
   std::vector<Case> cases;
-  cases.push_back({"cube_slit2deg", load_plc("generated/cube_slit2deg.poly")});
+  cases.push_back({"cube_slit2deg", load_plc("cube_slit2deg")});
   for (const double d : {2.0, 10.0, 45.0})
     cases.push_back({"hinge " + std::to_string(d), hinge_plc(d)});
   for (const Case& c : cases) {

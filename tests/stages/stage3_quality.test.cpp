@@ -120,7 +120,7 @@ double worst_ratio(const MeshStore& store) { return quality_report(store, 2.0).w
 
 // Inputs whose angles are all >= 90 degrees (faces) and segments meet at right angles.
 std::vector<std::string> non_sharp_inputs() {
-  return {"generated/cube.poly", "generated/nested_cubes.poly"};
+  return {"cube", "nested_cubes"};
 }
 
 }  // namespace
@@ -187,7 +187,7 @@ TEST_CASE("without a collar Step 3 terminates on non-sharp inputs: quality withi
 }
 
 TEST_CASE("Step 3's vertex count decreases with kappa 2, 4, 8") {
-  const Plc plc = load_plc("generated/cube.poly");
+  const Plc plc = load_plc("cube");
   std::vector<std::size_t> counts;
   for (double kappa : {2.0, 4.0, 8.0}) {
     const Pipeline p = run_no_collar(plc, step3_options(kappa));
@@ -201,7 +201,7 @@ TEST_CASE("Step 3's vertex count decreases with kappa 2, 4, 8") {
 }
 
 TEST_CASE("Step 3's result does not depend on the thread count") {
-  const Plc plc = load_plc("generated/nested_cubes.poly");
+  const Plc plc = load_plc("nested_cubes");
   MeshOptions o1 = step3_options(2.0), o2 = step3_options(2.0);
   o1.pipeline.threads = 1;
   o2.pipeline.threads = 2;
@@ -222,8 +222,8 @@ TEST_CASE("without a collar a sharp input terminates or stops at the vertex limi
   // The pyramid's base dihedral angles are below 90 degrees: plain Ruppert refinement is not
   // known to terminate there. Either outcome is allowed; a crash, a hang or another error
   // is not.
-  const Plc plc = load_plc("generated/pyramid.poly");
-  const std::size_t after_2b = cached_run("generated/pyramid.poly", "2b").store().num_vertices();
+  const Plc plc = load_plc("pyramid");
+  const std::size_t after_2b = cached_run("pyramid", "2b").store().num_vertices();
   MeshOptions o = step3_options(2.0);
   o.pipeline.max_vertices = after_2b + 20000;
   Pipeline q = make_default_pipeline(plc, o, "2b");
@@ -301,10 +301,10 @@ struct CollarCase {
 // the where-needed policy (it equals `everywhere` there); the cube has no small angle, so
 // only `everywhere` puts a collar on it.
 std::vector<CollarCase> theorem4_cases() {
-  return {{"generated/pyramid.poly", CollarPolicy::where_needed, 4},
-          {"generated/pyramid.poly", CollarPolicy::where_needed, 2},
-          {"generated/cube.poly", CollarPolicy::everywhere, 4},
-          {"generated/cube.poly", CollarPolicy::everywhere, 2}};
+  return {{"pyramid", CollarPolicy::where_needed, 4},
+          {"pyramid", CollarPolicy::where_needed, 2},
+          {"cube", CollarPolicy::everywhere, 4},
+          {"cube", CollarPolicy::everywhere, 2}};
 }
 
 const char* policy_name(CollarPolicy p) {
@@ -344,8 +344,8 @@ TEST_CASE("Theorem 4: after Step 3 every tetrahedron with ratio > kappa is near 
 }
 
 TEST_CASE("Lemma 8 holds whenever Step 3's collar queue is empty") {
-  for (const CollarCase& cc : {CollarCase{"generated/pyramid.poly", CollarPolicy::where_needed, 4},
-                               CollarCase{"generated/cube.poly", CollarPolicy::everywhere, 2}}) {
+  for (const CollarCase& cc : {CollarCase{"pyramid", CollarPolicy::where_needed, 4},
+                               CollarCase{"cube", CollarPolicy::everywhere, 2}}) {
   CAPTURE(cc.input);
   MeshOptions o = step3_options(2.0, cc.split_parts);
   o.collar.policy = cc.policy;
@@ -417,7 +417,7 @@ std::size_t collar_simplices_off_the_region(const MeshStore& store, std::size_t&
 TEST_CASE("in_collar_region: inside the collar pieces of a face only; Step 3 puts no face point there") {
   MeshOptions o = step3_options(2.0);
   o.collar.policy = CollarPolicy::where_needed;
-  const Plc plc = load_plc("generated/pyramid.poly");
+  const Plc plc = load_plc("pyramid");
   Pipeline p = make_default_pipeline(plc, o, "2b");
   p.add(make_stage2c(o.collar));
   p.run();
@@ -476,7 +476,7 @@ TEST_CASE("cube_slit2deg: no face point inside a strip, no collar cascade (first
   o.collar.policy = CollarPolicy::where_needed;
   o.face_witnesses_disjoint = true;  // 2b in 0.2 s instead of 10; Step 3 behaves the same
   o.pipeline.max_vertices = 60000;
-  Pipeline p = make_default_pipeline(load_plc("generated/cube_slit2deg.poly"), o, "2b");
+  Pipeline p = make_default_pipeline(load_plc("cube_slit2deg"), o, "2b");
   p.add(make_stage2c(o.collar));
   p.add(make_stage3(o.quality));
   try {
@@ -511,7 +511,7 @@ TEST_CASE("Step 3 with the collar does not depend on the thread count") {
   MeshOptions o1 = step3_options(2.0), o2 = step3_options(2.0);
   o1.pipeline.threads = 1;
   o2.pipeline.threads = 2;
-  const Plc plc = load_plc("generated/pyramid.poly");
+  const Plc plc = load_plc("pyramid");
   const Pipeline p1 = run_with_collar(plc, o1);
   const Pipeline p2 = run_with_collar(plc, o2);
   const MeshStore& s1 = p1.store();
@@ -527,7 +527,7 @@ TEST_CASE("Step 3 with the collar does not depend on the thread count") {
 
 TEST_CASE("skip_exterior: Step 3 refines the enclosed volume only, and all of it") {
   // nested_cubes encloses two regions; the box around it is the exterior.
-  const Plc plc = load_plc("generated/nested_cubes.poly");
+  const Plc plc = load_plc("nested_cubes");
   MeshOptions all = step3_options(2);
   MeshOptions inside = all;
   inside.quality.skip_exterior = true;

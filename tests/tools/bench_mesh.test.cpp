@@ -1,5 +1,5 @@
 // `sharpmesh-bench mesh` (tools/bench/mesh_command.cpp): sharpmesh and Debian's tetgen on
-// corpus inputs in one run, both results checked by `sharpmesh check`, one JSON line per
+// the inputs of a corpus directory in one run, both results checked by `sharpmesh check`, one JSON line per
 // (input, kappa, engine).
 #include "tests/tools/tool_runner.hpp"
 
@@ -24,14 +24,20 @@ std::vector<std::string> lines_of(const std::string& text) {
   return out;
 }
 
-bool tetgen_available() { return std::system("command -v tetgen >/dev/null 2>&1") == 0; }
+// A corpus directory for the benchmark (it meshes CORPUS_DIR/generated/*.poly and
+// CORPUS_DIR/real/*) holding the generated input `name` only.
+std::string corpus_of(const std::string& name) {
+  const fs::path dir = scratch() / ("corpus-" + name);
+  fs::create_directories(dir / "generated");
+  fs::copy_file(input_file(name), dir / "generated" / (name + ".poly"),
+                fs::copy_options::overwrite_existing);
+  return dir.string();
+}
 
-}  // namespace
-
-TEST_CASE("bench mesh: sharpmesh (and tetgen) on a corpus input, checked, one JSON line each") {
-  const fs::path json = scratch() / "bench.jsonl";
-  const bool tetgen = tetgen_available();
-  const Result r = run_bench("mesh " + quote(SHARPMESH_CORPUS_DIR) +
+// sharpmesh (and, with `tetgen`, Debian's tetgen) on lshape_hole at kappa 2 and 4.
+void check_bench_mesh(bool tetgen) {
+  const fs::path json = scratch() / (tetgen ? "bench-tetgen.jsonl" : "bench.jsonl");
+  const Result r = run_bench("mesh " + quote(corpus_of("lshape_hole")) +
                              " --files generated/lshape_hole.poly --kappa 2,4 --timeout 120 " +
                              std::string(tetgen ? "" : "--no-tetgen ") + "--tool " +
                              quote(SHARPMESH_TOOL) + " --json " + quote(json.string()));
@@ -63,9 +69,20 @@ TEST_CASE("bench mesh: sharpmesh (and tetgen) on a corpus input, checked, one JS
   CHECK(contains(r.out, "lshape_hole"));
 }
 
+}  // namespace
+
+TEST_CASE("bench mesh: sharpmesh on a generated input, checked, one JSON line each") {
+  check_bench_mesh(false);
+}
+
+TEST_CASE("bench mesh: sharpmesh and tetgen on a generated input, one JSON line each"
+          * doctest::test_suite("needs:tetgen")) {
+  check_bench_mesh(true);
+}
+
 TEST_CASE("bench mesh: a timeout is recorded as such, not as a result") {
   const fs::path json = scratch() / "bench-timeout.jsonl";
-  const Result r = run_bench("mesh " + quote(SHARPMESH_CORPUS_DIR) +
+  const Result r = run_bench("mesh " + quote(corpus_of("multiwheel")) +
                              " --files generated/multiwheel.poly --kappa 2 --timeout 1 --no-tetgen --tool " +
                              quote(SHARPMESH_TOOL) + " --json " + quote(json.string()));
   INFO(r.err);

@@ -151,25 +151,22 @@ TEST_CASE("unreadable input: exit 2 naming the file and the line") {
   CHECK(r.code == 2);
 }
 
-TEST_CASE("TetGen's own output (Debian tetgen -pq, where installed): (a) and (c) hold") {
-  if (std::system("command -v tetgen >/dev/null 2>&1") != 0) {
-    MESSAGE("tetgen not installed; skipped");
-    return;
-  }
+TEST_CASE("TetGen's own output (Debian tetgen -pq): (a) and (c) hold"
+          * doctest::test_suite("needs:tetgen")) {
   struct Case {
     const char* input;
     const char* switches;
   };
   for (const Case c : {Case{"cube.poly", "-pq"}, Case{"pyramid.poly", "-pqa0.005"}}) {
+    const std::string stem = std::string(c.input).substr(0, std::string(c.input).rfind('.'));
     CAPTURE(c.input);
     const fs::path dir = scratch() / (std::string("tg-") + c.input);
     fs::create_directories(dir);
-    const std::string input = std::string(SHARPMESH_CORPUS_DIR) + "/generated/" + c.input;
+    const std::string input = input_file(stem);
     fs::copy_file(input, dir / c.input);
     const std::string cmd = "cd " + quote(dir.string()) + " && tetgen " + c.switches + " " +
                             c.input + " >/dev/null 2>&1";
     REQUIRE(std::system(cmd.c_str()) == 0);
-    const std::string stem = std::string(c.input).substr(0, std::string(c.input).rfind('.'));
     const Result r = check_json(input, (dir / (stem + ".1")).string());
     CHECK((r.code == 0 || r.code == 1));
     CHECK(contains(r.last_line(), "\"triangulation\":{\"passed\":true"));

@@ -111,14 +111,16 @@ TEST_CASE("gen writes each example; it reads back with the paper's counts") {
   }
 }
 
-TEST_CASE("gen pyramid and wheel reproduce the corpus files' geometry") {
+TEST_CASE("gen pyramid and wheel reproduce the corpus files' geometry"
+          * doctest::test_suite("needs:corpus")) {
   for (const std::string& name : {std::string("pyramid"), std::string("wheel")}) {
     CAPTURE(name);
     const fs::path file = scratch() / (name + "-corpus.poly");
     REQUIRE(run("gen " + name + " -o " + quote(file)).code == 0);
     const PlcInput ours = read_input(file, ReadOptions{});
     const PlcInput theirs =
-        read_input(corpus("generated/" + std::string(name == "wheel" ? "wheel20" : name) + ".poly"),
+        read_input(test::corpus_path("generated/" + std::string(name == "wheel" ? "wheel20" : name) +
+                                     ".poly"),
                    ReadOptions{});
     REQUIRE(ours.points.size() == theirs.points.size());
     for (std::size_t v = 0; v < ours.points.size(); ++v) {
@@ -144,22 +146,35 @@ TEST_CASE("gen is deterministic: the same seed writes the same bytes") {
   CHECK(slurp(a) != slurp(c));
 }
 
-TEST_CASE("convert reads corpus surface meshes and writes a valid .poly") {
-  for (const char* rel : {"real/schonhardt.off", "real/step.off", "real/hinge.stl",
-                          "real/lever.stl", "generated/cube_slit2deg.poly"}) {
-    CAPTURE(rel);
-    const fs::path out = scratch() / (fs::path(rel).stem().string() + ".converted.poly");
-    const Result r = run("convert " + quote(corpus(rel)) + " -o " + quote(out));
-    CHECK(r.code == 0);
-    CHECK(r.err == "");
-    REQUIRE(fs::exists(out));
-    // The written PLC is the one the tool validated: it reads back to the same features.
-    CHECK(plc_counts(out) == plc_counts(corpus(rel)));
-  }
+namespace {
+
+// `sharpmesh convert INPUT` writes the PLC it validated: it reads back to the same features.
+void check_convert(const std::string& name) {
+  CAPTURE(name);
+  const std::string in = input_file(name);
+  const fs::path out = scratch() / (fs::path(in).stem().string() + ".converted.poly");
+  const Result r = run("convert " + quote(in) + " -o " + quote(out));
+  CHECK(r.code == 0);
+  CHECK(r.err == "");
+  REQUIRE(fs::exists(out));
+  CHECK(plc_counts(out) == plc_counts(in));
 }
 
-TEST_CASE("convert --no-merge-coplanar keeps every triangle a face") {
-  const std::string hinge = corpus("real/hinge.stl");  // 1212 triangles
+}  // namespace
+
+TEST_CASE("convert reads a generated .poly and writes a valid .poly") {
+  check_convert("cube_slit2deg");
+}
+
+TEST_CASE("convert reads corpus surface meshes and writes a valid .poly"
+          * doctest::test_suite("needs:corpus")) {
+  for (const char* rel : {"real/schonhardt.off", "real/step.off", "real/hinge.stl", "real/lever.stl"})
+    check_convert(rel);
+}
+
+TEST_CASE("convert --no-merge-coplanar keeps every triangle a face"
+          * doctest::test_suite("needs:corpus")) {
+  const std::string hinge = input_file("real/hinge.stl");  // 1212 triangles
   const fs::path merged = scratch() / "hinge.merged.poly", kept = scratch() / "hinge.kept.poly";
   REQUIRE(run("convert " + quote(hinge) + " -o " + quote(merged)).code == 0);
   REQUIRE(run("convert --no-merge-coplanar " + quote(hinge) + " -o " + quote(kept)).code == 0);
@@ -240,7 +255,7 @@ TEST_CASE("bad usage exits 2 with a message on stderr, not CLI11's own codes") {
   const std::string out = quote(scratch() / "usage.poly");
   for (const std::string& args :
        {std::string(""), std::string("frobnicate"), std::string("--no-such-option"),
-        "gen cube -o " + out, std::string("gen pyramid"), "gen pyramid --spokes 3 -o " + out,
+        "gen cylinder -o " + out, std::string("gen pyramid"), "gen pyramid --spokes 3 -o " + out,
         "gen wheel --spokes 0 -o " + out, "gen wheel --spokes 1001 -o " + out,
         "gen wheel --spokes many -o " + out, "gen wheel --seed 3 -o " + out,
         "gen pyramid --bases -o " + out, std::string("convert"), std::string("convert in.poly"),

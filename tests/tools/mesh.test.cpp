@@ -78,7 +78,7 @@ TEST_CASE("mesh writes the TetGen files (and the formats asked for) up to the la
   // Up to 2b: this case is about the outputs, the complete pipeline has its own below.
   const fs::path prefix = scratch() / "pyr";
   const fs::path stats = scratch() / "pyr.json";
-  const Result r = run("mesh " + quote(corpus("generated/pyramid.poly")) + " --until 2b -o " +
+  const Result r = run("mesh " + quote(input_file("pyramid")) + " --until 2b -o " +
                        quote(prefix.string()) + " --format vtu,msh --stats " +
                        quote(stats.string()) + " --threads 2");
   CAPTURE(r.err);
@@ -99,7 +99,7 @@ TEST_CASE("mesh writes the TetGen files (and the formats asked for) up to the la
 TEST_CASE("--until stops after the named stage; --snapshots writes a .vtu per stage") {
   const fs::path prefix = scratch() / "until";
   const fs::path snaps = scratch() / "snaps";
-  const Result r = run("mesh " + quote(corpus("generated/wheel12.poly")) + " -o " +
+  const Result r = run("mesh " + quote(input_file("wheel12")) + " -o " +
                        quote(prefix.string()) + " --until 1a --snapshots " + quote(snaps.string()));
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
@@ -113,9 +113,9 @@ TEST_CASE("--until stops after the named stage; --snapshots writes a .vtu per st
 TEST_CASE("--split-parts 2 gives fewer vertices after 2a than 4") {
   const fs::path p4 = scratch() / "p4", p2 = scratch() / "p2";
   REQUIRE(
-      run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2a -o " + quote(p4.string()))
+      run("mesh " + quote(input_file("cube")) + " --until 2a -o " + quote(p4.string()))
           .code == 0);
-  REQUIRE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2a -o " +
+  REQUIRE(run("mesh " + quote(input_file("cube")) + " --until 2a -o " +
               quote(p2.string()) + " --split-parts 2")
               .code == 0);
   CHECK(node_count(p2.string() + ".node") < node_count(p4.string() + ".node"));
@@ -125,7 +125,7 @@ TEST_CASE("the vertex limit exits 1 with the partial mesh and the stats written"
   const fs::path prefix = scratch() / "limited";
   const fs::path stats = scratch() / "limited.json";
   const Result r =
-      run("mesh " + quote(corpus("generated/pyramid.poly")) + " -o " + quote(prefix.string()) +
+      run("mesh " + quote(input_file("pyramid")) + " -o " + quote(prefix.string()) +
           " --max-vertices 60 --stats " + quote(stats.string()));
   CHECK(r.code == 1);
   CHECK(contains(r.err, "stage 1b: vertex limit of 60 vertices reached"));
@@ -147,16 +147,16 @@ TEST_CASE("bad input and bad usage exit 2 and write nothing") {
   CHECK(
       run("mesh " + quote((scratch() / "missing.poly").string()) + " -o " + quote(prefix.string()))
           .code == 2);
-  CHECK(run("mesh " + quote(corpus("generated/cube.poly")) + " --split-parts 3 -o " +
+  CHECK(run("mesh " + quote(input_file("cube")) + " --split-parts 3 -o " +
             quote(prefix.string()))
             .code == 2);
-  CHECK(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 9z -o " +
+  CHECK(run("mesh " + quote(input_file("cube")) + " --until 9z -o " +
             quote(prefix.string()))
             .code == 2);
-  CHECK(run("mesh " + quote(corpus("generated/cube.poly")) + " --format xyz -o " +
+  CHECK(run("mesh " + quote(input_file("cube")) + " --format xyz -o " +
             quote(prefix.string()))
             .code == 2);
-  CHECK(run("mesh " + quote(corpus("generated/cube.poly")) + " -o " +
+  CHECK(run("mesh " + quote(input_file("cube")) + " -o " +
             quote((scratch() / "no-such-dir" / "x").string()))
             .code == 2);
   CHECK_FALSE(fs::exists(prefix.string() + ".node"));
@@ -167,7 +167,7 @@ TEST_CASE(
   const fs::path prefix = scratch() / "opts";
   const fs::path stats = scratch() / "opts.json";
   const Result r = run(
-      "mesh " + quote(corpus("generated/cube.poly")) + " --until 1b -o " + quote(prefix.string()) +
+      "mesh " + quote(input_file("cube")) + " --until 1b -o " + quote(prefix.string()) +
       " --kappa 3.5 --collar everywhere --keep-2b-mesh --stats " + quote(stats.string()));
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
@@ -176,12 +176,12 @@ TEST_CASE(
                  "\"kappa\": 3.5, \"collar\": \"everywhere\", \"keep_2b_mesh\": true, "
                  "\"face_witnesses\": \"off-face\", \"drop_exterior\": false"));
   for (const char* policy : {"where-needed", "none"})
-    CHECK_MESSAGE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 0 -o " +
+    CHECK_MESSAGE(run("mesh " + quote(input_file("cube")) + " --until 0 -o " +
                       quote(prefix.string()) + " --collar " + policy)
                           .code == 0,
                   policy);
 
-  const std::string base = "mesh " + quote(corpus("generated/cube.poly")) + " --until 0 -o " +
+  const std::string base = "mesh " + quote(input_file("cube")) + " --until 0 -o " +
                            quote((scratch() / "refused").string());
   Result bad = run(base + " --kappa 1.5");
   CHECK(bad.code == 2);
@@ -207,7 +207,7 @@ TEST_CASE("tets carry region ids from the flood fill; --drop-exterior leaves out
   // The cube conforms after Step 2b: the exterior (0) and the cube (1).
   const fs::path full = scratch() / "regions-full", kept = scratch() / "regions-kept";
   const fs::path stats = scratch() / "regions.json";
-  Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b -o " +
+  Result r = run("mesh " + quote(input_file("cube")) + " --until 2b -o " +
                  quote(full.string()) + " --stats " + quote(stats.string()));
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
@@ -226,7 +226,7 @@ TEST_CASE("tets carry region ids from the flood fill; --drop-exterior leaves out
   CHECK(contains(json, "\"conformity\": {\"after\": \"2b\", \"conforms\": true"));
   CHECK(contains(r.out, "conformity: ok"));
 
-  r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b --drop-exterior -o " +
+  r = run("mesh " + quote(input_file("cube")) + " --until 2b --drop-exterior -o " +
           quote(kept.string()) + " --stats " + quote(stats.string()));
   REQUIRE(r.code == 0);
   const std::map<long, long> inside = ele_regions(kept.string() + ".ele");
@@ -241,7 +241,7 @@ TEST_CASE("tets carry region ids from the flood fill; --drop-exterior leaves out
 TEST_CASE("--drop-exterior on a PLC that encloses no volume is refused with exit 2") {
   // wheel12: twelve spokes and a base face, all open.
   const fs::path prefix = scratch() / "open";
-  const Result r = run("mesh " + quote(corpus("generated/wheel12.poly")) +
+  const Result r = run("mesh " + quote(input_file("wheel12")) +
                        " --until 1a --drop-exterior -o " + quote(prefix.string()));
   CHECK(r.code == 2);
   CHECK(contains(r.err, "wheel12.poly: --drop-exterior: the input encloses no volume"));
@@ -251,7 +251,7 @@ TEST_CASE("--drop-exterior on a PLC that encloses no volume is refused with exit
 
 TEST_CASE("--check validates the written mesh: exit 0 when valid, 1 when not") {
   const fs::path prefix = scratch() / "checked";
-  Result r = run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b --check -o " +
+  Result r = run("mesh " + quote(input_file("cube")) + " --until 2b --check -o " +
                  quote(prefix.string()));
   CAPTURE(r.err);
   CHECK(r.code == 0);
@@ -259,7 +259,7 @@ TEST_CASE("--check validates the written mesh: exit 0 when valid, 1 when not") {
   CHECK(contains(r.out, "(c) conformity to the input: ok"));
   CHECK(contains(r.out, "result: valid"));
   // With --drop-exterior the full mesh (a triangulation of the box) is what is checked.
-  r = run("mesh " + quote(corpus("generated/cube.poly")) +
+  r = run("mesh " + quote(input_file("cube")) +
           " --until 2b --check --drop-exterior -o " + quote(prefix.string()));
   CHECK(r.code == 0);
   CHECK(contains(r.out, "checked the full mesh"));
@@ -267,7 +267,7 @@ TEST_CASE("--check validates the written mesh: exit 0 when valid, 1 when not") {
   // After Step 0 the pyramid's segments are not all mesh edges: the check fails, exit 1,
   // the mesh and the stats are written all the same.
   const fs::path stats = scratch() / "checked.json";
-  r = run("mesh " + quote(corpus("generated/pyramid.poly")) + " --until 0 --check -o " +
+  r = run("mesh " + quote(input_file("pyramid")) + " --until 0 --check -o " +
           quote(prefix.string()) + " --stats " + quote(stats.string()));
   CHECK(r.code == 1);
   CHECK(contains(r.out, "result: INVALID"));
@@ -279,7 +279,7 @@ TEST_CASE("--figures writes the face series, the histograms and the stage chart 
   const fs::path dir = scratch() / "figures";
   const fs::path prefix = scratch() / "fig";
   const Result r =
-      run("mesh " + quote(corpus("generated/cube.poly")) + " --until 2b -o " +
+      run("mesh " + quote(input_file("cube")) + " --until 2b -o " +
           quote(prefix.string()) + " --figures " + quote(dir.string()) + " --figure-faces 0,3");
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
@@ -314,7 +314,7 @@ TEST_CASE("--figures writes the face series, the histograms and the stage chart 
   CHECK(bars.back() == node_count(prefix.string() + ".node"));
   // Default face: the input face with the smallest angle (all the cube's are 90: face 0).
   const fs::path dir2 = scratch() / "figures-default";
-  REQUIRE(run("mesh " + quote(corpus("generated/cube.poly")) + " --until 0 -o " +
+  REQUIRE(run("mesh " + quote(input_file("cube")) + " --until 0 -o " +
               quote(prefix.string()) + " --figures " + quote(dir2.string()))
               .code == 0);
   CHECK(fs::exists(dir2 / "face0.svg"));
@@ -326,7 +326,7 @@ TEST_CASE("the complete pipeline: a conforming mesh, Theorem 4 in --stats, --che
   const fs::path prefix = scratch() / "full-cube";
   const fs::path stats = scratch() / "full-cube.json";
   const Result r =
-      run("mesh " + quote(corpus("generated/cube.poly")) + " -o " + quote(prefix.string()) +
+      run("mesh " + quote(input_file("cube")) + " -o " + quote(prefix.string()) +
           " --check --threads 2 --stats " + quote(stats.string()));
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
@@ -346,7 +346,7 @@ TEST_CASE("the complete pipeline with --drop-exterior keeps the two nested cubes
   const fs::path kept = scratch() / "nested-kept";
   const fs::path stats = scratch() / "nested.json";
   const Result r =
-      run("mesh " + quote(corpus("generated/nested_cubes.poly")) + " -o " + quote(kept.string()) +
+      run("mesh " + quote(input_file("nested_cubes")) + " -o " + quote(kept.string()) +
           " --threads 2 --drop-exterior --check --stats " + quote(stats.string()));
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
@@ -367,9 +367,9 @@ TEST_CASE("--kappa, --collar and --keep-2b-mesh change the result") {
     REQUIRE(r.code == 0);
     return node_count(prefix.string() + ".node");
   };
-  const std::string cube = quote(corpus("generated/cube.poly"));
+  const std::string cube = quote(input_file("cube"));
   CHECK(vertices(cube + " --kappa 8") < vertices(cube + " --kappa 4"));
-  const std::string pyramid = quote(corpus("generated/pyramid.poly"));
+  const std::string pyramid = quote(input_file("pyramid"));
   CHECK(vertices(pyramid + " --until 2c --collar none") <
         vertices(pyramid + " --until 2c --collar everywhere"));
   CHECK(vertices(pyramid + " --until 2c --keep-2b-mesh") > vertices(pyramid + " --until 2c"));
@@ -382,14 +382,14 @@ TEST_CASE("--face-witnesses disjoint: Step 2b on the 1 degree needle stays small
   // fast instead of running for a minute.
   const fs::path prefix = scratch() / "needle";
   const fs::path stats = scratch() / "needle.json";
-  const Result r = run("mesh " + quote(corpus("generated/needle.poly")) + " --until 2b -o " +
+  const Result r = run("mesh " + quote(input_file("needle")) + " --until 2b -o " +
                        quote(prefix.string()) + " --face-witnesses disjoint --max-vertices 50000" +
                        " --stats " + quote(stats.string()));
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
   CHECK(node_count(prefix.string() + ".node") < 20000);
   CHECK(contains(slurp(stats), "\"face_witnesses\": \"disjoint\""));
-  CHECK(run("mesh " + quote(corpus("generated/needle.poly")) + " --until 0 -o " +
+  CHECK(run("mesh " + quote(input_file("needle")) + " --until 0 -o " +
             quote(prefix.string()) + " --face-witnesses nearest")
             .code == 2);
 }
@@ -397,7 +397,7 @@ TEST_CASE("--face-witnesses disjoint: Step 2b on the 1 degree needle stays small
 TEST_CASE("--figures shades the collar simplices from Step 2c on") {
   const fs::path dir = scratch() / "collar-figures";
   const Result r = run(
-      "mesh " + quote(corpus("generated/pyramid.poly")) + " --until 2c --collar everywhere -o " +
+      "mesh " + quote(input_file("pyramid")) + " --until 2c --collar everywhere -o " +
       quote((scratch() / "collar-fig").string()) + " --figures " + quote(dir.string()));
   CAPTURE(r.err);
   REQUIRE(r.code == 0);

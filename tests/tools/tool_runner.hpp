@@ -3,6 +3,8 @@
 // exit code and captured stdout/stderr, and small file helpers.
 #pragma once
 
+#include "tests/test_inputs.hpp"
+
 #include <doctest/doctest.h>
 
 #include <sys/wait.h>
@@ -88,10 +90,9 @@ inline Result run_program(const std::string& executable, const std::string& args
 // Runs `sharpmesh ARGS`.
 inline Result run(const std::string& args) { return run_program(SHARPMESH_TOOL, args); }
 
-// A file of the shared test corpus.
-inline std::string corpus(const std::string& rel) {
-  return std::string(SHARPMESH_CORPUS_DIR) + "/" + rel;
-}
+// A file holding input `name`: a generated input written as .poly, or "real/<file>" of
+// the third-party corpus (tests/test_inputs.hpp).
+using sharpmesh::test::input_file;
 
 inline bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
