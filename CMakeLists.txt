@@ -13,6 +13,7 @@ endif()
 
 option(SHARPMESH_BUILD_TESTS "Build the doctest unit tests" ON)
 option(SHARPMESH_BUILD_TOOLS "Build the sharpmesh tool and benchmarks" ON)
+option(SHARPMESH_BUILD_EXAMPLES "Build the example programs (examples/)" ON)
 option(SHARPMESH_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(SHARPMESH_SANITIZE "Build everything with AddressSanitizer + UBSan" OFF)
 
@@ -77,6 +78,9 @@ foreach(_lib kernels modules io stages)
 endforeach()
 install(TARGETS sharpmesh EXPORT sharpmeshTargets)
 
+if(SHARPMESH_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
 if(SHARPMESH_BUILD_TOOLS OR SHARPMESH_BUILD_TESTS)
   add_subdirectory(tools/gen)
 endif()

@@ -468,7 +468,7 @@ void CollarLevel::report(StageReport& report) const {
 
 // --- The stage -----------------------------------------------------------------------
 
-std::unique_ptr<Stage> make_stage3(const QualityOptions& options) {
+std::vector<std::unique_ptr<RefinementLevel>> make_stage3_levels(const QualityOptions& options) {
   if (!std::isfinite(options.kappa) || !(options.kappa >= 2))
     throw InputError("option kappa (radius-edge bound) must be a number >= 2, got " +
                      std::to_string(options.kappa));
@@ -478,7 +478,11 @@ std::unique_ptr<Stage> make_stage3(const QualityOptions& options) {
   levels.push_back(std::make_unique<UnprotectedSubsegmentLevel>(shared));
   levels.push_back(std::make_unique<QualityFaceLevel>(shared));
   levels.push_back(std::make_unique<TetLevel>(options, shared));
-  return std::make_unique<RefinementStage>("3", std::move(levels));
+  return levels;
+}
+
+std::unique_ptr<Stage> make_stage3(const QualityOptions& options) {
+  return std::make_unique<RefinementStage>("3", make_stage3_levels(options));
 }
 
 }  // namespace sharpmesh

@@ -372,8 +372,15 @@ class TetLevel : public RefinementLevel {
   std::uint64_t collar_rejected_ = 0, stale_ = 0, degenerate_ = 0, peak_queue_ = 0;
 };
 
-// RefinementStage "3": [CollarLevel, UnprotectedSubsegmentLevel, QualityFaceLevel,
-// TetLevel(options)], sharing one detail::Stage3Shared.
+// The levels of Step 3, in chain order: [CollarLevel, UnprotectedSubsegmentLevel,
+// QualityFaceLevel, TetLevel(options)], sharing one detail::Stage3Shared. A user may drop,
+// replace or add levels before handing the list to a RefinementStage (lower dimensions
+// must come first: a level's vetoes come from the levels before it); examples/
+// custom_step3.cpp drops the tetrahedra level for a conforming mesh without quality
+// refinement. Throws InputError for a kappa below 2 or not finite.
+std::vector<std::unique_ptr<RefinementLevel>> make_stage3_levels(const QualityOptions& options = {});
+
+// RefinementStage "3" with the levels of make_stage3_levels(options).
 std::unique_ptr<Stage> make_stage3(const QualityOptions& options = {});
 
 }  // namespace sharpmesh

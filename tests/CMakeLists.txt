@@ -38,6 +38,9 @@ foreach(_t ${_tests})
   file(RELATIVE_PATH _rel ${CMAKE_CURRENT_SOURCE_DIR} ${_t})
   string(REPLACE ".test.cpp" "" _name ${_rel})
   string(REPLACE "/" "_" _exe "test_${_name}")
+  if(_name MATCHES "^examples/" AND (NOT SHARPMESH_BUILD_EXAMPLES OR NOT TARGET sharpmesh_tool))
+    continue()
+  endif()
   add_executable(${_exe} ${_t})
   target_link_libraries(${_exe} PRIVATE sharpmesh_test_main sharpmesh::sharpmesh sharpmesh_test_gmp)
   target_compile_definitions(${_exe} PRIVATE
@@ -56,6 +59,16 @@ foreach(_t ${_tests})
     add_dependencies(${_exe} sharpmesh_bench)
     target_compile_definitions(${_exe} PRIVATE SHARPMESH_BENCH="$<TARGET_FILE:sharpmesh_bench>")
   endif()
+  # The examples' test runs every example program (examples/) and the tool's check.
+  if(_name MATCHES "^examples/")
+    foreach(_ex ${SHARPMESH_EXAMPLES})
+      add_dependencies(${_exe} example_${_ex})
+    endforeach()
+    add_dependencies(${_exe} sharpmesh_tool)
+    target_compile_definitions(${_exe} PRIVATE
+      SHARPMESH_EXAMPLE_DIR="${PROJECT_BINARY_DIR}/examples"
+      SHARPMESH_TOOL="$<TARGET_FILE:sharpmesh_tool>")
+  endif()
   file(READ ${_t} _text)
   string(REGEX MATCHALL "\"needs:[a-z0-9_]+\"" _suites "${_text}")
   set(_needs "")
@@ -72,14 +85,18 @@ foreach(_t ${_tests})
   endforeach()
 endforeach()
 
-# The installed package works for a separate project (find_package + target_link_libraries).
-add_test(NAME install/consumer
-  COMMAND ${CMAKE_COMMAND}
-    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
-    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
-    -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
-set_tests_properties(install/consumer PROPERTIES TIMEOUT 900)
+# The installed package is the public API: the examples build against it and run.
+if(SHARPMESH_BUILD_EXAMPLES AND TARGET sharpmesh_tool)
+  string(REPLACE ";" "," _examples "${SHARPMESH_EXAMPLES}")
+  add_test(NAME install/consumer
+    COMMAND ${CMAKE_COMMAND}
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+      -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
+      "-DEXAMPLES=${_examples}"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
+  set_tests_properties(install/consumer PROPERTIES TIMEOUT 900)
+endif()
 
 # libFuzzer targets for every reader (clang only): cmake -DSHARPMESH_BUILD_FUZZERS=ON -DCMAKE_CXX_COMPILER=clang++
 if(SHARPMESH_BUILD_FUZZERS)

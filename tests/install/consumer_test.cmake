@@ -1,24 +1,51 @@
-# Installs the already-built tree into a fresh prefix, then configures, builds and runs a
-# separate project that uses find_package(sharpmesh) and sharpmesh::sharpmesh.
+# The installed package is the public API: installs the already-built tree into a fresh
+# prefix, checks that no internal header (a detail/ path) was installed, then builds the
+# example programs (examples/) as a separate project with find_package(sharpmesh) and runs
+# each on an input written by the installed tool, which then checks its output.
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
-execute_process(COMMAND ${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${WORK_DIR}/prefix
-                RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "cmake --install failed: ${rc}")
+set(prefix ${WORK_DIR}/prefix)
+
+function(run_or_fail what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+  message(STATUS "${what}: ok")
+  set(last_output "${out}" PARENT_SCOPE)
+endfunction()
+
+run_or_fail("cmake --install" ${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${prefix})
+
+# Only public headers, under one root: include/sharpmesh/<folder>/*.hpp.
+file(GLOB_RECURSE headers RELATIVE ${prefix}/include ${prefix}/include/*)
+list(LENGTH headers n)
+if(n EQUAL 0)
+  message(FATAL_ERROR "no header was installed")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/install/consumer -B ${WORK_DIR}/build
-                -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release
-                -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "configuring the consumer failed: ${rc}")
-endif()
-execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "building the consumer failed: ${rc}")
-endif()
-execute_process(COMMAND ${WORK_DIR}/build/consumer RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-message(STATUS "consumer said: ${out}")
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "the consumer failed: ${rc}")
-endif()
+foreach(h ${headers})
+  if(h MATCHES "(^|/)detail/" OR NOT h MATCHES "^sharpmesh/(kernels|modules|stages|io)/[a-z0-9_]+\\.hpp$")
+    message(FATAL_ERROR "installed header ${h} is internal or outside include/sharpmesh/<folder>/")
+  endif()
+  file(READ ${prefix}/include/${h} text)
+  if(text MATCHES "#include \"sharpmesh/[a-z]+/detail/")
+    message(FATAL_ERROR "installed header ${h} includes an internal header")
+  endif()
+endforeach()
+message(STATUS "${n} public headers installed, none internal")
+
+run_or_fail("configuring the examples against the package"
+  ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples -B ${WORK_DIR}/build -G ${GENERATOR}
+  -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
+run_or_fail("building the examples" ${CMAKE_COMMAND} --build ${WORK_DIR}/build)
+
+set(tool ${prefix}/bin/sharpmesh)
+run_or_fail("sharpmesh gen pyramid" ${tool} gen pyramid -o ${WORK_DIR}/pyramid.poly)
+string(REPLACE "," ";" examples "${EXAMPLES}")
+foreach(ex ${examples})
+  run_or_fail("example_${ex}" ${WORK_DIR}/build/example_${ex} ${WORK_DIR}/pyramid.poly
+              ${WORK_DIR}/${ex})
+  message(STATUS "example_${ex} said:\n${last_output}")
+  run_or_fail("sharpmesh check of example_${ex}'s mesh" ${tool} -q check ${WORK_DIR}/pyramid.poly
+              ${WORK_DIR}/${ex})
+endforeach()
