@@ -1,8 +1,8 @@
 // FaceTriangulation: the 2D constrained Delaunay triangulation (CDT) that sharpmesh keeps
 // for every input face beside the 3D mesh (Rand & Walkington, Section 4: "independent
-// Delaunay meshes for each of the input features are maintained"; DESIGN.md, "Face
-// meshes"). Steps 2b, 2c and 3 insert points into it (segment split points, circumcenters,
-// collar points), split its boundary subsegments, ask which triangles lie inside the face,
+// Delaunay meshes for each of the input features are maintained"; docs/architecture.md,
+// "Kernels"). Steps 2b, 2c and 3 insert points into it (segment split points,
+// circumcenters, collar points), split its boundary subsegments, ask which triangles lie inside the face,
 // which triangles a point's insertion would destroy, and whether a point encroaches the
 // diametral circle of a subsegment or collar segment.
 //

@@ -1,5 +1,5 @@
 // Collar records of the mesh-hierarchy store (Rand & Walkington, Step 2c and Step 3;
-// DESIGN.md, "The mesh-hierarchy store" and "The steps"; docs/collar.md).
+// docs/architecture.md, "The mesh-hierarchy store"; docs/collar.md).
 //
 // The collar of a face is made of PIECES, each fixed when Step 2c creates it (the paper:
 // "the collar region never changes", only its simplices do):

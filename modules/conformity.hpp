@@ -1,6 +1,5 @@
-// Conformity self-check of the store's 3D mesh (issue 6, "The result"; DESIGN.md, "The
-// steps": "At the end: every subsegment is an edge and every face a union of triangles of
-// the 3D mesh"). Unlike io/mesh_check.hpp (which judges a result from its files alone),
+// Conformity self-check of the store's 3D mesh: at the end every subsegment is an edge
+// and every face a union of triangles of the 3D mesh (docs/check.md). Unlike io/mesh_check.hpp (which judges a result from its files alone),
 // this reads the store: its segment chains, vertex owners and face meshes.
 //
 //  - Every subsegment of every segment (box edges included) is an edge of the 3D mesh.

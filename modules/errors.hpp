@@ -1,5 +1,5 @@
 // Errors the library reports to its callers. The tool maps InputError to exit code 2 and
-// MeshingError to exit code 1 (DESIGN.md, "Contract of the tool").
+// MeshingError to exit code 1 (docs/tool.md, exit codes).
 #pragma once
 
 #include <stdexcept>

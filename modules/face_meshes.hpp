@@ -1,7 +1,7 @@
 // The face meshes of the mesh-hierarchy store (Rand & Walkington, Section 4: "independent
-// Delaunay meshes for each of the input features are maintained"; DESIGN.md, "Face
-// meshes"): one FaceTriangulation per input face, box faces included, in the face's own
-// frame (PlcFace::origin, u, v). Each face mesh holds the face's Plc vertices, the chain
+// Delaunay meshes for each of the input features are maintained"; docs/architecture.md,
+// "The mesh-hierarchy store"): one FaceTriangulation per input face, box faces included,
+// in the face's own frame (PlcFace::origin, u, v). Each face mesh holds the face's Plc vertices, the chain
 // vertices of its boundary and interior segments and the vertices constructed inside the
 // face; its constraints are the subsegments of those segments (boundary segments as
 // boundary constraints, interior segments as interior ones), tagged with the segment id;

@@ -1,7 +1,7 @@
-// The mesh-hierarchy store (DESIGN.md, "The mesh-hierarchy store"; docs/pipeline.md):
+// The mesh-hierarchy store (docs/architecture.md, "The mesh-hierarchy store"):
 // the input Plc, the one 3D Delaunay tetrahedralization of all points, a record per
 // vertex (owner feature, kind, inserting stage), the segment chains, and per face the
-// vertices inside it (where issue 5's face meshes and issue 6's collar records live).
+// vertices inside it, the face meshes and the collar records.
 //
 // Insertion goes through the store, never around it. Every insertion puts the point into
 // every mesh that contains it (3D mesh, its segment chain, and every face mesh containing
@@ -102,8 +102,8 @@ class VertexLimitError : public MeshingError {
   std::size_t limit_;
 };
 
-// Per input face: the vertices constructed inside it (owner == the face). Issue 5 adds
-// the face's own 2D Delaunay mesh here; issue 6 its collar records.
+// Per input face: the vertices constructed inside it (owner == the face). The face's 2D
+// Delaunay mesh is in FaceMeshes, its collar pieces in CollarRecords.
 struct FaceRecord {
   std::vector<Index> vertices;         // owner == this face, in insertion order
   std::vector<Index> collar_vertices;  // those of kind collar

@@ -1,5 +1,5 @@
 // The pipeline runner: an ordered list of stages run on one MeshStore, with per-stage
-// reports and observers (DESIGN.md, "Stages and the pipeline"; STYLE.md 7: cross-cutting
+// reports and observers (docs/architecture.md, "The pipeline": cross-cutting
 // work belongs to the runner). Around every stage the runner, and only the runner:
 // records the stage in the store (vertex records name the stage that inserted them),
 // runs it inside a task arena of PipelineOptions::threads threads, times it, feeds the

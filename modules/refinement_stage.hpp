@@ -1,5 +1,5 @@
 // RefinementStage: a Delaunay refinement step as a chain of levels, in the shape of
-// CGAL's Mesher_level (STYLE.md 1-3; DESIGN.md "Stages and the pipeline"). Steps 1b, 2b
+// CGAL's Mesher_level (docs/architecture.md, "Stages"). Steps 1b, 2b
 // and 3 of Rand & Walkington are chains: 1b = [subsegments], 2b = [face triangles,
 // subsegments], 3 = [collar segments, unprotected subsegments, face triangles, tetrahedra].
 //

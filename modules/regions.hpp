@@ -1,6 +1,5 @@
 // Regions of the 3D mesh: the tetrahedra grouped by flood fill across the triangles that
-// do not lie on input faces (DESIGN.md, "The steps": "Tetrahedra get region ids by flood
-// fill across non-face triangles"), with the .poly region and hole points honoured
+// do not lie on input faces (docs/tool.md, "Regions"), with the .poly region and hole points honoured
 // (Plc::regions(), Plc::volume_holes()). docs/tool.md, "Regions", is the user's view.
 //
 // Conventions (TetGen-compatible where TetGen has one):

@@ -1,5 +1,5 @@
 // SegmentPass: a step made of one pass over the input segments (Rand & Walkington's
-// Steps 1a, 2a and 2c; DESIGN.md "Stages and the pipeline"). For every segment the pass
+// Steps 1a, 2a and 2c; docs/architecture.md, "Stages"). For every segment the pass
 // computes the points to add from a read-only view of the store -- concurrently, with
 // tbb::parallel_for, each segment writing only its own output list -- then inserts all
 // of them in one batch (MeshStore::insert_batch, BRIO/Hilbert order). The batch is put

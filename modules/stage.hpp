@@ -1,5 +1,5 @@
 // The Stage contract: one step of the algorithm, run by the Pipeline on the one
-// MeshStore (DESIGN.md, "Stages and the pipeline"; docs/pipeline.md).
+// MeshStore (docs/architecture.md, "Stages"; docs/pipeline.md).
 //
 // A stage inserts points only through the store, reports what it did in a StageReport,
 // and calls RunContext::progress() now and then from its main loop. Everything that is

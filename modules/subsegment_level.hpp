@@ -57,7 +57,7 @@ struct SubsegmentLevelOptions {
   // The End Segment Balance rule (the paper's Fig. 4 shows why Lemma 4 needs it).
   bool end_segment_balance = true;
   // Split all end segments at a Plc vertex together (see above). Ours, not the paper's
-  // Step 1b text: DESIGN.md's collar (Step 2c) needs one common length at each vertex.
+  // Step 1b text: our collar (Step 2c, docs/collar.md) needs one common length at each vertex.
   bool common_end_length = true;
 
   // Readings the paper's text admits, kept to measure their effect (docs/results.md,
@@ -74,7 +74,7 @@ struct SubsegmentLevelOptions {
   TieOrder ties = TieOrder::ascending;
   // Whether points owned by the enclosing box (its corners and the points on its edges)
   // are witnesses, and whether the box's subsegments are refined at all. The box is a
-  // feature of the complex here (DESIGN.md); in the paper it may be 26 points only.
+  // feature of the complex here (docs/architecture.md); in the paper it may be 26 points only.
   bool box_witnesses = true;
   bool refine_box_segments = true;
 };

@@ -1,5 +1,5 @@
 // The sharpmesh command line tool, run as a child process: its subcommands' outputs and
-// the exit-code contract (DESIGN.md, "Contract of the tool": 0 success, 2 bad input or
+// the exit-code contract (docs/tool.md: 0 success, 2 bad input or
 // usage, never a crash, never a half-written or clobbered output file).
 #include "sharpmesh/io/read_input.hpp"
 #include "sharpmesh/modules/plc.hpp"
