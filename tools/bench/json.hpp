@@ -4,12 +4,14 @@
 // from the flat one-line reports the benchmark's own child executables print.
 #pragma once
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <concepts>
 #include <cstdio>
 #include <cstdlib>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -54,6 +56,22 @@ std::string json_double(double v);
 // The number after the first `"key":` in a flat JSON object printed by our own tools,
 // or nothing if absent or not a number (null).
 std::optional<double> json_number(std::string_view json, std::string_view key);
+
+// Readers of the nested one-line reports of our own tools (`sharpmesh check --json`,
+// `sharpmesh mesh --stats`), by text search: enough for reports whose keys we know.
+//
+// The part of json from the first `"key":` (or `"key": `), or nothing.
+std::optional<std::string_view> json_after_key(std::string_view json, std::string_view key);
+// The number `key` inside the object `block` (the whole text when block is empty);
+// kUnknown (NaN) when absent or null.
+double json_number_in(std::string_view json, std::string_view block, std::string_view key);
+// A count of `sharpmesh check --json`: `"key":{"count":N,...}` inside block.
+double json_count_in(std::string_view json, std::string_view block, std::string_view key);
+// The boolean `key` inside `block` (the whole text when block is empty), or nothing.
+std::optional<bool> json_bool_in(std::string_view json, std::string_view block, std::string_view key);
+// The stage object `"stage": "NAME"` of a `sharpmesh mesh --stats` report (up to its first
+// closing brace), or nothing.
+std::optional<std::string_view> json_stage_block(std::string_view stats, const std::string& name);
 
 // ---- implementation ----
 
@@ -132,6 +150,50 @@ inline std::optional<double> json_number(std::string_view json, std::string_view
   const double v = std::strtod(begin, &end);
   if (end == begin) return std::nullopt;
   return v;
+}
+
+inline std::optional<std::string_view> json_after_key(std::string_view json, std::string_view key) {
+  for (const char* sep : {":", ": "}) {
+    const std::string needle = json_quote(key) + sep;
+    const auto pos = json.find(needle);
+    if (pos != std::string_view::npos) return json.substr(pos);
+  }
+  return std::nullopt;
+}
+
+inline double json_number_in(std::string_view json, std::string_view block, std::string_view key) {
+  auto b = block.empty() ? std::optional<std::string_view>(json) : json_after_key(json, block);
+  if (!b) return std::numeric_limits<double>::quiet_NaN();
+  return json_number(*b, key).value_or(std::numeric_limits<double>::quiet_NaN());
+}
+
+inline double json_count_in(std::string_view json, std::string_view block, std::string_view key) {
+  auto b = json_after_key(json, block);
+  if (!b) return std::numeric_limits<double>::quiet_NaN();
+  auto k = json_after_key(b->substr(1), key);
+  if (!k) return std::numeric_limits<double>::quiet_NaN();
+  return json_number(*k, "count").value_or(std::numeric_limits<double>::quiet_NaN());
+}
+
+inline std::optional<bool> json_bool_in(std::string_view json, std::string_view block, std::string_view key) {
+  auto b = block.empty() ? std::optional<std::string_view>(json) : json_after_key(json, block);
+  if (!b) return std::nullopt;
+  auto k = json_after_key(b->substr(block.empty() ? 0 : 1), key);
+  if (!k) return std::nullopt;
+  const auto colon = k->find(':');
+  auto v = k->substr(colon + 1);
+  v.remove_prefix(std::min(v.find_first_not_of(' '), v.size()));
+  if (v.rfind("true", 0) == 0) return true;
+  if (v.rfind("false", 0) == 0) return false;
+  return std::nullopt;
+}
+
+inline std::optional<std::string_view> json_stage_block(std::string_view stats, const std::string& name) {
+  for (const char* sep : {"\"stage\": \"", "\"stage\":\""}) {
+    const auto pos = stats.find(std::string(sep) + name + "\"");
+    if (pos != std::string_view::npos) return stats.substr(pos, stats.find('}', pos) - pos);
+  }
+  return std::nullopt;
 }
 
 }  // namespace sharpmesh::bench

@@ -1,5 +1,5 @@
 // sharpmesh-bench: benchmarks of sharpmesh's kernels and pipeline against their peers.
-// One subcommand per file (delaunay_command.cpp, ...); each prints one JSON line.
+// One subcommand per file (delaunay_command.cpp, ...); each prints JSON lines.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -8,6 +8,7 @@
 #include "sharpmesh/modules/errors.hpp"
 #include "tools/bench/delaunay_command.hpp"
 #include "tools/bench/mesh_command.hpp"
+#include "tools/bench/size_command.hpp"
 #include "tools/bench/stage_variants.hpp"
 
 int main(int argc, char** argv) {
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   sharpmesh::bench::add_delaunay_command(app, argv[0], exit_code);
   sharpmesh::bench::add_stage_variants_command(app, exit_code);
   sharpmesh::bench::add_mesh_command(app, argv[0], exit_code);
+  sharpmesh::bench::add_size_command(app, argv[0], exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,29 +1,25 @@
 #include "tools/bench/mesh_command.hpp"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "tools/bench/child_process.hpp"
 #include "tools/bench/json.hpp"
 #include "tools/bench/stats.hpp"
+#include "tools/bench/table_format.hpp"
+#include "tools/bench/timed_run.hpp"
+#include "tools/bench/tool_check.hpp"
 
 namespace sharpmesh::bench {
 
@@ -31,144 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// ---- a child process with a timeout ----
-
-struct TimedRun {
-  bool started = false;
-  bool timed_out = false;
-  int exit_code = -1;  // exit status, or 128 + signal
-  double wall_seconds = kUnknown;
-  double peak_mb = kUnknown;  // the child's ru_maxrss (Linux: includes our RSS at fork)
-};
-
-// Runs argv with stdin from /dev/null and stdout+stderr to log_path, in its own process
-// group; after timeout seconds the group is killed (SIGKILL).
-TimedRun run_timed(const std::vector<std::string>& argv, const std::string& log_path, double timeout) {
-  TimedRun r;
-  const auto t0 = std::chrono::steady_clock::now();
-  const pid_t pid = ::fork();
-  if (pid < 0) return r;
-  if (pid == 0) {
-    ::setpgid(0, 0);
-    const int in = ::open("/dev/null", O_RDONLY);
-    const int out = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (in >= 0) ::dup2(in, 0);
-    if (out >= 0) {
-      ::dup2(out, 1);
-      ::dup2(out, 2);
-    }
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::execvp(args[0], args.data());
-    ::_exit(127);
-  }
-  ::setpgid(pid, pid);
-  r.started = true;
-  int status = 0;
-  struct rusage usage {};
-  for (;;) {
-    const pid_t w = ::wait4(pid, &status, WNOHANG, &usage);
-    if (w == pid) break;
-    if (w < 0 && errno != EINTR) break;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (elapsed > timeout) {
-      r.timed_out = true;
-      ::kill(-pid, SIGKILL);
-      ::kill(pid, SIGKILL);
-      while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
-      }
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(elapsed < 1 ? 2 : 20));
-  }
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  else if (WIFSIGNALED(status)) r.exit_code = 128 + WTERMSIG(status);
-  r.peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // KiB -> MiB
-  if (r.exit_code == 127) r.started = false;
-  return r;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// ---- reading our tools' JSON ----
-
-// The part of json after the first occurrence of `"key":` (optionally with a space).
-std::optional<std::string_view> after_key(std::string_view json, std::string_view key) {
-  for (const char* sep : {":", ": "}) {
-    const std::string needle = json_quote(key) + sep;
-    const auto pos = json.find(needle);
-    if (pos != std::string_view::npos) return json.substr(pos);
-  }
-  return std::nullopt;
-}
-
-double number_in(std::string_view json, std::string_view block, std::string_view key) {
-  auto b = block.empty() ? std::optional<std::string_view>(json) : after_key(json, block);
-  if (!b) return kUnknown;
-  return json_number(*b, key).value_or(kUnknown);
-}
-
-// A count of `sharpmesh check --json`: `"key":{"count":N,...}` inside block.
-double count_in(std::string_view json, std::string_view block, std::string_view key) {
-  auto b = after_key(json, block);
-  if (!b) return kUnknown;
-  auto k = after_key(b->substr(1), key);
-  if (!k) return kUnknown;
-  return json_number(*k, "count").value_or(kUnknown);
-}
-
-std::optional<bool> bool_in(std::string_view json, std::string_view block, std::string_view key) {
-  auto b = block.empty() ? std::optional<std::string_view>(json) : after_key(json, block);
-  if (!b) return std::nullopt;
-  auto k = after_key(b->substr(block.empty() ? 0 : 1), key);
-  if (!k) return std::nullopt;
-  const auto colon = k->find(':');
-  auto v = k->substr(colon + 1);
-  v.remove_prefix(std::min(v.find_first_not_of(' '), v.size()));
-  if (v.rfind("true", 0) == 0) return true;
-  if (v.rfind("false", 0) == 0) return false;
-  return std::nullopt;
-}
-
-// The stage object `"stage": "NAME"` of a --stats report, or nothing.
-std::optional<std::string_view> stage_block(std::string_view stats, const std::string& name) {
-  for (const char* sep : {"\"stage\": \"", "\"stage\":\""}) {
-    const auto pos = stats.find(std::string(sep) + name + "\"");
-    if (pos != std::string_view::npos) return stats.substr(pos, stats.find('}', pos) - pos);
-  }
-  return std::nullopt;
-}
-
-std::string last_line(const std::string& text) {
-  auto end = text.find_last_not_of("\n\r ");
-  if (end == std::string::npos) return "";
-  const auto begin = text.rfind('\n', end);
-  return text.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1) + 1);
-}
-
 // ---- the box-wrapped .poly for TetGen ----
-
-// Tokens of the non-comment lines of a .poly file.
-std::vector<std::vector<std::string>> poly_lines(const std::string& text) {
-  std::vector<std::vector<std::string>> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    std::istringstream ls(line);
-    std::vector<std::string> tokens;
-    for (std::string t; ls >> t;) tokens.push_back(t);
-    if (!tokens.empty()) lines.push_back(std::move(tokens));
-  }
-  return lines;
-}
 
 std::string fmt17(double v) {
   char buf[64];
@@ -274,40 +133,17 @@ struct EngineRow {
   double rate_vs_tetgen = kUnknown;
 };
 
-std::string terminated_of(const TimedRun& r) {
-  if (!r.started) return "error";
-  if (r.timed_out) return "timeout";
-  return r.exit_code == 0 ? "yes" : "error";
-}
-
 void run_check(EngineRow& row, const MeshBenchOptions& o, const std::string& tool, const std::string& poly,
                const std::string& prefix, const std::string& log) {
-  std::ostringstream k;
-  k << row.kappa;
-  const TimedRun c = run_timed({tool, "check", poly, prefix, "--kappa", k.str(), "--json"}, log, o.timeout);
-  row.check_terminated = c.timed_out ? "timeout" : (c.started && c.exit_code <= 2 ? "yes" : "error");
-  const std::string line = last_line(slurp(log));
-  if (line.empty() || line[0] != '{') return;
-  row.check_valid = bool_in(line, "", "valid");
-  row.check_triangulation = bool_in(line, "triangulation", "passed");
-  row.check_delaunay = bool_in(line, "delaunay", "passed");
-  row.check_conformity = bool_in(line, "conformity", "passed");
-  row.non_delaunay = count_in(line, "delaunay", "violations");
-  row.cospherical = count_in(line, "delaunay", "cospherical");
-  row.check_worst_ratio = number_in(line, "quality", "worst_ratio");
-}
-
-double header_count(const std::string& path) {
-  std::ifstream in(path);
-  double n = kUnknown;
-  for (std::string line; std::getline(in, line);) {
-    const auto p = line.find_first_not_of(" \t");
-    if (p == std::string::npos || line[p] == '#') continue;
-    std::istringstream ls(line);
-    ls >> n;
-    break;
-  }
-  return n;
+  const CheckOutcome c = run_tool_check(tool, poly, prefix, row.kappa, log, o.timeout);
+  row.check_terminated = c.terminated;
+  row.check_valid = c.valid;
+  row.check_triangulation = c.triangulation;
+  row.check_delaunay = c.delaunay;
+  row.check_conformity = c.conformity;
+  row.non_delaunay = c.non_delaunay;
+  row.cospherical = c.cospherical;
+  row.check_worst_ratio = c.worst_ratio;
 }
 
 JsonObject row_json(const EngineRow& r) {
@@ -337,19 +173,6 @@ JsonObject row_json(const EngineRow& r) {
   return j;
 }
 
-std::string kappa_str(double k) {
-  std::ostringstream s;
-  s << k;
-  return s.str();
-}
-
-std::string cell(double v, int precision) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
-  return buf;
-}
-
 void print_table(const std::vector<EngineRow>& rows) {
   std::printf("\n| input | kappa | engine | terminated | wall s | peak MB | vertices | tets | Step-3 vertices/s | worst ratio | non-Delaunay triangles (cospherical) | check |\n");
   std::printf("| --- | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n");
@@ -360,7 +183,7 @@ void print_table(const std::vector<EngineRow>& rows) {
     std::string rate = cell(r.step3_rate, 0);
     if (r.engine == "sharpmesh" && std::isfinite(r.rate_vs_tetgen)) rate += " (" + cell(r.rate_vs_tetgen, 2) + "x)";
     std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", r.input.c_str(),
-                kappa_str(r.kappa).c_str(), r.engine.c_str(), r.terminated.c_str(), cell(r.run.wall_seconds, 2).c_str(),
+                short_number(r.kappa).c_str(), r.engine.c_str(), r.terminated.c_str(), cell(r.run.wall_seconds, 2).c_str(),
                 cell(r.run.peak_mb, 0).c_str(), cell(r.vertices, 0).c_str(), cell(r.tets, 0).c_str(), rate.c_str(),
                 cell(r.worst_ratio, 3).c_str(), nd.c_str(), verdict.c_str());
   }
@@ -450,7 +273,7 @@ int run_mesh_bench(const MeshBenchOptions& o, const char* argv0) {
     }
     const std::string wrapped = wrap_in_box(slurp(poly), o.box_margin);
     for (double kappa : o.kappas) {
-      const std::string ks = kappa_str(kappa);
+      const std::string ks = short_number(kappa);
       const std::string kb = base + ".k" + ks;
       // sharpmesh
       EngineRow sm;
@@ -458,23 +281,23 @@ int run_mesh_bench(const MeshBenchOptions& o, const char* argv0) {
       sm.kappa = kappa;
       sm.engine = "sharpmesh";
       sm.run = run_timed({tool, "-q", "mesh", poly, "-o", kb + ".sm", "--kappa", ks, "--box-margin",
-                          kappa_str(o.box_margin), "--stats", kb + ".sm.json"},
+                          short_number(o.box_margin), "--stats", kb + ".sm.json"},
                          kb + ".sm.log", o.timeout);
       sm.terminated = terminated_of(sm.run);
       if (sm.terminated == "error") sm.error = last_line(slurp(kb + ".sm.log"));
       const std::string stats = sm.run.timed_out ? "" : slurp(kb + ".sm.json");
       if (!stats.empty()) {
-        sm.vertices = number_in(stats, "written", "vertices");
-        sm.tets = number_in(stats, "written", "tets");
-        const auto s2c = stage_block(stats, "2c");
-        const auto s3 = stage_block(stats, "3");
+        sm.vertices = json_number_in(stats, "written", "vertices");
+        sm.tets = json_number_in(stats, "written", "tets");
+        const auto s2c = json_stage_block(stats, "2c");
+        const auto s3 = json_stage_block(stats, "3");
         if (s2c && s3) {
           sm.step3_vertices = json_number(*s3, "vertices").value_or(kUnknown) - json_number(*s2c, "vertices").value_or(kUnknown);
           sm.step3_seconds = json_number(*s3, "seconds").value_or(kUnknown);
           sm.step3_rate = ratio(sm.step3_vertices, sm.step3_seconds);
           sm.rate_source = "stats: (vertices after 3 - after 2c) / Step 3 wall seconds";
         }
-        sm.worst_ratio = number_in(stats, "theorem4", "worst_ratio_not_near_collar");
+        sm.worst_ratio = json_number_in(stats, "theorem4", "worst_ratio_not_near_collar");
         sm.worst_ratio_source = "stats theorem4.worst_ratio_not_near_collar";
       }
       if (fs::exists(kb + ".sm.node") && fs::exists(kb + ".sm.ele"))
