@@ -1,13 +1,18 @@
 #include "sharpmesh/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <streambuf>
 #include <system_error>
 #include <vector>
@@ -63,6 +68,66 @@ class FdStreamBuf : public std::streambuf {
   std::vector<char> buffer_;
 };
 
+// The temporary files open right now, for remove_temporary_files(), which a signal
+// handler calls: fixed slots of lock-free atomics and plain char arrays, so reading them
+// needs neither a lock nor an allocation. State 0: free, 1: being filled, 2: live.
+struct TempSlot {
+  std::atomic<int> state{0};
+  char path[4096];
+};
+constexpr int kTempSlots = 64;  // nested write sets hold at most a dozen at once
+TempSlot g_temp_slots[kTempSlots];
+static_assert(std::atomic<int>::is_always_lock_free);
+
+int register_temporary(const std::string& temp_path) {
+  if (temp_path.size() >= sizeof(TempSlot::path)) return -1;
+  for (int i = 0; i < kTempSlots; ++i) {
+    int expected = 0;
+    if (!g_temp_slots[i].state.compare_exchange_strong(expected, 1)) continue;
+    std::memcpy(g_temp_slots[i].path, temp_path.c_str(), temp_path.size() + 1);
+    g_temp_slots[i].state.store(2);
+    return i;
+  }
+  return -1;  // not tracked: a signal would leave it, and the next run removes it
+}
+
+void unregister_temporary(int slot) {
+  if (slot >= 0) g_temp_slots[slot].state.store(0);
+}
+
+// The temporaries are named TARGET.tmp-PID-COUNT-STAMP. One whose process is gone was left
+// by a run that was killed (SIGKILL, a crash, a power cut): writing TARGET again removes
+// it. A live process's temporaries are left alone, whoever it is.
+void remove_stale_temporaries(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const std::string prefix = target.filename().string() + ".tmp-";
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+    // PID-COUNT-STAMP: three runs of digits.
+    const std::string rest = name.substr(prefix.size());
+    int fields = 1;
+    bool ok = std::isdigit(static_cast<unsigned char>(rest.front())) != 0;
+    for (std::size_t i = 0; ok && i < rest.size(); ++i) {
+      if (rest[i] == '-') {
+        ok = i + 1 < rest.size() && rest[i - 1] != '-';
+        ++fields;
+      } else {
+        ok = std::isdigit(static_cast<unsigned char>(rest[i])) != 0;
+      }
+    }
+    if (!ok || fields != 3) continue;
+    const long pid = std::strtol(rest.c_str(), nullptr, 10);
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours
+    fs::remove(it->path(), ec);
+    ec.clear();
+  }
+}
+
 // Creates a new file beside `path` with a unique name; returns its descriptor.
 int create_temporary(const std::string& path, std::string& temp_path) {
   static std::atomic<unsigned> counter{0};
@@ -80,10 +145,20 @@ int create_temporary(const std::string& path, std::string& temp_path) {
 
 }  // namespace
 
+void remove_temporary_files() noexcept {
+  for (TempSlot& slot : g_temp_slots)
+    if (slot.state.load() == 2) ::unlink(slot.path);
+}
+
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& body) {
+  remove_stale_temporaries(path);
   std::string temp_path;
   const int fd = create_temporary(path, temp_path);
+  struct Registration {
+    int slot;
+    ~Registration() { unregister_temporary(slot); }
+  } registration{register_temporary(temp_path)};
   auto discard = [&] {
     ::close(fd);
     ::unlink(temp_path.c_str());

@@ -14,7 +14,17 @@ namespace sharpmesh {
 // newline translation). If `body` throws, or writing, syncing or renaming fails, the
 // temporary file is removed, `path` is left as it was, and the exception propagates;
 // I/O failures are reported as std::system_error naming the path and the OS error.
+//
+// The temporary file is named PATH.tmp-PID-COUNT-STAMP. Before writing, temporaries of
+// PATH left by a process that no longer exists (a run killed by SIGKILL or a crash) are
+// removed.
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& body);
+
+// Removes every temporary file that write_file_atomically calls (of any thread) have open
+// at this moment. Async-signal-safe (it only reads atomics and calls unlink), so that a
+// program's SIGINT or SIGTERM handler can call it before the process ends; the library
+// installs no handler itself (the sharpmesh tool does, tools/sharpmesh/main.cpp).
+void remove_temporary_files() noexcept;
 
 }  // namespace sharpmesh

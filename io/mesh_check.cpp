@@ -1012,7 +1012,19 @@ CheckReport check_mesh(const Plc& plc, const TetMesh& mesh, const CheckOptions& 
     throw std::invalid_argument("check_mesh: area_tolerance must be a non-negative number");
   if (mesh.tets.size() >= (std::size_t(1) << 30))
     throw std::invalid_argument("check_mesh: more than 2^30 tetrahedra");
-  return Checker(plc, mesh, options).run();
+  const int k = plc.scale_exponent();
+  if (k == 0) return Checker(plc, mesh, options).run();
+  // The Plc holds the input times 2^k (Plc::scale_exponent); so must the mesh, whose
+  // files are in the input's coordinates, for the exact tests to agree with the mesher's.
+  // The scaling is exact both ways; only the report's lengths and volumes go back.
+  TetMesh scaled = mesh;
+  for (auto& p : scaled.points)
+    for (int i = 0; i < 3; ++i) p[i] = std::ldexp(p[i], k);
+  CheckReport r = Checker(plc, scaled, options).run();
+  r.tolerance = std::ldexp(r.tolerance, -k);
+  r.triangulation.volume = std::ldexp(r.triangulation.volume, -3 * k);
+  r.triangulation.hull_volume = std::ldexp(r.triangulation.hull_volume, -3 * k);
+  return r;
 }
 
 std::string to_json(const CheckReport& r) {

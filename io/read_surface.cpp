@@ -159,6 +159,7 @@ void expect_keyword(TextScanner& in, std::string_view word) {
 SurfaceMesh parse_stl_ascii(std::string_view data, const std::string& name) {
   SurfaceMesh mesh;
   mesh.source = name;
+  mesh.index_base = -1;
   TextScanner in(data, name, '\n');  // no comments in STL
   mesh.vertices.reserve(data.size() / 64);
   mesh.faces.reserve(data.size() / 200);
@@ -226,6 +227,7 @@ std::uint32_t read_u32_le(const char* p) {
 SurfaceMesh parse_stl_binary(std::string_view data, const std::string& name) {
   SurfaceMesh mesh;
   mesh.source = name;
+  mesh.index_base = -1;
   const std::uint32_t n = read_u32_le(data.data() + 80);
   mesh.vertices.reserve(3 * std::size_t(n));
   mesh.vertex_lines.assign(3 * std::size_t(n), 0);
@@ -261,6 +263,7 @@ SurfaceMesh parse_stl_binary(std::string_view data, const std::string& name) {
 SurfaceMesh parse_obj_text(std::string_view data, const std::string& name) {
   SurfaceMesh mesh;
   mesh.source = name;
+  mesh.index_base = 1;
   TextScanner in(data, name);
   std::vector<std::int64_t> raw;  // 0-based ids of positive references, checked at the end
   std::vector<int> raw_lines;
@@ -328,6 +331,7 @@ int medit_record_size(std::string_view keyword) {
 SurfaceMesh parse_medit_text(std::string_view data, const std::string& name) {
   SurfaceMesh mesh;
   mesh.source = name;
+  mesh.index_base = 1;
   TextScanner in(data, name);
   std::vector<std::int64_t> raw;
   std::vector<int> raw_lines;

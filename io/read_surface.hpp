@@ -30,6 +30,9 @@ struct SurfaceMesh {
   std::string source;
   std::vector<PlcInput::Point> vertices;
   std::vector<int> vertex_lines;  // source line of each vertex (0 for binary STL)
+  // The file's id of vertices[0] (OFF 0, OBJ and Medit 1); -1 for STL, whose vertices
+  // have no ids. Messages name vertices by these ids (PlcInput::point_ids).
+  int index_base = 0;
   std::vector<Face> faces;
 };
 

@@ -3,6 +3,7 @@
 #include "sharpmesh/io/detail/text_scanner.hpp"
 #include "sharpmesh/modules/errors.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -129,12 +130,18 @@ void read_poly_facets(TextScanner& in, PlcInput& out, int first) {
       facet.polygons.push_back(read_polygon_corners(in, nv, first, out.points.size()));
     }
     facet.holes.reserve(capped_reserve(static_cast<std::uint64_t>(num_holes), in.size(), 8));
+    std::vector<int> hole_lines;
     for (std::int64_t h = 0; h < num_holes; ++h) {
       in.expect_record("hole " + std::to_string(h + 1) + " of facet " + std::to_string(f + 1));
       in.integer("facet hole index");
+      hole_lines.push_back(in.line());
       facet.holes.push_back(read_point(in, "a facet hole coordinate"));
     }
     out.facets.push_back(std::move(facet));
+    if (!hole_lines.empty()) {
+      out.facet_hole_lines.resize(out.facets.size());
+      out.facet_hole_lines.back() = std::move(hole_lines);
+    }
   }
 }
 
@@ -165,6 +172,7 @@ void read_holes_and_regions(TextScanner& in, PlcInput& out) {
   for (std::int64_t h = 0; h < num_holes; ++h) {
     in.expect_record("volume hole " + std::to_string(h + 1) + " of " + std::to_string(num_holes));
     in.integer("volume hole index");
+    out.volume_hole_lines.push_back(in.line());
     out.volume_holes.push_back(read_point(in, "a volume hole coordinate"));
   }
   if (!in.next_record()) return;
@@ -173,6 +181,7 @@ void read_holes_and_regions(TextScanner& in, PlcInput& out) {
   for (std::int64_t r = 0; r < num_regions; ++r) {
     in.expect_record("region " + std::to_string(r + 1) + " of " + std::to_string(num_regions));
     in.integer("region index");
+    out.region_lines.push_back(in.line());
     PlcInput::Region region;
     region.point = read_point(in, "a region coordinate");
     if (in.has_token()) region.attribute = in.real("region attribute");
@@ -198,9 +207,11 @@ PlcInput parse_tetgen(std::string_view text, const std::string& name, TetgenForm
                       const CompanionReader& read_companion) {
   PlcInput out;
   out.source = name;
+  out.files.push_back(name);
   TextScanner in(text, name);
   int first = read_nodes(in, out, true);
   if (format == TetgenFormat::node) {
+    out.index_base = std::max(first, 0);
     expect_end(in, "node list");
     return out;
   }
@@ -223,7 +234,9 @@ PlcInput parse_tetgen(std::string_view text, const std::string& name, TetgenForm
     expect_end(node_in, "node list");
     out.points = std::move(nodes.points);
     out.point_lines.clear();
+    out.files.push_back(node_path);
   }
+  out.index_base = std::max(first, 0);
   if (format == TetgenFormat::poly) {
     read_poly_facets(in, out, first);
   } else {

@@ -337,6 +337,7 @@ PlcInput surface_to_plc(const SurfaceMesh& mesh, const ReadOptions& options, Sur
   // 1. Weld.
   std::vector<P3> points;
   std::vector<int> lines;
+  std::vector<std::int64_t> first_record;  // of each welded vertex, in mesh.vertices
   std::vector<std::uint32_t> weld(mesh.vertices.size());
   {
     std::unordered_map<std::array<double, 3>, std::uint32_t, WeldKeyHash> index;
@@ -349,6 +350,7 @@ PlcInput surface_to_plc(const SurfaceMesh& mesh, const ReadOptions& options, Sur
       if (inserted) {
         points.push_back(P3(key[0], key[1], key[2]));
         lines.push_back(i < mesh.vertex_lines.size() ? mesh.vertex_lines[i] : 0);
+        first_record.push_back(static_cast<std::int64_t>(i));
       }
       weld[i] = it->second;
     }
@@ -399,6 +401,7 @@ PlcInput surface_to_plc(const SurfaceMesh& mesh, const ReadOptions& options, Sur
   // 4. Emit facets.
   PlcInput out;
   out.source = mesh.source;
+  out.files.push_back(mesh.source);
   auto emit_face = [&](const Face& f) {
     PlcInput::Facet facet;
     facet.polygons.push_back(f.v);
@@ -456,6 +459,7 @@ PlcInput surface_to_plc(const SurfaceMesh& mesh, const ReadOptions& options, Sur
       remap[i] = static_cast<std::uint32_t>(out.points.size());
       out.points.push_back(points[i]);
       out.point_lines.push_back(lines[i]);
+      if (mesh.index_base >= 0) out.point_ids.push_back(first_record[i] + mesh.index_base);
     }
   }
   for (auto& facet : out.facets) {

@@ -16,8 +16,11 @@ TetMesh to_tet_mesh(const MeshStore& store, const Regions& regions,
   m.point_owner_dim.reserve(n);
   m.point_owner_id.reserve(n);
   m.point_kind.reserve(n);
+  // The store works in the Plc's normalised coordinates; the mesh is written in the
+  // input's (Plc::to_input: an exact power of two, the identity for ordinary inputs).
+  const Plc& plc = store.plc();
   for (Index v = 0; v < n; ++v) {
-    m.points.push_back(store.point(v));
+    m.points.push_back(plc.to_input(store.point(v)));
     const VertexRecord& r = store.vertex(v);
     m.point_owner_dim.push_back(static_cast<std::int8_t>(r.owner.dim));
     m.point_owner_id.push_back(

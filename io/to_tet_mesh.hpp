@@ -16,7 +16,8 @@
 namespace sharpmesh {
 
 // Every finite tet of the store's 3D mesh (the enclosing box filled), right-handed, with
-// its region attribute (modules/regions.hpp); the vertices with their owners and kinds;
+// its region attribute (modules/regions.hpp); the vertices, in the input's coordinates
+// (Plc::to_input undoes Plc::build's scaling), with their owners and kinds;
 // the subsegments that are mesh edges (marker: segment id) and the mesh triangles on input
 // faces (marker: face id; `face_triangles` as mesh_face_triangles(store) returns them, and
 // `regions` computed from them).

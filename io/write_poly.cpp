@@ -5,6 +5,7 @@
 
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -77,7 +78,8 @@ FacetText face_facet(const Plc& plc, Index f) {
       throw std::runtime_error("write_poly: found no point strictly inside hole loop " +
                                std::to_string(h) + " of face " + std::to_string(f));
     }
-    text.holes.push_back(detail::lift(*q, axis, plc.point(face.loops[h][0]), face.normal));
+    text.holes.push_back(
+        plc.to_input(detail::lift(*q, axis, plc.point(face.loops[h][0]), face.normal)));
   }
   return text;
 }
@@ -91,7 +93,7 @@ void put_facet(std::ostream& out, const FacetText& facet, int marker) {
   }
   for (std::size_t h = 0; h < facet.holes.size(); ++h) {
     out << h + 1;
-    put_point(out, facet.holes[h]);
+    put_point(out, facet.holes[h]);  // already in the input's coordinates
     out << '\n';
   }
 }
@@ -120,7 +122,7 @@ void write_poly(const Plc& plc, std::ostream& out) {
   out << "# Part 1 - node list\n" << n << " 3 0 0\n";
   for (Index v = 0; v < n; ++v) {
     out << v + 1;
-    put_point(out, plc.point(v));
+    put_point(out, plc.to_input(plc.point(v)));  // undoes Plc::build's scaling, exactly
     out << '\n';
   }
   out << "# Part 2 - facet list\n" << facets.size() << " 1\n";
@@ -128,18 +130,19 @@ void write_poly(const Plc& plc, std::ostream& out) {
   out << "# Part 3 - volume hole list\n" << plc.volume_holes().size() << '\n';
   for (std::size_t h = 0; h < plc.volume_holes().size(); ++h) {
     out << h + 1;
-    put_point(out, plc.volume_holes()[h]);
+    put_point(out, plc.to_input(plc.volume_holes()[h]));
     out << '\n';
   }
   out << "# Part 4 - region list\n" << plc.regions().size() << '\n';
   for (std::size_t r = 0; r < plc.regions().size(); ++r) {
     const auto& region = plc.regions()[r];
     out << r + 1;
-    put_point(out, region.point);
+    put_point(out, plc.to_input(region.point));
     out << ' ';
     put_real(out, region.attribute);
     out << ' ';
-    put_real(out, region.max_volume < 0 ? -1.0 : region.max_volume);
+    put_real(out, region.max_volume < 0 ? -1.0
+                                        : std::ldexp(region.max_volume, -3 * plc.scale_exponent()));
     out << '\n';
   }
 }

@@ -1,5 +1,5 @@
-// Errors the library reports to its callers. The tool maps InputError to exit code 2 and
-// MeshingError to exit code 1 (docs/tool.md, exit codes).
+// Errors the library reports to its callers. The tool maps InputError and PrecisionError
+// to exit code 2 and other MeshingErrors to exit code 1 (docs/tool.md, exit codes).
 #pragma once
 
 #include <stdexcept>
@@ -37,6 +37,16 @@ class InputError : public std::runtime_error {
 class MeshingError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// The refinement reached the resolution of double precision: a point it constructs rounds
+// onto a vertex that exists, onto a chain neighbour, or coincides with another in a face's
+// frame. That happens when input features are closer than the arithmetic can separate, so
+// the tool reports it as bad input (exit 2), naming the features; Plc::build refuses the
+// cases it can foresee (segments and box gaps too short, docs/plc.md "Scale").
+class PrecisionError : public MeshingError {
+ public:
+  using MeshingError::MeshingError;
 };
 
 }  // namespace sharpmesh

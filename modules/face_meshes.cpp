@@ -34,6 +34,15 @@ std::string face_error(const MeshStore& store, Index f, const std::string& what)
   return s + ": " + what;
 }
 
+// A point that rounds onto another or onto a constraint is the input's precision limit
+// (PrecisionError, errors.hpp); anything else is a meshing failure.
+[[noreturn]] void throw_status(FT::Status status, const std::string& message) {
+  if (status == FT::Status::duplicate || status == FT::Status::on_constraint ||
+      status == FT::Status::vertex_on_segment)
+    throw PrecisionError(message);
+  throw MeshingError(message);
+}
+
 }  // namespace
 
 void FaceMeshes::build(const MeshStore& store) {
@@ -73,7 +82,7 @@ void FaceMeshes::build(const MeshStore& store) {
     }
     const std::size_t n = ft.insert_points(pts, gids, &local);
     if (n != ids.size())
-      throw MeshingError(face_error(store, f,
+      throw PrecisionError(face_error(store, f,
                                     std::to_string(ids.size() - n) +
                                         " vertices coincide in the face's frame (or fall on a "
                                         "constraint) and cannot be triangulated"));
@@ -133,7 +142,7 @@ void FaceMeshes::inserted(const MeshStore& store, Index v) {
                                            ft.find_vertex(static_cast<FT::GlobalId>(b)), p, gid,
                                            &changes_);
         if (!r.inserted())
-          throw MeshingError(face_error(store, f,
+          throw_status(r.status, face_error(store, f,
                                         "cannot split subsegment " + std::to_string(a) + "-" +
                                             std::to_string(b) + " of segment " +
                                             std::to_string(s) + " at vertex " +
@@ -149,7 +158,7 @@ void FaceMeshes::inserted(const MeshStore& store, Index v) {
       changes_.clear();
       const auto r = ft.insert(p, gid, FT::kNoVertex, &changes_);
       if (!r.inserted())
-        throw MeshingError(face_error(store, f,
+        throw_status(r.status, face_error(store, f,
                                       "cannot insert vertex " + std::to_string(v) + " (" +
                                           status_name(r.status) + ")"));
       note_created(f, changes_);

@@ -28,6 +28,20 @@ std::string describe_owner(FeatureRef f) {
   return "?";
 }
 
+// describe_owner with the feature's source line, for messages about the input.
+std::string describe_owner(const Plc& plc, FeatureRef f) {
+  std::string s = describe_owner(f);
+  int line = 0;
+  if (f.dim == FeatureDim::segment && f.id < plc.num_segments()) {
+    if (plc.segment(f.id).box) return s + " (a box edge)";
+    line = plc.segment(f.id).line;
+  } else if (f.dim == FeatureDim::face && f.id < plc.num_faces()) {
+    if (plc.face(f.id).box) return s + " (a box face)";
+    line = plc.face(f.id).line;
+  }
+  return line > 0 ? s + " (line " + std::to_string(line) + ")" : s;
+}
+
 std::string limit_message(const std::string& stage, std::size_t limit, std::size_t vertices,
                           std::size_t requested) {
   std::ostringstream os;
@@ -164,11 +178,14 @@ MeshStore::SegmentSlot MeshStore::find_slot(Index s, double t, Index hint) const
 }
 
 void MeshStore::check_slot(Index s, double t, const Vec3& p, const SegmentSlot& slot) const {
-  auto fail = [&](const std::string& why) {
+  // Only a point that rounds onto its neighbour is the limit of double precision; a bad
+  // parameter is the caller's mistake.
+  auto fail = [&](const std::string& why, bool precision = false) {
     std::ostringstream os;
     os.precision(17);
-    os << "cannot split segment " << s << " at parameter " << t << ", point "
-       << describe_point(p) << ": " << why;
+    os << "cannot split " << describe_owner(plc_, {FeatureDim::segment, s}) << " at parameter "
+       << t << ", point " << describe_point(plc_.to_input(p)) << ": " << why;
+    if (precision) throw PrecisionError(os.str());
     throw MeshingError(os.str());
   };
   if (slot.next == kNoIndex) fail("no chain vertex after it");
@@ -178,7 +195,8 @@ void MeshStore::check_slot(Index s, double t, const Vec3& p, const SegmentSlot& 
          std::to_string(t0) + " and " + std::to_string(t1) + ")");
   if (p == point(slot.prev) || p == point(slot.next))
     fail("it rounds onto a chain neighbour (the subsegment is too short to split in double "
-         "precision)");
+         "precision)",
+         true);
 }
 
 void MeshStore::record(Index v, const PointRequest& r) {
@@ -246,9 +264,10 @@ Insertion MeshStore::insert_impl(const PointRequest& r, const Delaunay3::Conflic
                 p, hint == kNoIndex ? Delaunay3::kNoVertex : static_cast<Delaunay3::VertexId>(hint),
                 &nb);
   if (!res.inserted)
-    throw MeshingError("cannot insert " + describe_point(p) + " on " + describe_owner(r.owner) +
+    throw PrecisionError("cannot insert " + describe_point(plc_.to_input(p)) + " on " +
+                         describe_owner(plc_, r.owner) +
                        ": it equals vertex " + std::to_string(res.vertex) + " (on " +
-                       describe_owner(records_[res.vertex].owner) + ")");
+                       describe_owner(plc_, records_[res.vertex].owner) + ")");
   out.vertex = res.vertex;
   record(out.vertex, r);
   if (r.owner.dim == FeatureDim::segment) link(r.owner.id, out.vertex, slot);
@@ -317,9 +336,9 @@ std::vector<Index> MeshStore::insert_batch(std::span<const PointRequest> request
       // Two new points in the same subsegment: they must be ordered and distinct.
       const PointRequest& q = requests[on_seg[k - 1]];
       if (!(q.t < r.t) || pts[on_seg[k - 1]] == pts[on_seg[k]])
-        throw MeshingError("cannot split segment " + std::to_string(s) + " at parameters " +
-                           std::to_string(q.t) + " and " + std::to_string(r.t) +
-                           ": equal, or equal after rounding");
+        throw PrecisionError("cannot split " + describe_owner(plc_, {FeatureDim::segment, s}) +
+                             " at parameters " + std::to_string(q.t) + " and " +
+                             std::to_string(r.t) + ": equal, or equal after rounding");
     }
   }
 
@@ -365,8 +384,8 @@ std::vector<Index> MeshStore::insert_batch(std::span<const PointRequest> request
   update_face_meshes(static_cast<Index>(n_before));
   if (!duplicates.empty() || delaunay_.num_duplicates() != dups_before) {
     const std::size_t i = duplicates.empty() ? 0 : duplicates.front();
-    throw MeshingError("cannot insert " + describe_point(pts[i]) + " on " +
-                       describe_owner(requests[i].owner) + ": it equals vertex " +
+    throw PrecisionError("cannot insert " + describe_point(plc_.to_input(pts[i])) + " on " +
+                       describe_owner(plc_, requests[i].owner) + ": it equals vertex " +
                        std::to_string(ids[i]) + " (" + std::to_string(duplicates.size()) +
                        " duplicate point(s) in the batch were not inserted)");
   }

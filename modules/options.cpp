@@ -3,14 +3,37 @@
 #include "sharpmesh/modules/errors.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace sharpmesh {
+namespace {
+
+// A value in a message: the shortest form that reads back ("1e-300", not "0.000000").
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  for (int digits = 1; digits < 17; ++digits) {
+    char shorter[32];
+    std::snprintf(shorter, sizeof shorter, "%.*g", digits, x);
+    if (std::strtod(shorter, nullptr) == x) return shorter;
+  }
+  return buf;
+}
+
+}  // namespace
 
 void validate(const PipelineOptions& options) {
-  if (options.threads < 0)
-    throw InputError("option threads must be 0 (all cores) or positive, got " +
+  if (options.threads < 0 || options.threads > PipelineOptions::kMaxThreads)
+    throw InputError("option threads must be 0 (all cores) or a number of threads up to " +
+                     std::to_string(PipelineOptions::kMaxThreads) + ", got " +
                      std::to_string(options.threads));
+  if (options.max_vertices > PipelineOptions::kMaxVertexLimit)
+    throw InputError("option max_vertices must be at most " +
+                     std::to_string(PipelineOptions::kMaxVertexLimit) +
+                     " (vertex ids are 32-bit; 0: no limit), got " +
+                     std::to_string(options.max_vertices));
   if (!std::isfinite(options.progress_interval) || options.progress_interval < 0)
     throw InputError("option progress_interval must be a non-negative number of seconds, got " +
                      std::to_string(options.progress_interval));
@@ -20,9 +43,9 @@ void validate(const MeshOptions& options) {
   if (options.split_parts != 2 && options.split_parts != 4)
     throw InputError("option split_parts must be 2 or 4, got " +
                      std::to_string(options.split_parts));
-  if (!std::isfinite(options.box_margin) || !(options.box_margin > 0))
-    throw InputError("option box_margin must be a positive number, got " +
-                     std::to_string(options.box_margin));
+  if (!(options.box_margin > 0) || !(options.box_margin <= Plc::Options::kMaxBoxMargin))
+    throw InputError("option box_margin must be a positive number at most " +
+                     number(Plc::Options::kMaxBoxMargin) + ", got " + number(options.box_margin));
   if (!std::isfinite(options.quality.kappa) || !(options.quality.kappa >= 2))
     throw InputError("option kappa (radius-edge bound) must be a number >= 2, got " +
                      std::to_string(options.quality.kappa));

@@ -23,12 +23,15 @@ struct PipelineOptions {
   // (finite) vertices throws VertexLimitError (a MeshingError naming the stage and the
   // limit) before anything is inserted, so a runaway stage ends with a consistent
   // partial mesh. 0 means no limit. The default, 50 million vertices, is several GB of
-  // mesh: far beyond anything the paper's examples need.
+  // mesh: far beyond anything the paper's examples need. At most kMaxVertexLimit (vertex
+  // ids are 32-bit).
   std::size_t max_vertices = 50'000'000;
+  static constexpr std::size_t kMaxVertexLimit = 4'000'000'000;
   // Worker threads for the parallel parts of the stages (each stage runs inside a
-  // tbb::task_arena of this many threads). 0: TBB's default (all cores). Results do not
-  // depend on it.
+  // tbb::task_arena of this many threads, at most the number of cores). 0: TBB's default
+  // (all cores); at most kMaxThreads. Results do not depend on it.
   int threads = 0;
+  static constexpr int kMaxThreads = 1024;
   // After every stage, check the store's invariants (MeshStore::check_invariants: exact
   // Delaunay validity of the 3D mesh, segment chains, vertex records). Costs about as much
   // as the stage; on by default in debug builds only.
@@ -114,7 +117,8 @@ struct MeshOptions {
 };
 
 // Throws InputError naming the option and its value when an option is out of range
-// (split_parts not 2 or 4, threads < 0, box_margin not positive and finite,
+// (split_parts not 2 or 4, threads < 0 or above kMaxThreads, max_vertices above
+// kMaxVertexLimit, box_margin not positive or above Plc::Options::kMaxBoxMargin,
 // progress_interval negative or not finite, kappa below 2 or not finite, a collar
 // threshold outside (0, 180]).
 void validate(const MeshOptions& options);

@@ -6,8 +6,10 @@
 
 #include "sharpmesh/modules/log.hpp"
 
+#include <tbb/info.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <stdexcept>
@@ -33,8 +35,18 @@ std::size_t peak_rss_bytes() {
 }  // namespace
 
 
+namespace {
+
+// The Plc, once check_meshable has accepted it (modules/plc.hpp).
+Plc meshable(Plc plc) {
+  check_meshable(plc);
+  return plc;
+}
+
+}  // namespace
+
 Pipeline::Pipeline(Plc plc, PipelineOptions options)
-    : options_(options), store_(std::make_unique<MeshStore>(std::move(plc))) {
+    : options_(options), store_(std::make_unique<MeshStore>(meshable(std::move(plc)))) {
   validate(options_);
   store_->set_vertex_limit(options_.max_vertices);
 }
@@ -92,7 +104,9 @@ const StageReport& Pipeline::step() {
   try {
     auto body = [&] { report = stage.run(store, context); };
     if (options_.threads > 0) {
-      tbb::task_arena arena(options_.threads);
+      // More threads than cores only make TBB warn (it runs at most that many workers),
+      // and arenas of 65537 and more threads crash inside it: the cores bound the arena.
+      tbb::task_arena arena(std::min(options_.threads, tbb::info::default_concurrency()));
       arena.execute(body);
     } else {
       body();

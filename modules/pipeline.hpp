@@ -25,7 +25,8 @@ using SnapshotObserver = std::function<void(const MeshStore&, const StageReport&
 
 class Pipeline {
  public:
-  // The pipeline owns the store, which owns the Plc.
+  // The pipeline owns the store, which owns the Plc. Throws InputError (check_meshable,
+  // modules/plc.hpp) when the Plc has features closer than double precision can separate.
   explicit Pipeline(Plc plc, PipelineOptions options = {});
   Pipeline(Pipeline&&) noexcept;
   Pipeline& operator=(Pipeline&&) noexcept;

@@ -86,8 +86,13 @@ class Plc {
  public:
   struct Options {
     // The enclosing box is the bounding box of the input enlarged on every side by
-    // box_margin times the length of its longest side (a positive number).
+    // box_margin times the length of its longest side (a positive number, at most
+    // kMaxBoxMargin; the box must stay farther from the input than double precision
+    // resolves).
     double box_margin = 0.1;
+    // The largest box_margin accepted: a larger box only adds vertices far from the input
+    // (the mesh grades out to the box), and the tool stalls on margins of 10^15.
+    static constexpr double kMaxBoxMargin = 1e6;
     // Relative planarity tolerance: a facet vertex may be off the facet's plane (Newell
     // normal of its largest polygon, through that polygon's centroid) by at most
     // planarity_tolerance * (diagonal of the input bounding box). Real models carry
@@ -104,6 +109,25 @@ class Plc {
   static Plc build(const PlcInput& input) { return build(input, Options{}); }
 
   const std::string& source() const { return source_; }
+
+  // The scale of every coordinate the Plc holds (points, box, face origins, region and
+  // hole points): the input's coordinates times 2^scale_exponent(). Plc::build normalises
+  // an input whose size (the largest side of its bounding box) is outside
+  // [2^-kScaleWindow, 2^kScaleWindow] to a size in [1, 2), so that the exact predicates
+  // and the constructions never underflow or overflow (docs/plc.md, "Scale"); every other
+  // input keeps its coordinates (exponent 0). A power of two is exact in both directions,
+  // so a mesh built on the Plc is the input's mesh scaled by 2^scale_exponent(): its
+  // writers divide it back out (to_input).
+  int scale_exponent() const { return scale_exponent_; }
+  static constexpr int kScaleWindow = 64;
+  // A point or length of the Plc (or of a mesh built on it) in the input's coordinates.
+  Vec3 to_input(const Vec3& p) const;
+  double to_input(double length) const;
+
+  // How messages name input vertex v (v < num_input_points()): the file's own id
+  // (PlcInput::point_ids, index_base) and its source line (0: unknown).
+  std::int64_t file_id(Index v) const;
+  int point_line(Index v) const;
 
   // Vertices: input points first (ids 0..num_input_points()-1, in file order), then the
   // 8 box corners (when the box was added).
@@ -159,7 +183,11 @@ class Plc {
  private:
   friend class PlcBuilder;
   std::string source_;
+  int scale_exponent_ = 0;
   std::vector<Vec3> points_;
+  std::vector<int> point_lines_;
+  std::vector<std::int64_t> point_ids_;
+  int index_base_ = 0;
   Index num_input_points_ = 0;
   std::vector<PlcSegment> segments_;
   std::vector<PlcFace> faces_;
@@ -188,5 +216,13 @@ class Plc {
   std::vector<PlcInput::Region> regions_;
   std::vector<Vec3> volume_holes_;
 };
+
+// Throws InputError naming the features when `plc` has features closer than double
+// precision can separate, which no refinement can mesh (docs/plc.md, "Scale"): a
+// coordinate that is not 0 but below 2^-150 (once normalised, Plc::scale_exponent), a
+// segment shorter than 64 units in the last place of its coordinates, or an enclosing box
+// that close to the input. Every Pipeline checks its Plc so (modules/pipeline.hpp);
+// Plc::build does not, since such a PLC is still a valid one.
+void check_meshable(const Plc& plc);
 
 }  // namespace sharpmesh

@@ -4,6 +4,7 @@
 #include "sharpmesh/modules/log.hpp"
 #include "sharpmesh/modules/detail/plc_facet.hpp"
 #include "sharpmesh/modules/detail/plc_messages.hpp"
+#include "sharpmesh/modules/detail/plc_scale.hpp"
 
 #include <Eigen/Geometry>
 #include <tbb/parallel_for.h>
@@ -26,8 +27,9 @@ void check_input(const PlcInput& in, const Plc::Options& opt) {
   const auto fail = [&](int line, const std::string& what) {
     throw InputError(in.source, line, what);
   };
-  if (!(opt.box_margin > 0) || !std::isfinite(opt.box_margin))
-    fail(0, "option box_margin must be a positive number (it is " +
+  if (!(opt.box_margin > 0) || !(opt.box_margin <= Plc::Options::kMaxBoxMargin))
+    fail(0, "option box_margin must be a positive number at most " +
+                detail::fmt_double(Plc::Options::kMaxBoxMargin) + " (it is " +
                 detail::fmt_double(opt.box_margin) + ")");
   if (!(opt.planarity_tolerance >= 0) || !std::isfinite(opt.planarity_tolerance))
     fail(0, "option planarity_tolerance must be a non-negative number (it is " +
@@ -103,13 +105,24 @@ void check_input(const PlcInput& in, const Plc::Options& opt) {
 
 }  // namespace
 
-Plc PlcBuilder::build(const PlcInput& in, const Plc::Options& opt) {
-  check_input(in, opt);
+Plc PlcBuilder::build(const PlcInput& raw, const Plc::Options& opt) {
+  check_input(raw, opt);
+  // Every later step works on the normalised coordinates (modules/detail/plc_scale.hpp):
+  // the exact predicates of validation need them as much as the stages do.
+  const int scale = detail::normalising_exponent(raw);
+  detail::check_scaling(raw, scale);
+  PlcInput scaled_copy;
+  if (scale != 0) scaled_copy = detail::scaled_input(raw, scale);
+  const PlcInput& in = scale != 0 ? scaled_copy : raw;
   const std::size_t n = in.points.size();
   Plc plc;
   plc.source_ = in.source;
+  plc.scale_exponent_ = scale;
   plc.points_ = in.points;
   plc.num_input_points_ = static_cast<Index>(n);
+  plc.point_lines_ = in.point_lines;
+  plc.point_ids_ = in.point_ids;
+  plc.index_base_ = in.index_base;
   plc.input_lo_ = plc.input_hi_ = in.points[0];
   for (const auto& p : in.points) {
     plc.input_lo_ = plc.input_lo_.cwiseMin(p);
@@ -125,7 +138,7 @@ Plc PlcBuilder::build(const PlcInput& in, const Plc::Options& opt) {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 64), [&](const auto& r) {
     for (std::size_t f = r.begin(); f < r.end(); ++f) {
       try {
-        ff[f] = detail::build_facet(in, f, tolerance);
+        ff[f] = detail::build_facet(in, f, tolerance, scale);
       } catch (...) {
         errors[f] = std::current_exception();
       }
@@ -197,8 +210,8 @@ Plc PlcBuilder::build(const PlcInput& in, const Plc::Options& opt) {
   if (!plc.box_lo_.allFinite() || !plc.box_hi_.allFinite())
     throw InputError(in.source, 0,
                      "the coordinates are too large for an enclosing box (input bounding box " +
-                         detail::fmt_point(plc.input_lo_) + " to " +
-                         detail::fmt_point(plc.input_hi_) + ")");
+                         detail::fmt_point(plc.to_input(plc.input_lo_)) + " to " +
+                         detail::fmt_point(plc.to_input(plc.input_hi_)) + ")");
   if (!opt.add_box) {
     plc.box_lo_ = plc.input_lo_;
     plc.box_hi_ = plc.input_hi_;

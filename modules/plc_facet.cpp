@@ -2,11 +2,13 @@
 
 #include "sharpmesh/kernels/predicates.hpp"
 #include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/log.hpp"
 #include "sharpmesh/modules/detail/plc_exact.hpp"
 #include "sharpmesh/modules/detail/plc_messages.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <numeric>
 #include <stdexcept>
@@ -324,7 +326,8 @@ void split_loop(const std::vector<Index>& loop, std::vector<std::vector<Index>>&
 
 }  // namespace
 
-FacetFace build_facet(const PlcInput& in, std::size_t index, double planarity_tolerance) {
+FacetFace build_facet(const PlcInput& in, std::size_t index, double planarity_tolerance,
+                      int scale_exponent) {
   const PlcInput::Facet& facet = in.facets[index];
   const auto& P = in.points;
   const std::string name = "facet " + std::to_string(index);
@@ -431,8 +434,9 @@ FacetFace build_facet(const PlcInput& in, std::size_t index, double planarity_to
       }
     }
     if (worst > planarity_tolerance)
-      fail(vertex_name(in, worst_v) + " is " + fmt_double(worst) +
-           " off the facet's plane (tolerance " + fmt_double(planarity_tolerance) + ")");
+      fail(vertex_name(in, worst_v) + " is " + fmt_double(std::ldexp(worst, -scale_exponent)) +
+           " off the facet's plane (tolerance " +
+           fmt_double(std::ldexp(planarity_tolerance, -scale_exponent)) + ")");
   }
 
   int axes[3] = {0, 1, 2};
@@ -486,11 +490,11 @@ FacetFace build_facet(const PlcInput& in, std::size_t index, double planarity_to
   }
   for (const auto& e : out.edges) {
     const Cdt2::Result r = cdt.insert_constraint(local(e[0]), local(e[1]));
-    const std::string ename = "edge " + fmt_pair(e[0], e[1]);
+    const std::string ename = "edge " + fmt_vertex_pair(in, e[0], e[1]);
     if (r.status == Cdt2::Status::vertex_on_edge)
       fail(vertex_name(in, verts[r.a]) + " lies on " + ename + " without being its endpoint");
     if (r.status == Cdt2::Status::crossing)
-      fail(ename + " crosses edge " + fmt_pair(verts[r.a], verts[r.b]) + " of the same facet");
+      fail(ename + " crosses edge " + fmt_vertex_pair(in, verts[r.a], verts[r.b]) + " of the same facet");
   }
 
   // Regions of the arrangement: components of triangles across unconstrained edges. A
@@ -524,10 +528,16 @@ FacetFace build_facet(const PlcInput& in, std::size_t index, double planarity_to
       ++nc;
     }
   }
+  // The unbounded regions, before the holes remove any: a hole point in one of them lies
+  // outside the facet, which TetGen ignores too, but it is most likely a mistake.
+  const std::vector<char> unbounded = comp_out;
   for (std::size_t h = 0; h < facet.holes.size(); ++h) {
     const Vec3& hp = facet.holes[h];
     const Pt2 q{hp[(k + 1) % 3], hp[(k + 2) % 3]};
-    const std::string hname = "hole point " + std::to_string(h) + " " + fmt_point(hp);
+    const Vec3 hp_input(std::ldexp(hp.x(), -scale_exponent), std::ldexp(hp.y(), -scale_exponent),
+                        std::ldexp(hp.z(), -scale_exponent));
+    const std::string hname = "hole point " + std::to_string(h) + " " + fmt_point(hp_input);
+    bool found = false;
     for (int tt = 0; tt < nt; ++tt) {
       const auto& tri = cdt.t[tt];
       int o[3], zeros = 0;
@@ -547,10 +557,20 @@ FacetFace build_facet(const PlcInput& in, std::size_t index, double planarity_to
         const int i = o[0] == 0 ? 0 : o[1] == 0 ? 1 : 2;
         if (cdt.constrained(tt, i))
           fail(hname + " lies on edge " +
-               fmt_pair(verts[tri.v[(i + 1) % 3]], verts[tri.v[(i + 2) % 3]]));
+               fmt_vertex_pair(in, verts[tri.v[(i + 1) % 3]], verts[tri.v[(i + 2) % 3]]));
       }
+      found = !unbounded[comp[tt]];
       comp_out[comp[tt]] = 1;  // removed (a no-op when already outside)
       break;
+    }
+    if (!found) {
+      const std::vector<int>* lines =
+          index < in.facet_hole_lines.size() ? &in.facet_hole_lines[index] : nullptr;
+      const int line = lines && h < lines->size() && (*lines)[h] > 0 ? (*lines)[h] : facet.line;
+      logger()->warn("{}{}: {}: {} lies outside the facet (in no region its polygons bound), so "
+                     "it removes nothing and is ignored",
+                     in.source, line > 0 ? ":" + std::to_string(line) : std::string(), name,
+                     hname);
     }
   }
   std::vector<char> kept(nt);

@@ -36,10 +36,24 @@ struct PlcInput {
   std::string source;            // file name, for messages
   std::vector<Point> points;
   std::vector<int> point_lines;  // source line of each point (empty or 0: unknown)
+  // The file's own id of each point, for messages: point_ids[v] when point_ids is not
+  // empty (the surface readers, which weld and drop vertices, fill it), else
+  // v + index_base (TetGen: the first node's index, 0 or 1).
+  int index_base = 0;
+  std::vector<std::int64_t> point_ids;
   std::vector<Facet> facets;
   std::vector<Segment> segments;  // standalone edges (not part of a facet)
   std::vector<Point> volume_holes;
   std::vector<Region> regions;
+  // Source lines of the hole and region points, for messages (empty or 0: unknown):
+  // facet_hole_lines[f][h] of facet f's hole h (kept apart from Facet, which readers and
+  // tests build by aggregate initialisation), then the volume holes and the regions.
+  std::vector<std::vector<int>> facet_hole_lines;
+  std::vector<int> volume_hole_lines;
+  std::vector<int> region_lines;
+  // Every file the reader read (the source, and the .node file a .poly with an empty node
+  // list takes its points from): the tool never writes over one of them.
+  std::vector<std::string> files;
 };
 
 }  // namespace sharpmesh

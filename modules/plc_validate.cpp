@@ -109,7 +109,7 @@ class Checker {
 
   std::string segment_name(Index s) const {
     const PlcSegment& seg = plc_.segment(s);
-    return detail::with_line("segment " + std::to_string(s) + " " + detail::fmt_pair(seg.a, seg.b),
+    return detail::with_line("segment " + std::to_string(s) + " " + detail::fmt_vertex_pair(in_, seg.a, seg.b),
                              seg.line);
   }
   std::string face_name(Index f) const {
@@ -143,7 +143,7 @@ class Checker {
     if (seg.a == v || seg.b == v) return std::nullopt;
     if (!detail::point_on_segment(pt(v), pt(seg.a), pt(seg.b))) return std::nullopt;
     return make(0, v, 1, s, vertex_line(v),
-                detail::vertex_name(in_, v) + " " + detail::fmt_point(pt(v)) + " lies on " +
+                detail::vertex_name(in_, v) + " " + detail::fmt_point(plc_.to_input(pt(v))) + " lies on " +
                     segment_name(s) + " without being one of its endpoints");
   }
 
@@ -153,7 +153,7 @@ class Checker {
       return std::nullopt;
     if (!detail::point_in_triangle(pt(v), pt(tri[0]), pt(tri[1]), pt(tri[2]))) return std::nullopt;
     return make(0, v, 2, t.face, vertex_line(v),
-                detail::vertex_name(in_, v) + " " + detail::fmt_point(pt(v)) + " lies in " +
+                detail::vertex_name(in_, v) + " " + detail::fmt_point(plc_.to_input(pt(v))) + " lies in " +
                     face_name(t.face) + " without being one of its vertices");
   }
 
@@ -168,12 +168,12 @@ class Checker {
       if (!detail::segments_overlap_at(pt(v), pt(x), pt(y))) return std::nullopt;
       return make(1, s, 1, t, p.line,
                   segment_name(s) + " and " + segment_name(t) + " overlap from their shared " +
-                      detail::vertex_name(in_, v) + " " + detail::fmt_point(pt(v)));
+                      detail::vertex_name(in_, v) + " " + detail::fmt_point(plc_.to_input(pt(v))));
     }
     if (!detail::segments_intersect(pt(p.a), pt(p.b), pt(q.a), pt(q.b))) return std::nullopt;
     return make(1, s, 1, t, p.line,
                 segment_name(s) + " and " + segment_name(t) + " intersect near " +
-                    detail::fmt_point(approx_segment_segment(pt(p.a), pt(p.b), pt(q.a), pt(q.b))));
+                    detail::fmt_point(plc_.to_input(approx_segment_segment(pt(p.a), pt(p.b), pt(q.a), pt(q.b)))));
   }
 
   std::optional<Violation> segment_triangle(Index s, const Prim& t) const {
@@ -193,11 +193,11 @@ class Checker {
                                               pt(tri[(i + 2) % 3])))
         return std::nullopt;
       return bad("runs inside", " from its endpoint " + detail::vertex_name(in_, v) + " " +
-                                    detail::fmt_point(pt(v)));
+                                    detail::fmt_point(plc_.to_input(pt(v))));
     }
     const P3 &p = pt(seg.a), &q = pt(seg.b), &A = pt(tri[0]), &B = pt(tri[1]), &C = pt(tri[2]);
     if (!detail::segment_triangle_intersect(p, q, A, B, C)) return std::nullopt;
-    return bad("intersects", " near " + detail::fmt_point(approx_segment_plane(p, q, A, B, C)));
+    return bad("intersects", " near " + detail::fmt_point(plc_.to_input(approx_segment_plane(p, q, A, B, C))));
   }
 
   std::optional<Violation> triangle_triangle(const Prim& a, const Prim& b) const {
@@ -223,19 +223,19 @@ class Checker {
     switch (common) {
       case 0:
         if (!detail::triangles_intersect(a0, a1, a2, b0, b1, b2)) return std::nullopt;
-        return bad("intersect near " + detail::fmt_point(tri_tri_point(ta, tb)));
+        return bad("intersect near " + detail::fmt_point(plc_.to_input(tri_tri_point(ta, tb))));
       case 1: {
         const int i = ca[0], j = cb[0];
         if (!detail::triangles_intersect_at(pt(ta[i]), pt(ta[(i + 1) % 3]), pt(ta[(i + 2) % 3]),
                                             pt(tb[(j + 1) % 3]), pt(tb[(j + 2) % 3])))
           return std::nullopt;
         return bad("intersect beyond their shared " + detail::vertex_name(in_, ta[i]) + " " +
-                   detail::fmt_point(pt(ta[i])));
+                   detail::fmt_point(plc_.to_input(pt(ta[i]))));
       }
       case 2: {
         const Index u = ta[ca[0]], w = ta[ca[1]];
         const Index s = plc_.find_segment(u, w);
-        const std::string edge = detail::fmt_pair(u, w);
+        const std::string edge = detail::fmt_vertex_pair(in_, u, w);
         if (s == kNoIndex || !plc_.face_has_segment(a.face, s) ||
             !plc_.face_has_segment(b.face, s))
           return bad("meet along " + edge + ", which is not a segment of both");

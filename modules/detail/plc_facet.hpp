@@ -34,6 +34,9 @@ struct FacetFace {
 // Builds the face of facet `index` of `input` (whose points are already known finite and
 // distinct, and whose polygon ids are in range). `planarity_tolerance` is absolute.
 // Throws InputError naming the facet, its line, the vertices and the measured quantity.
-FacetFace build_facet(const PlcInput& input, std::size_t index, double planarity_tolerance);
+// `scale_exponent`: the input's points are the file's times 2^scale_exponent (messages
+// give lengths and points in the file's units).
+FacetFace build_facet(const PlcInput& input, std::size_t index, double planarity_tolerance,
+                      int scale_exponent = 0);
 
 }  // namespace sharpmesh::detail
