@@ -9,6 +9,7 @@
 #include "tools/sharpmesh/commands.hpp"
 
 #include <array>
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -79,12 +80,12 @@ void add_check_command(CLI::App& app, Context& context) {
       ->required();
   sub->add_option("--kappa", options->kappa,
                   "Radius-edge ratio threshold of the quality count (not a failure criterion)")
-      ->check(CLI::PositiveNumber)
+      ->check(finite_number(0, HUGE_VAL, true, "a positive number"))
       ->capture_default_str();
   sub->add_option("--tolerance", options->tolerance,
                   "How far a Steiner point may be off its segment or face, relative to the size "
                   "of the input (max of its bounding box diagonal and largest coordinate)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finite_number(0, HUGE_VAL, false, "a non-negative number"))
       ->capture_default_str();
   sub->add_flag("--json", options->json, "Print the report as one line of JSON");
   sub->add_flag("--no-merge-coplanar", options->no_merge_coplanar,

@@ -5,9 +5,11 @@
 #include "sharpmesh/modules/log.hpp"
 #include "sharpmesh/modules/plc.hpp"
 #include "tools/sharpmesh/commands.hpp"
+#include "tools/sharpmesh/outputs.hpp"
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace sharpmesh::cli {
 namespace {
@@ -27,6 +29,11 @@ int run_convert(const ConvertOptions& o, const Context& context) {
   // Validate before writing anything: a bad input never touches the output file, and the
   // write itself replaces the output atomically.
   const Plc plc = Plc::build(input);
+  const std::vector<std::string> inputs =
+      input.files.empty() ? std::vector<std::string>{o.input} : input.files;
+  if (const auto [out, in] = overwritten_input({o.output}, inputs); !out.empty())
+    throw OutputError(out + " would write over the input file " + in +
+                      "; choose another -o FILE (nothing written)");
   write_output(o.output, [&] { write_poly(plc, o.output); });
   print_result(context, "wrote " + o.output + ": " + describe(plc));
   return kExitSuccess;

@@ -22,6 +22,7 @@
 #include "sharpmesh/io/read_input.hpp"
 #include "sharpmesh/io/read_tetgen_mesh.hpp"
 #include "sharpmesh/io/tet_mesh.hpp"
+#include "sharpmesh/io/to_tet_mesh.hpp"
 #include "sharpmesh/io/write_mesh.hpp"
 #include "sharpmesh/io/write_vtu.hpp"
 #include "sharpmesh/modules/conformity.hpp"
@@ -32,7 +33,9 @@
 #include "sharpmesh/modules/regions.hpp"
 #include "sharpmesh/stages/default_pipeline.hpp"
 #include "tools/sharpmesh/mesh_figures.hpp"
+#include "tools/sharpmesh/outputs.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -73,111 +76,6 @@ CollarPolicy collar_policy(const std::string& name) {
   return CollarPolicy::where_needed;
 }
 
-// The store's mesh as the writers' TetMesh: right-handed tets with their region
-// attributes, owners and kinds of the vertices, the subsegments that are mesh edges
-// (marker: segment id) and the mesh triangles on input faces (marker: face id).
-TetMesh to_tet_mesh(const MeshStore& store, const Regions& regions,
-                    std::span<const MeshTriangleOnFace> face_triangles) {
-  TetMesh m;
-  const Delaunay3& dt = store.delaunay();
-  const std::size_t n = store.num_vertices();
-  m.points.reserve(n);
-  m.point_owner_dim.reserve(n);
-  m.point_owner_id.reserve(n);
-  m.point_kind.reserve(n);
-  for (Index v = 0; v < n; ++v) {
-    m.points.push_back(store.point(v));
-    const VertexRecord& r = store.vertex(v);
-    m.point_owner_dim.push_back(static_cast<std::int8_t>(r.owner.dim));
-    m.point_owner_id.push_back(
-        r.owner.dim == FeatureDim::volume ? -1 : static_cast<std::int32_t>(r.owner.id));
-    m.point_kind.push_back(static_cast<TetMesh::PointKind>(r.kind));
-  }
-  m.tets.reserve(dt.num_finite_tets());
-  dt.for_each_finite_tet([&](Delaunay3::TetId t) {
-    // Delaunay3's finite tets have orient3d(a,b,c,d) > 0; TetMesh wants the opposite
-    // (right-handed), so two vertices swap.
-    m.tets.push_back(
-        {dt.tet_vertex(t, 0), dt.tet_vertex(t, 1), dt.tet_vertex(t, 3), dt.tet_vertex(t, 2)});
-  });
-  m.tet_region = regions.tet_attributes(dt);  // the same enumeration order
-  for (const MeshEdgeOnSegment& e : mesh_subsegment_edges(store))
-    m.edges.push_back({{e.v[0], e.v[1]}, static_cast<int>(e.segment)});
-  for (const MeshTriangleOnFace& f : face_triangles)
-    m.faces.push_back({{f.v[0], f.v[1], f.v[2]}, static_cast<int>(f.face)});
-  return m;
-}
-
-TetMesh to_tet_mesh(const MeshStore& store) {
-  const std::vector<MeshTriangleOnFace> faces = mesh_face_triangles(store);
-  return to_tet_mesh(store, compute_regions(store, faces), faces);
-}
-
-// `full` without the tets of dropped regions (exterior and holes, Regions::dropped in
-// for_each_finite_tet order), the vertices no kept tet uses (renumbered densely in their
-// order), and the boundary triangles and subsegments that are no face or edge of a kept tet.
-TetMesh drop_regions(const TetMesh& full, const Regions& regions, const Delaunay3& dt) {
-  std::vector<char> keep;
-  keep.reserve(full.tets.size());
-  dt.for_each_finite_tet([&](Delaunay3::TetId t) {
-    keep.push_back(!regions.regions()[regions.region_of_tet(t)].dropped());
-  });
-  TetMesh m;
-  std::vector<std::uint32_t> id(full.points.size(), ~std::uint32_t(0));
-  std::vector<std::array<std::uint32_t, 3>> kept_faces;
-  std::vector<std::array<std::uint32_t, 2>> kept_edges;
-  for (std::size_t i = 0; i < full.tets.size(); ++i) {
-    if (!keep[i]) continue;
-    const auto& t = full.tets[i];
-    for (std::uint32_t v : t)
-      if (id[v] == ~std::uint32_t(0)) id[v] = 0;
-    for (int a = 0; a < 4; ++a) {
-      std::array<std::uint32_t, 3> f{};
-      int k = 0;
-      for (int b = 0; b < 4; ++b)
-        if (b != a) f[k++] = t[b];
-      std::sort(f.begin(), f.end());
-      kept_faces.push_back(f);
-      for (int b = a + 1; b < 4; ++b)
-        kept_edges.push_back({std::min(t[a], t[b]), std::max(t[a], t[b])});
-    }
-  }
-  std::sort(kept_faces.begin(), kept_faces.end());
-  kept_faces.erase(std::unique(kept_faces.begin(), kept_faces.end()), kept_faces.end());
-  std::sort(kept_edges.begin(), kept_edges.end());
-  kept_edges.erase(std::unique(kept_edges.begin(), kept_edges.end()), kept_edges.end());
-  std::uint32_t next = 0;
-  for (std::size_t v = 0; v < full.points.size(); ++v) {
-    if (id[v] == ~std::uint32_t(0)) continue;
-    id[v] = next++;
-    m.points.push_back(full.points[v]);
-    if (!full.point_owner_dim.empty()) {
-      m.point_owner_dim.push_back(full.point_owner_dim[v]);
-      m.point_owner_id.push_back(full.point_owner_id[v]);
-    }
-    if (!full.point_kind.empty()) m.point_kind.push_back(full.point_kind[v]);
-    if (!full.point_marker.empty()) m.point_marker.push_back(full.point_marker[v]);
-  }
-  for (std::size_t i = 0; i < full.tets.size(); ++i) {
-    if (!keep[i]) continue;
-    const auto& t = full.tets[i];
-    m.tets.push_back({id[t[0]], id[t[1]], id[t[2]], id[t[3]]});
-    if (!full.tet_region.empty()) m.tet_region.push_back(full.tet_region[i]);
-    if (!full.tet_quality.empty()) m.tet_quality.push_back(full.tet_quality[i]);
-  }
-  for (const TetMesh::Face& f : full.faces) {
-    std::array<std::uint32_t, 3> s = f.v;
-    std::sort(s.begin(), s.end());
-    if (std::binary_search(kept_faces.begin(), kept_faces.end(), s))
-      m.faces.push_back({{id[f.v[0]], id[f.v[1]], id[f.v[2]]}, f.marker});
-  }
-  for (const TetMesh::Edge& e : full.edges) {
-    const std::array<std::uint32_t, 2> s{std::min(e.v[0], e.v[1]), std::max(e.v[0], e.v[1])};
-    if (std::binary_search(kept_edges.begin(), kept_edges.end(), s))
-      m.edges.push_back({{id[e.v[0]], id[e.v[1]]}, e.marker});
-  }
-  return m;
-}
 std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
@@ -325,6 +223,28 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   print_result(context, describe(plc));
   const InputCounts counts = input_counts(plc);
 
+  // The outputs, checked before any work (tools/sharpmesh/outputs.hpp): none may be an
+  // input file, and each must be creatable. The default prefix is the input's name; when
+  // that would write over an input (p.node meshed to p.node, q.mesh with --format mesh),
+  // it is TetGen's next name instead (p.1).
+  std::vector<std::string> formats{"node"};
+  for (const std::string& f : o.formats)
+    if (f != "node") formats.push_back(f);
+  const std::vector<std::string> inputs =
+      input.files.empty() ? std::vector<std::string>{o.input} : input.files;
+  std::string prefix = o.prefix;
+  if (prefix.empty()) {
+    prefix = std::filesystem::path(o.input).stem().string();
+    while (!overwritten_input(mesh_files(prefix, formats), inputs).first.empty())
+      prefix = next_tetgen_prefix(prefix);
+  }
+  std::vector<std::string> outputs = mesh_files(prefix, formats);
+  if (!o.stats.empty()) outputs.push_back(o.stats);
+  if (const auto [out, in] = overwritten_input(outputs, inputs); !out.empty())
+    throw OutputError(out + " would write over the input file " + in + "; choose another " +
+                      (out == o.stats ? "--stats FILE" : "-o PREFIX") + " (nothing written)");
+  check_can_write(outputs);
+
   std::optional<MeshFigures> figures;
   if (!o.figures.empty()) {
     std::vector<Index> faces;
@@ -342,6 +262,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
     std::error_code ec;
     std::filesystem::create_directories(o.figures, ec);
     if (ec) throw OutputError(o.figures + ": cannot create the figure directory: " + ec.message());
+    check_can_write({(std::filesystem::path(o.figures) / "stages.svg").string()});
     figures.emplace(o.figures, std::move(faces));
   }
 
@@ -352,6 +273,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
     std::filesystem::create_directories(o.snapshots, ec);
     if (ec)
       throw OutputError(o.snapshots + ": cannot create the snapshot directory: " + ec.message());
+    check_can_write({(std::filesystem::path(o.snapshots) / "stage_0.vtu").string()});
     pipeline.add_snapshot_observer([&o, &context](const MeshStore& store, const StageReport& r) {
       const std::string path =
           (std::filesystem::path(o.snapshots) / ("stage_" + r.stage + ".vtu")).string();
@@ -362,12 +284,6 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   if (figures)
     pipeline.add_snapshot_observer(
         [&figures](const MeshStore& store, const StageReport& r) { figures->record(store, r); });
-
-  std::string prefix = o.prefix;
-  if (prefix.empty()) prefix = std::filesystem::path(o.input).stem().string();
-  std::vector<std::string> formats{"node"};
-  for (const std::string& f : o.formats)
-    if (f != "node") formats.push_back(f);
 
   // Writes the outputs of the mesh as it is (`error`: the meshing failure, empty after a
   // complete run) and returns the exit code; throws MeshingError when the mesh after
@@ -482,10 +398,20 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
 
   try {
     pipeline.run();
-  } catch (const MeshingError& e) {
-    logger()->error("meshing failed: {}; writing the partial mesh", e.what());
+  } catch (const VertexLimitError& e) {
+    // The one failure that writes: the partial mesh shows where the refinement ran away.
+    logger()->error("meshing stopped: {}; writing the partial mesh", e.what());
     write_outputs(e.what());
-    throw;
+    throw MeshingError(std::string(e.what()) + " The partial mesh is written (" + prefix +
+                       ".node, ...).");
+  } catch (const PrecisionError& e) {
+    // Features closer than double precision can separate: bad input, nothing written.
+    throw InputError(o.input, 0,
+                     std::string("features closer than double precision can separate: ") +
+                         e.what() + " (nothing written)");
+  } catch (const MeshingError& e) {
+    // Any other failure leaves every existing file as it was.
+    throw MeshingError(std::string(e.what()) + " (nothing written)");
   }
   for (const StageReport& r : pipeline.reports()) {
     std::ostringstream line;
@@ -516,6 +442,7 @@ void add_mesh_command(CLI::App& app, Context& context) {
   cmd->add_option("--kappa", o->kappa,
                   "Step 3: radius-edge bound, at least 2 (the termination proof needs more "
                   "than 2; at 2 the vertex limit guards)")
+      ->check(finite_number(2, HUGE_VAL, false, "a number >= 2"))
       ->capture_default_str();
   cmd->add_option("--split-parts", o->split_parts,
                   "Step 2a splits every subsegment into this many parts (4: the paper's "
@@ -540,16 +467,24 @@ void add_mesh_command(CLI::App& app, Context& context) {
                 "Leave the exterior region (connected to the box) and the holes out of the "
                 "outputs, and out of Step 3's quality refinement; refused for an input that "
                 "encloses no volume");
-  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber)
+  cmd->add_option("--threads", o->threads,
+                  "Worker threads (0: all cores; at most " +
+                      std::to_string(PipelineOptions::kMaxThreads) + ")")
+      ->check(whole_number(PipelineOptions::kMaxThreads,
+                           "0 (all cores) or a number of threads up to " +
+                               std::to_string(PipelineOptions::kMaxThreads)))
       ->capture_default_str();
   cmd->add_option("--max-vertices", o->max_vertices,
                   "Stop with exit code 1 (partial mesh written) when a stage would exceed "
                   "this many vertices (0: no limit)")
+      ->check(whole_number(PipelineOptions::kMaxVertexLimit,
+                           "a vertex count from 0 (no limit) to " +
+                               std::to_string(PipelineOptions::kMaxVertexLimit)))
       ->capture_default_str();
   cmd->add_option("--box-margin", o->box_margin,
                   "Enclosing box margin, relative to the input's longest side")
-      ->check(CLI::PositiveNumber)
+      ->check(finite_number(0, Plc::Options::kMaxBoxMargin, true,
+                            "a positive number at most 1e6"))
       ->capture_default_str();
   std::vector<std::string> formats;
   for (std::string_view f : mesh_formats()) formats.emplace_back(f);

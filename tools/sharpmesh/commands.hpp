@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -61,6 +62,16 @@ void write_output(const std::string& path, Write&& write) {
     throw OutputError(what.find(path) == std::string::npos ? path + ": " + what : what);
   }
 }
+
+// Validators for numeric options, run on the option's text before CLI11 converts it, so
+// that `-5` is not wrapped into a huge unsigned number, `nan` and `inf` never reach the
+// library, and the message says plainly what is allowed ("--box-margin: expected a
+// positive number at most 1e+06, found '0'"; CLI11 prints the option's name first).
+//
+// A finite number in [lo, hi] (lo excluded when lo_open); `what` describes the range.
+CLI::Validator finite_number(double lo, double hi, bool lo_open, const std::string& what);
+// A whole number in [0, hi] written in decimal digits only.
+CLI::Validator whole_number(std::uint64_t hi, const std::string& what);
 
 // One line describing a validated PLC's input features (box excluded) and its smallest
 // angles, e.g. "5 vertices, 8 segments, 5 faces; smallest angles: ...".

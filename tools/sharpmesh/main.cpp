@@ -1,10 +1,12 @@
 // sharpmesh: the command line tool (docs/tool.md is its reference).
+#include "sharpmesh/io/atomic_file.hpp"
 #include "sharpmesh/modules/errors.hpp"
 #include "sharpmesh/modules/log.hpp"
 #include "tools/sharpmesh/commands.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -15,6 +17,19 @@
 #endif
 
 namespace {
+
+// SIGINT, SIGTERM, SIGHUP: remove the temporary files being written (a half-written
+// output is never renamed into place, io/atomic_file.hpp), then die of the signal as
+// before, so the caller still sees it.
+void on_terminating_signal(int sig) {
+  sharpmesh::remove_temporary_files();
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+void install_signal_handlers() {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_terminating_signal);
+}
 
 void print_error(const std::string& message) {
   std::cerr << "sharpmesh: error: " << message << '\n';
@@ -78,6 +93,9 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {  // a usage error found while running
     print_error(e.what());
     return kExitBadInput;
+  } catch (const PrecisionError& e) {  // features closer than doubles resolve: bad input
+    print_error(e.what());
+    return kExitBadInput;
   } catch (const MeshingError& e) {
     print_error(e.what());
     return kExitFailure;
@@ -90,6 +108,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  install_signal_handlers();
   try {
     return run(argc, argv);
   } catch (const std::exception& e) {  // e.g. allocation failure while setting up
