@@ -424,6 +424,7 @@ void Delaunay3::clear_storage() {
   num_free_ = num_alive_tets_ = num_finite_tets_ = 0;
   infinite_tet_ = kNoTet;
   num_duplicates_ = 0;
+  num_removed_ = 0;
   last_vertex_ = kNoVertex;
 }
 
@@ -444,6 +445,7 @@ void Delaunay3::copy_from(const Delaunay3& o) {
   num_vertices_ = o.num_vertices_;
   infinite_tet_ = o.infinite_tet_;
   num_duplicates_ = o.num_duplicates_;
+  num_removed_ = o.num_removed_;
   last_vertex_ = o.last_vertex_;
   peak_used_bytes_ = o.peak_used_bytes_;
   options_ = o.options_;
@@ -483,6 +485,7 @@ Delaunay3& Delaunay3::operator=(Delaunay3&& o) noexcept {
     vertex_capacity_ = o.vertex_capacity_;
     infinite_tet_ = o.infinite_tet_;
     num_duplicates_ = o.num_duplicates_;
+    num_removed_ = o.num_removed_;
     last_vertex_ = o.last_vertex_;
     peak_used_bytes_ = o.peak_used_bytes_;
     options_ = o.options_;
@@ -495,6 +498,7 @@ Delaunay3& Delaunay3::operator=(Delaunay3&& o) noexcept {
     o.num_tet_slots_ = o.tet_capacity_ = o.num_vertices_ = o.vertex_capacity_ = 0;
     o.free_head_ = o.infinite_tet_ = kNoTet;
     o.num_free_ = o.num_alive_tets_ = o.num_finite_tets_ = o.num_duplicates_ = 0;
+    o.num_removed_ = 0;
     o.last_vertex_ = kNoVertex;
   }
   return *this;
@@ -598,6 +602,14 @@ VertexId Delaunay3::add_vertex(const double* p) {
   return v;
 }
 
+void Delaunay3::set_point(VertexId v, const double* p) {
+  double* q = points_ + 3 * static_cast<std::size_t>(v);
+  q[0] = p[0];
+  q[1] = p[1];
+  q[2] = p[2];
+  grain_[v] = point_grain(p);
+}
+
 // ---------------------------------------------------------------------------------------
 // The first tetrahedron and its four infinite neighbours.
 
@@ -659,8 +671,9 @@ bool Delaunay3::build_initial(VertexId a, VertexId b, VertexId c, VertexId d) {
 
 TetId Delaunay3::start_tet(VertexId hint) const {
   if (num_alive_tets_ == 0) return kNoTet;
-  if (hint < num_vertices_ && vertex_tet_[hint] != kNoTet) return vertex_tet_[hint];
-  if (last_vertex_ < num_vertices_ && vertex_tet_[last_vertex_] != kNoTet)
+  // (kNoTet and kRemovedTet are the two largest values: neither is a tet to start from.)
+  if (hint < num_vertices_ && vertex_tet_[hint] < kRemovedTet) return vertex_tet_[hint];
+  if (last_vertex_ < num_vertices_ && vertex_tet_[last_vertex_] < kRemovedTet)
     return vertex_tet_[last_vertex_];
   return infinite_tet_;
 }
@@ -1156,12 +1169,23 @@ Delaunay3::InsertResult Delaunay3::insert_pending(const double* p,
   const VertexId v = add_vertex(p);
   last_vertex_ = v;
   s.pending_index.emplace(key, v);
-  bool independent = false;
+  if (!extends_basis(p)) return InsertResult{v, true};
+  if (s.basis_size < 3) {
+    s.basis[s.basis_size++] = v;
+    return InsertResult{v, true};
+  }
+  build_from_pending(v);
+  if (neighbors != nullptr) this->neighbors(v, *neighbors);
+  return InsertResult{v, true};
+}
+
+// Is p affinely independent of the basis vertices found so far (fewer than 4)?
+bool Delaunay3::extends_basis(const double* p) const {
+  const Scratch& s = *scratch_;
   switch (s.basis_size) {
     case 0:
     case 1:
-      independent = true;  // distinct from the first vertex
-      break;
+      return true;  // distinct from the first vertex
     case 2: {
       const double* a = point_data(s.basis[0]);
       const double* b = point_data(s.basis[1]);
@@ -1169,31 +1193,56 @@ Delaunay3::InsertResult Delaunay3::insert_pending(const double* p,
       const double pa[3][2] = {{a[0], a[1]}, {a[1], a[2]}, {a[2], a[0]}};
       const double pb[3][2] = {{b[0], b[1]}, {b[1], b[2]}, {b[2], b[0]}};
       const double pp[3][2] = {{p[0], p[1]}, {p[1], p[2]}, {p[2], p[0]}};
-      for (int k = 0; k < 3 && !independent; ++k)
-        independent = orient2d(pa[k], pb[k], pp[k]) != Sign::zero;
-      break;
+      for (int k = 0; k < 3; ++k)
+        if (orient2d(pa[k], pb[k], pp[k]) != Sign::zero) return true;
+      return false;
     }
     default:
-      independent = orient3d(point_data(s.basis[0]), point_data(s.basis[1]),
-                             point_data(s.basis[2]), p) != Sign::zero;
+      return orient3d(point_data(s.basis[0]), point_data(s.basis[1]), point_data(s.basis[2]),
+                      p) != Sign::zero;
   }
-  if (!independent) return InsertResult{v, true};
-  if (s.basis_size < 3) {
-    s.basis[s.basis_size++] = v;
-    return InsertResult{v, true};
-  }
-  // A tetrahedron: build it, then insert every other stored vertex.
+}
+
+// v completes the affine basis: build the first tet, then insert every other stored vertex.
+void Delaunay3::build_from_pending(VertexId v) {
+  Scratch& s = *scratch_;
   build_initial(s.basis[0], s.basis[1], s.basis[2], v);
   s.basis_size = 4;
   for (VertexId w = 0; w < num_vertices_; ++w) {
-    if (vertex_tet_[w] != kNoTet) continue;
+    if (vertex_tet_[w] != kNoTet) continue;  // a tet's vertex, or removed
     const Location loc = locate_from(point_data(w), grain_[w], infinite_tet_, s.walk_state);
     insert_existing_vertex(w, loc.tet, nullptr);
   }
   s.pending_index.clear();
   s.pending_index.rehash(0);
-  if (neighbors != nullptr) this->neighbors(v, *neighbors);
-  return InsertResult{v, true};
+}
+
+// Removal and motion (delaunay3_remove.cpp): drops every tet and stores the alive vertices
+// again, in id order, as insert() does while there are no tets; the mesh is built as soon
+// as they span 3 dimensions. The result is the same as a fresh Delaunay3 of those points.
+void Delaunay3::restart_pending() {
+  Scratch& s = *scratch_;
+  num_tet_slots_ = 0;
+  free_head_ = kNoTet;
+  num_free_ = num_alive_tets_ = num_finite_tets_ = 0;
+  infinite_tet_ = kNoTet;
+  s.pending_index.clear();
+  s.basis_size = 0;
+  last_vertex_ = kNoVertex;
+  for (VertexId w = 0; w < num_vertices_; ++w)
+    if (vertex_tet_[w] != kRemovedTet) vertex_tet_[w] = kNoTet;
+  for (VertexId w = 0; w < num_vertices_; ++w) {
+    if (vertex_tet_[w] == kRemovedTet) continue;
+    last_vertex_ = w;
+    s.pending_index.emplace(coord_key(point_data(w)), w);
+    if (!extends_basis(point_data(w))) continue;
+    if (s.basis_size < 3) {
+      s.basis[s.basis_size++] = w;
+      continue;
+    }
+    build_from_pending(w);
+    break;
+  }
 }
 
 Delaunay3::InsertResult Delaunay3::insert(const Vec3& p, VertexId hint,
@@ -1668,6 +1717,7 @@ void Delaunay3::conflict_region(const Vec3& p, VertexId hint, ConflictRegion& ou
   const double q[3] = {p[0], p[1], p[2]};
   if (num_alive_tets_ == 0) {  // no tets: every stored vertex is a prospective neighbour
     for (VertexId v = 0; v < num_vertices_; ++v) {
+      if (vertex_tet_[v] == kRemovedTet) continue;
       const double* w = point_data(v);
       if (w[0] == q[0] && w[1] == q[1] && w[2] == q[2]) {
         out.duplicate_of = v;
@@ -1818,6 +1868,9 @@ bool Delaunay3::is_valid(std::string* why) const {
     return false;
   };
   const std::string ts = "tet ";
+  std::size_t removed = 0;
+  for (VertexId w = 0; w < num_vertices_; ++w) removed += vertex_tet_[w] == kRemovedTet ? 1 : 0;
+  if (removed != num_removed_) return fail("removed vertex count wrong");
   if (num_alive_tets_ == 0) {
     if (num_finite_tets_ != 0 || num_tet_slots_ != num_free_)
       return fail("no tets but counts say otherwise");
@@ -1836,6 +1889,8 @@ bool Delaunay3::is_valid(std::string* why) const {
       const VertexId w = T.v[i];
       if (w == kInf ? i != 3 : w >= num_vertices_)
         return fail(ts + std::to_string(t) + ": bad vertex id at index " + std::to_string(i));
+      if (w != kInf && vertex_tet_[w] == kRemovedTet)
+        return fail(ts + std::to_string(t) + ": has the removed vertex " + std::to_string(w));
       if (w != kInf) ++count[w];
       for (int k = 0; k < i; ++k)
         if (T.v[k] == w) return fail(ts + std::to_string(t) + ": repeated vertex");
@@ -1904,6 +1959,7 @@ bool Delaunay3::is_valid(std::string* why) const {
       [this] { return std::vector<std::uint32_t>(num_tet_slots_, 0); });
   auto check_star = [&](VertexId w, std::size_t& deg, std::size_t& inf, std::size_t& star_size) {
     const TetId t0 = vertex_tet_[w];
+    if (t0 == kRemovedTet) return 0;  // in no tet (checked above)
     if (t0 >= num_tet_slots_ || !is_alive(t0) || tet_index(t0, w) < 0) return 1;
     std::uint32_t* const mark = stamps.local().data();
     const std::uint32_t stamp = w + 1;
@@ -1953,7 +2009,7 @@ bool Delaunay3::is_valid(std::string* why) const {
   }
   const std::size_t sum_deg = sum_deg_all.load(), inf_deg = inf_deg_all.load();
   // Euler characteristic of the 3-sphere: V - E + F - T = 0 with F = 2T.
-  const std::size_t V = num_vertices_ + 1;
+  const std::size_t V = num_vertices_ - num_removed_ + 1;
   if ((sum_deg + inf_deg) % 2 != 0 || (sum_deg + inf_deg) / 2 != V + alive)
     return fail("Euler characteristic is not that of the 3-sphere");
   // Empty (perturbed) spheres: across every face, the opposite vertex is not in conflict

@@ -3,20 +3,27 @@
 // degenerate (cospherical, coplanar, grid) input, and batch insertion in BRIO order
 // (Amenta, Choi & Rote, 2003) along a Hilbert curve. Every combinatorial decision is an
 // exact predicate from kernels/predicates.hpp, so the result is the unique Delaunay
-// tetrahedralization of the perturbed points, whatever the insertion order.
+// tetrahedralization of the perturbed points, whatever the insertion order. Vertices can
+// also be removed and moved (remove(), move(); kernels/delaunay3_remove.cpp), with the
+// same guarantee: the result is the tetrahedralization a fresh Delaunay3 of the current
+// points would have.
 //
 // Storage (docs/delaunay.md): one flat array of 32-byte tetrahedra (4 vertex ids + 4
 // neighbour references, a reference being tet*4 + face so it also names the back face), a
 // free list threaded through dead tetrahedra, one incident tetrahedron per vertex and the
-// points in one contiguous array, in insertion order. Face j of a tetrahedron is the face
-// opposite its vertex j. Every finite tetrahedron (a,b,c,d) has orient3d(a,b,c,d) > 0 in
-// the convention of predicates.hpp; an infinite tetrahedron has the infinite vertex at
-// index 3 and is oriented as if the infinite vertex were a point far beyond its hull face
-// (a,b,c): a point p lies strictly outside that hull face iff orient3d(a,b,c,p) > 0.
+// points in one contiguous array, in insertion order. A removed vertex keeps its id slot
+// (its incident-tet entry says "removed"; ids are never reused). Face j of a tetrahedron
+// is the face opposite its vertex j. Every finite tetrahedron (a,b,c,d) has
+// orient3d(a,b,c,d) > 0 in the convention of predicates.hpp; an infinite tetrahedron has
+// the infinite vertex at index 3 and is oriented as if the infinite vertex were a point
+// far beyond its hull face (a,b,c): a point p lies strictly outside that hull face iff
+// orient3d(a,b,c,p) > 0.
 //
 // Thread safety: const methods never modify anything and may run concurrently (the
 // scratch space of conflict_region, locate, neighbors, ... lives on the caller's stack or
-// in thread_local storage). Non-const methods need exclusive access.
+// in thread_local storage). Non-const methods need exclusive access (remove and move keep
+// their buffers in thread_local storage, so different meshes may be edited by different
+// threads).
 #pragma once
 
 #include <Eigen/Core>
@@ -161,15 +168,48 @@ class Delaunay3 {
   // incident_tets when a's star is large. a, b, c must be distinct finite vertices.
   TetId find_facet(VertexId a, VertexId b, VertexId c) const;
 
+  // --- Removal and motion (kernels/delaunay3_remove.cpp, docs/delaunay.md) -----------
+  // Removes the finite vertex v. Afterwards the tets are exactly those of a Delaunay3
+  // built from scratch on the remaining vertices' points (the same vertex quadruples, the
+  // same perturbed decisions), also for a vertex of the convex hull. v's id slot stays:
+  // is_removed(v) becomes true, point(v) keeps its last coordinates, no query returns v
+  // any more, and later insertions get new ids. Throws std::invalid_argument (changing
+  // nothing) if v is kInfinite, out of range or already removed. If the remaining
+  // vertices span less than 3 dimensions (e.g. 4 points left, or all but v coplanar),
+  // every tet is dropped and the mesh is back in the "no tets yet" state with them stored
+  // (dimension() < 3), as a fresh Delaunay3 of them would be; the next affinely
+  // independent insertion builds the mesh again. Removal in that state just forgets v.
+  // Tet ids of the tets around v change; other tets keep theirs.
+  void remove(VertexId v);
+  // Moves the finite vertex v to p, keeping its id: afterwards the tets are those of a
+  // fresh Delaunay3 of the moved point set (remove(v), then v re-inserted at p). Throws
+  // std::invalid_argument, changing nothing, if v is not an alive finite vertex, p is not
+  // finite or p equals another alive vertex's point; p == point(v) changes nothing.
+  // Through the "no tets yet" state like remove() when the points span < 3 dimensions.
+  void move(VertexId v, const Vec3& p);
+  bool is_removed(VertexId v) const {
+    return v < num_vertices_ && vertex_tet_[v] == kRemovedTet;
+  }
+  std::size_t num_removed() const { return num_removed_; }
+
   // --- Vertices ---------------------------------------------------------------------
-  std::size_t num_vertices() const { return num_vertices_; }  // finite vertices
+  // Vertex ids in use: [0, num_vertices()), removed ones included (check is_removed() when
+  // iterating; every query returns nothing for them). The vertices that exist are
+  // num_alive_vertices() = num_vertices() - num_removed().
+  std::size_t num_vertices() const { return num_vertices_; }
+  std::size_t num_alive_vertices() const { return num_vertices_ - num_removed_; }
   Vec3 point(VertexId v) const {
     const double* q = points_ + 3 * static_cast<std::size_t>(v);
     return Vec3(q[0], q[1], q[2]);
   }
   const double* point_data(VertexId v) const { return points_ + 3 * static_cast<std::size_t>(v); }
-  // Some tet incident to v (kNoTet while the vertices span less than 3 dimensions).
-  TetId incident_tet(VertexId v) const { return v == kInfinite ? infinite_tet_ : vertex_tet_[v]; }
+  // Some tet incident to v (kNoTet while the vertices span less than 3 dimensions, and for
+  // a removed vertex).
+  TetId incident_tet(VertexId v) const {
+    if (v == kInfinite) return infinite_tet_;
+    const TetId t = vertex_tet_[v];
+    return t == kRemovedTet ? kNoTet : t;
+  }
   // Points given to insert() that equalled an existing vertex.
   std::size_t num_duplicates() const { return num_duplicates_; }
   // 3 once a tetrahedron exists, else the dimension of the affine hull (-1 if empty).
@@ -211,7 +251,8 @@ class Delaunay3 {
       }
     }
   }
-  // f(VertexId a, VertexId b), a < b, once for every edge with two finite vertices.
+  // f(VertexId a, VertexId b), a < b, once for every edge with two finite vertices
+  // (removed vertices have none).
   template <class F>
   void for_each_finite_edge(F&& f) const {
     std::vector<VertexId> nb;
@@ -243,6 +284,8 @@ class Delaunay3 {
   };
   static constexpr std::uint32_t kRefMask = 0x7FFFFFFFu;
   static constexpr VertexId kDeadMark = 0xFFFFFFFDu;  // v[0] of a dead tet
+  // vertex_tet_ of a removed vertex (kNoTet and this are above every tet id).
+  static constexpr TetId kRemovedTet = 0xFFFFFFFEu;
 
  private:
   friend struct Delaunay3Access;  // detail helpers in delaunay3_*.cpp
@@ -263,7 +306,8 @@ class Delaunay3 {
   TetId infinite_tet_ = kNoTet;
 
   std::size_t num_duplicates_ = 0;
-  VertexId last_vertex_ = kNoVertex;
+  std::size_t num_removed_ = 0;
+  VertexId last_vertex_ = kNoVertex;  // never a removed vertex
   std::size_t peak_used_bytes_ = 0;
   Options options_;
 
@@ -283,6 +327,17 @@ class Delaunay3 {
   TetId start_tet(VertexId hint) const;
   InsertResult insert_point(const double* p, TetId start, std::vector<VertexId>* neighbors);
   InsertResult insert_pending(const double* p, std::vector<VertexId>* neighbors);
+  bool extends_basis(const double* p) const;
+  void build_from_pending(VertexId v);
+  // Drops every tet and stores the alive vertices again as in the "no tets yet" state (in
+  // id order), building the mesh if they span 3 dimensions.
+  void restart_pending();
+  void set_point(VertexId v, const double* p);  // coordinates and grain
+  // delaunay3_remove.cpp: precondition of remove/move (throws std::invalid_argument).
+  void check_alive_vertex(VertexId v, const char* what) const;
+  // Removes v from a mesh with tets; returns a former neighbour of v (a walk start near
+  // v's point), or kNoVertex if the mesh went back to the "no tets yet" state.
+  VertexId remove_from_tets(VertexId v);
   // Visits the tets around v (infinite ones included) until visit(t) returns true; returns
   // that tet, or kNoTet. Defined (and instantiated) in delaunay3.cpp.
   template <class F>
