@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -72,7 +73,9 @@ struct Shape {
 constexpr std::array<double, 3> kDihedralLimits{1, 5, 10};
 constexpr double kTinyVolumeFactor = 1e-9;
 
-// Parses the numbers of a TetGen file's non-comment lines into rows of doubles.
+// Parses the numbers of a TetGen file's non-comment lines into rows of doubles. Each
+// line is cut in place (its line end and any '#' become NUL) before strtod reads it, so
+// reading is linear in the file's size.
 class NumberLines {
  public:
   explicit NumberLines(const std::string& path) : text_(slurp(path)) {}
@@ -81,13 +84,14 @@ class NumberLines {
   bool next(std::vector<double>& row) {
     row.clear();
     while (pos_ < text_.size()) {
-      auto end = text_.find('\n', pos_);
-      if (end == std::string::npos) end = text_.size();
-      auto stop = text_.find('#', pos_);
-      if (stop == std::string::npos || stop > end) stop = end;
-      const std::string line = text_.substr(pos_, stop - pos_);
-      pos_ = end + 1;
-      const char* p = line.c_str();
+      char* line = text_.data() + pos_;
+      const std::size_t rest = text_.size() - pos_;
+      char* end = static_cast<char*>(std::memchr(line, '\n', rest));
+      if (!end) end = line + rest;  // text_'s own terminating NUL follows
+      *end = '\0';
+      if (char* hash = static_cast<char*>(std::memchr(line, '#', static_cast<std::size_t>(end - line)))) *hash = '\0';
+      pos_ += static_cast<std::size_t>(end - line) + 1;
+      const char* p = line;
       for (;;) {
         char* q = nullptr;
         const double v = std::strtod(p, &q);
