@@ -39,9 +39,17 @@ PlcInput parse_input(std::string_view data, const std::string& name, const ReadO
 }
 
 PlcInput read_input(const std::string& path, const ReadOptions& options) {
-  input_format(path);  // an unknown extension fails before the file is read
-  const std::string data = detail::read_whole_file(path);
-  return parse_input(data, path, options);
+  // Streamed (io/detail/text_scanner.hpp): the file is never held in memory whole.
+  switch (input_format(path)) {  // an unknown extension fails before the file is opened
+    case InputFormat::poly: return read_tetgen(path, TetgenFormat::poly);
+    case InputFormat::smesh: return read_tetgen(path, TetgenFormat::smesh);
+    case InputFormat::node: return read_tetgen(path, TetgenFormat::node);
+    case InputFormat::off: return read_surface(path, SurfaceFormat::off, options);
+    case InputFormat::stl: return read_surface(path, SurfaceFormat::stl, options);
+    case InputFormat::obj: return read_surface(path, SurfaceFormat::obj, options);
+    case InputFormat::medit: return read_surface(path, SurfaceFormat::medit, options);
+  }
+  throw InputError(path, 0, "unknown input format");
 }
 
 }  // namespace sharpmesh

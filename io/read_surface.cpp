@@ -2,6 +2,7 @@
 
 #include "sharpmesh/io/detail/text_scanner.hpp"
 #include "sharpmesh/modules/errors.hpp"
+#include "sharpmesh/modules/log.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -9,6 +10,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <set>
+#include <string>
 
 namespace sharpmesh {
 namespace {
@@ -62,10 +65,9 @@ void check_face_indices(const SurfaceMesh& mesh, const std::string& name,
 // OFF: ["[ST][C][N]OFF"] <#vertices> <#faces> [<#edges>], vertices "x y z [...]",
 // faces "n v1 ... vn [colour...]", 0-based.
 
-SurfaceMesh parse_off_text(std::string_view data, const std::string& name) {
+SurfaceMesh parse_off_text(TextScanner& in, const std::string& name) {
   SurfaceMesh mesh;
   mesh.source = name;
-  TextScanner in(data, name);
   in.expect_record("the OFF header");
   std::string_view head = in.peek();
   const bool named = head.size() >= 3 && iequals(head.substr(head.size() - 3), "OFF");
@@ -121,6 +123,15 @@ SurfaceMesh parse_off_text(std::string_view data, const std::string& name) {
       }
       face.vertices.push_back(static_cast<std::uint32_t>(v));
     }
+    // A list that wrapped onto the next line must end with it: tokens left there mean the
+    // face was short of indices and took the next face's (the error belongs on its line,
+    // not at the end of the file where the counts finally disagree).
+    if (in.line() != face.line && in.has_token())
+      throw InputError(name, face.line,
+                       "face " + std::to_string(f) + " has fewer than its " + std::to_string(k) +
+                           " vertex indices on its line; the list ran onto line " +
+                           std::to_string(in.line()) + ", which holds more (" +
+                           quote_token(in.peek()) + " is left over)");
     mesh.faces.push_back(std::move(face));
   }
   if (in.next_record()) {
@@ -156,13 +167,12 @@ void expect_keyword(TextScanner& in, std::string_view word) {
   }
 }
 
-SurfaceMesh parse_stl_ascii(std::string_view data, const std::string& name) {
+SurfaceMesh parse_stl_ascii(TextScanner& in, const std::string& name) {
   SurfaceMesh mesh;
   mesh.source = name;
   mesh.index_base = -1;
-  TextScanner in(data, name, '\n');  // no comments in STL
-  mesh.vertices.reserve(data.size() / 64);
-  mesh.faces.reserve(data.size() / 200);
+  mesh.vertices.reserve(in.size() / 64);
+  mesh.faces.reserve(in.size() / 200);
   in.expect_record("'solid'");
   bool in_solid = false;
   for (;;) {
@@ -224,34 +234,67 @@ std::uint32_t read_u32_le(const char* p) {
          std::uint32_t(u[3]) << 24;
 }
 
-SurfaceMesh parse_stl_binary(std::string_view data, const std::string& name) {
+// Facet f of a binary STL: its 50-byte record.
+void add_binary_facet(SurfaceMesh& mesh, const char* record, std::uint32_t f,
+                      const std::string& name) {
+  SurfaceMesh::Face face;
+  for (int v = 0; v < 3; ++v) {
+    PlcInput::Point p;
+    for (int k = 0; k < 3; ++k) {
+      const float x = read_float_le(record + 12 + 12 * v + 4 * k);
+      if (!std::isfinite(x)) {
+        throw InputError(name, 0,
+                         "binary STL facet " + std::to_string(f) + " (byte offset " +
+                             std::to_string(84 + 50 * std::size_t(f)) + "): vertex " +
+                             std::to_string(v) + " has a " + (std::isnan(x) ? "NaN" : "infinite") +
+                             " coordinate");
+      }
+      p[k] = x;
+    }
+    face.vertices.push_back(static_cast<std::uint32_t>(mesh.vertices.size()));
+    mesh.vertices.push_back(p);
+  }
+  mesh.faces.push_back(std::move(face));
+}
+
+SurfaceMesh binary_stl_mesh(const std::string& name, std::uint32_t n) {
   SurfaceMesh mesh;
   mesh.source = name;
   mesh.index_base = -1;
-  const std::uint32_t n = read_u32_le(data.data() + 80);
   mesh.vertices.reserve(3 * std::size_t(n));
   mesh.vertex_lines.assign(3 * std::size_t(n), 0);
   mesh.faces.reserve(n);
-  for (std::uint32_t f = 0; f < n; ++f) {
-    const char* record = data.data() + 84 + 50 * std::size_t(f);
-    SurfaceMesh::Face face;
-    for (int v = 0; v < 3; ++v) {
-      PlcInput::Point p;
-      for (int k = 0; k < 3; ++k) {
-        const float x = read_float_le(record + 12 + 12 * v + 4 * k);
-        if (!std::isfinite(x)) {
-          throw InputError(name, 0,
-                           "binary STL facet " + std::to_string(f) + " (byte offset " +
-                               std::to_string(84 + 50 * std::size_t(f)) + "): vertex " +
-                               std::to_string(v) + " has a " + (std::isnan(x) ? "NaN" : "infinite") +
-                               " coordinate");
-        }
-        p[k] = x;
-      }
-      face.vertices.push_back(static_cast<std::uint32_t>(mesh.vertices.size()));
-      mesh.vertices.push_back(p);
+  return mesh;
+}
+
+SurfaceMesh parse_stl_binary(std::string_view data, const std::string& name) {
+  const std::uint32_t n = read_u32_le(data.data() + 80);
+  SurfaceMesh mesh = binary_stl_mesh(name, n);
+  for (std::uint32_t f = 0; f < n; ++f)
+    add_binary_facet(mesh, data.data() + 84 + 50 * std::size_t(f), f, name);
+  return mesh;
+}
+
+// The same, streamed from the file in chunks of whole records (its size is 84 + 50 n).
+SurfaceMesh read_stl_binary(detail::InputFile& file, std::uint32_t n) {
+  SurfaceMesh mesh = binary_stl_mesh(file.path(), n);
+  std::vector<char> chunk(50 * 4096);
+  std::size_t skipped = 0;
+  while (skipped < 84) {
+    const std::size_t got = file.read(chunk.data(), 84 - skipped);
+    if (got == 0) throw InputError(file.path(), 0, "the file shrank while it was read");
+    skipped += got;
+  }
+  for (std::uint32_t f = 0; f < n;) {
+    const std::size_t want = 50 * std::min<std::size_t>(4096, n - f);
+    std::size_t have = 0;
+    while (have < want) {
+      const std::size_t got = file.read(chunk.data() + have, want - have);
+      if (got == 0) throw InputError(file.path(), 0, "the file shrank while it was read");
+      have += got;
     }
-    mesh.faces.push_back(std::move(face));
+    for (std::size_t r = 0; r < want / 50; ++r, ++f)
+      add_binary_facet(mesh, chunk.data() + 50 * r, f, file.path());
   }
   return mesh;
 }
@@ -260,11 +303,10 @@ SurfaceMesh parse_stl_binary(std::string_view data, const std::string& name) {
 // OBJ: "v x y z [w]" and "f a b c ..." with a, a/t, a/t/n or a//n; 1-based, negative
 // indices relative to the vertices read so far. Every other statement is ignored.
 
-SurfaceMesh parse_obj_text(std::string_view data, const std::string& name) {
+SurfaceMesh parse_obj_text(TextScanner& in, const std::string& name) {
   SurfaceMesh mesh;
   mesh.source = name;
   mesh.index_base = 1;
-  TextScanner in(data, name);
   std::vector<std::int64_t> raw;  // 0-based ids of positive references, checked at the end
   std::vector<int> raw_lines;
   while (in.next_record()) {
@@ -328,15 +370,15 @@ int medit_record_size(std::string_view keyword) {
   return 0;
 }
 
-SurfaceMesh parse_medit_text(std::string_view data, const std::string& name) {
+SurfaceMesh parse_medit_text(TextScanner& in, const std::string& name) {
   SurfaceMesh mesh;
   mesh.source = name;
   mesh.index_base = 1;
-  TextScanner in(data, name);
   std::vector<std::int64_t> raw;
   std::vector<int> raw_lines;
   bool have_vertices = false;
   bool ended = false;
+  std::set<std::string> warned;  // unknown keywords reported
   auto next_token = [&]() -> std::string_view {  // across lines; empty at end of file
     while (!in.has_token()) {
       if (!in.next_record()) return {};
@@ -396,7 +438,14 @@ SurfaceMesh parse_medit_text(std::string_view data, const std::string& name) {
       const std::int64_t n = read_count(in, "number of entries", true);
       for (std::int64_t i = 0; i < n * size; ++i) in.real_continued("a number");
     } else {
-      // A section we do not know: skip its numbers up to the next keyword.
+      // A section we do not know: skip its numbers up to the next keyword, saying so once
+      // per keyword (Identifier and Geometry are known, and hold no mesh).
+      const std::string keyword(t);
+      if (!iequals(keyword, "Identifier") && !iequals(keyword, "Geometry") &&
+          warned.insert(keyword).second)
+        logger()->warn("{}:{}: unknown Medit section '{}' skipped (its numbers up to the next "
+                       "keyword are ignored)",
+                       name, in.line(), keyword);
       for (std::string_view u = next_token(); !u.empty() && !is_keyword(u); u = next_token()) {
         in.parse_real(u, "a number");
         in.token("a number");
@@ -410,8 +459,27 @@ SurfaceMesh parse_medit_text(std::string_view data, const std::string& name) {
 
 }  // namespace
 
+namespace {
+
+// A file of `size` bytes beginning with `head` that is neither ASCII nor binary STL.
+[[noreturn]] void refuse_stl(std::size_t size, std::string_view head, const std::string& name) {
+  if (size >= 84 && head.size() >= 84) {
+    const std::uint64_t n = read_u32_le(head.data() + 80);
+    throw InputError(name, 0,
+                     "binary STL of " + std::to_string(size) + " bytes does not match its " +
+                         std::to_string(n) + " facets (expected 84 + 50 * " + std::to_string(n) +
+                         " = " + std::to_string(84 + 50 * n) + " bytes)");
+  }
+  throw InputError(name, 0,
+                   "not an STL file: " + std::to_string(size) +
+                       " bytes, too short for a binary STL, and no ASCII 'solid ... facet'");
+}
+
+}  // namespace
+
 SurfaceMesh parse_off(std::string_view data, const std::string& name) {
-  return parse_off_text(data, name);
+  TextScanner in(data, name);
+  return parse_off_text(in, name);
 }
 
 SurfaceMesh parse_stl(std::string_view data, const std::string& name) {
@@ -422,26 +490,20 @@ SurfaceMesh parse_stl(std::string_view data, const std::string& name) {
     if (data.size() == 84 + 50 * n) return parse_stl_binary(data, name);
   }
   if (starts_with_solid(data) && (contains_text(data, "facet") || contains_text(data, "endsolid"))) {
-    return parse_stl_ascii(data, name);
+    TextScanner in(data, name, '\n');  // no comments in STL
+    return parse_stl_ascii(in, name);
   }
-  if (data.size() >= 84) {
-    const std::uint64_t n = read_u32_le(data.data() + 80);
-    throw InputError(name, 0,
-                     "binary STL of " + std::to_string(data.size()) + " bytes does not match its " +
-                         std::to_string(n) + " facets (expected 84 + 50 * " + std::to_string(n) +
-                         " = " + std::to_string(84 + 50 * n) + " bytes)");
-  }
-  throw InputError(name, 0,
-                   "not an STL file: " + std::to_string(data.size()) +
-                       " bytes, too short for a binary STL, and no ASCII 'solid ... facet'");
+  refuse_stl(data.size(), data, name);
 }
 
 SurfaceMesh parse_obj(std::string_view data, const std::string& name) {
-  return parse_obj_text(data, name);
+  TextScanner in(data, name);
+  return parse_obj_text(in, name);
 }
 
 SurfaceMesh parse_medit(std::string_view data, const std::string& name) {
-  return parse_medit_text(data, name);
+  TextScanner in(data, name);
+  return parse_medit_text(in, name);
 }
 
 SurfaceMesh parse_surface(std::string_view data, const std::string& name, SurfaceFormat format) {
@@ -460,10 +522,48 @@ PlcInput parse_surface_input(std::string_view data, const std::string& name,
   return surface_to_plc(parse_surface(data, name, format), options, stats);
 }
 
+namespace {
+
+// parse_surface on a file, streamed (TextScanner over the InputFile, binary STL by
+// records), so that the file is never in memory whole.
+SurfaceMesh read_surface_mesh(detail::InputFile& file, SurfaceFormat format) {
+  const std::string& name = file.path();
+  switch (format) {
+    case SurfaceFormat::off: {
+      TextScanner in(file);
+      return parse_off_text(in, name);
+    }
+    case SurfaceFormat::obj: {
+      TextScanner in(file);
+      return parse_obj_text(in, name);
+    }
+    case SurfaceFormat::medit: {
+      TextScanner in(file);
+      return parse_medit_text(in, name);
+    }
+    case SurfaceFormat::stl: {
+      // As parse_stl decides, from the size and the first 4 KiB.
+      const std::string head = file.head(std::size_t{1} << 12);
+      if (file.size() >= 84) {
+        const std::uint64_t n = read_u32_le(head.data() + 80);
+        if (file.size() == 84 + 50 * n) return read_stl_binary(file, static_cast<std::uint32_t>(n));
+      }
+      if (starts_with_solid(head) && (contains_text(head, "facet") || contains_text(head, "endsolid"))) {
+        TextScanner in(file, '\n');
+        return parse_stl_ascii(in, name);
+      }
+      refuse_stl(file.size(), head, name);
+    }
+  }
+  throw InputError(name, 0, "unknown surface format");
+}
+
+}  // namespace
+
 PlcInput read_surface(const std::string& path, SurfaceFormat format, const ReadOptions& options,
                       SurfaceStats* stats) {
-  const std::string data = detail::read_whole_file(path);
-  return parse_surface_input(data, path, format, options, stats);
+  detail::InputFile file(path);
+  return surface_to_plc(read_surface_mesh(file, format), options, stats);
 }
 
 }  // namespace sharpmesh

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 namespace sharpmesh {
 namespace {
@@ -51,6 +52,13 @@ int read_nodes(TextScanner& in, PlcInput& out, bool record_lines) {
   }
   bool markers = false;
   if (in.has_token()) markers = in.integer("node boundary marker flag") != 0;
+  // Trailing attributes may be left out (TetGen fills them with 0), but never more than
+  // the file could hold, at two bytes a value: a header claiming 10^9 attributes is a
+  // broken header (TetGen would try to allocate them), not a file to accept silently.
+  if (n > 0 && num_attributes > static_cast<std::int64_t>(in.size() / 2) / n)
+    in.fail("the header claims " + std::to_string(num_attributes) + " attributes for each of " +
+            std::to_string(n) + " nodes, more than the file's " + std::to_string(in.size()) +
+            " bytes could hold");
 
   out.points.reserve(capped_reserve(static_cast<std::uint64_t>(n), in.size(), 8));
   if (record_lines) out.point_lines.reserve(out.points.capacity());
@@ -203,12 +211,15 @@ std::string companion_path(const std::string& name) {
 
 }  // namespace
 
-PlcInput parse_tetgen(std::string_view text, const std::string& name, TetgenFormat format,
-                      const CompanionReader& read_companion) {
+namespace {
+
+// The body of parse_tetgen and read_tetgen, on a scanner over text or a streamed file.
+// The companion .node comes from `read_companion` when given, else is streamed from disk.
+PlcInput read_tetgen_from(TextScanner& in, const std::string& name, TetgenFormat format,
+                          const CompanionReader& read_companion) {
   PlcInput out;
   out.source = name;
   out.files.push_back(name);
-  TextScanner in(text, name);
   int first = read_nodes(in, out, true);
   if (format == TetgenFormat::node) {
     out.index_base = std::max(first, 0);
@@ -220,18 +231,33 @@ PlcInput parse_tetgen(std::string_view text, const std::string& name, TetgenForm
     // that file, so point_lines stays empty (unknown) rather than pointing into this one.
     const int header_line = in.line();
     const std::string node_path = companion_path(name);
-    std::string node_text;
-    try {
-      node_text = read_companion ? read_companion(node_path) : detail::read_whole_file(node_path);
-    } catch (const InputError& e) {
-      throw InputError(name, header_line,
-                       "the node list is empty, so the nodes are read from " + node_path +
-                           ", which failed: " + e.what());
-    }
+    const auto failed = [&](const InputError& e) {
+      return InputError(name, header_line,
+                        "the node list is empty, so the nodes are read from " + node_path +
+                            ", which failed: " + e.what());
+    };
     PlcInput nodes;
-    TextScanner node_in(node_text, node_path);
-    first = read_nodes(node_in, nodes, false);
-    expect_end(node_in, "node list");
+    if (read_companion) {
+      std::string node_text;
+      try {
+        node_text = read_companion(node_path);
+      } catch (const InputError& e) {
+        throw failed(e);
+      }
+      TextScanner node_in(node_text, node_path);
+      first = read_nodes(node_in, nodes, false);
+      expect_end(node_in, "node list");
+    } else {
+      std::optional<detail::InputFile> node_file;
+      try {
+        node_file.emplace(node_path);
+      } catch (const InputError& e) {
+        throw failed(e);
+      }
+      TextScanner node_in(*node_file);
+      first = read_nodes(node_in, nodes, false);
+      expect_end(node_in, "node list");
+    }
     out.points = std::move(nodes.points);
     out.point_lines.clear();
     out.files.push_back(node_path);
@@ -247,9 +273,18 @@ PlcInput parse_tetgen(std::string_view text, const std::string& name, TetgenForm
   return out;
 }
 
+}  // namespace
+
+PlcInput parse_tetgen(std::string_view text, const std::string& name, TetgenFormat format,
+                      const CompanionReader& read_companion) {
+  TextScanner in(text, name);
+  return read_tetgen_from(in, name, format, read_companion);
+}
+
 PlcInput read_tetgen(const std::string& path, TetgenFormat format) {
-  const std::string text = detail::read_whole_file(path);
-  return parse_tetgen(text, path, format);
+  detail::InputFile file(path);
+  TextScanner in(file);
+  return read_tetgen_from(in, path, format, {});
 }
 
 }  // namespace sharpmesh

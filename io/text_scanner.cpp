@@ -12,31 +12,66 @@
 
 namespace sharpmesh::detail {
 
-std::string read_whole_file(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    throw InputError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
-  }
+InputFile::InputFile(const std::string& path) : path_(path) {
+  // O_NONBLOCK: opening a FIFO with no writer would otherwise wait for one forever.
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd_ < 0) throw InputError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
   struct stat st {};
-  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
-    ::close(fd);
-    throw InputError(path, 0, "cannot read file: it is a directory");
+  if (::fstat(fd_, &st) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    throw InputError(path, 0, std::string("cannot read file: ") + std::strerror(err));
   }
-  std::string data;
-  if (st.st_size > 0) data.reserve(static_cast<std::size_t>(st.st_size));
-  char buffer[1 << 16];
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    throw InputError(path, 0,
+                     S_ISDIR(st.st_mode)
+                         ? std::string("cannot read file: it is a directory")
+                         : std::string("cannot read file: it is not a regular file (") +
+                               (S_ISFIFO(st.st_mode) ? "a FIFO" : S_ISSOCK(st.st_mode) ? "a socket"
+                                                                                    : "a device") +
+                               "); give a file on disk");
+  }
+  const int flags = ::fcntl(fd_, F_GETFL);
+  if (flags >= 0) ::fcntl(fd_, F_SETFL, flags & ~O_NONBLOCK);
+  size_ = static_cast<std::size_t>(st.st_size);
+}
+
+InputFile::~InputFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::size_t InputFile::read(char* buffer, std::size_t n) {
   for (;;) {
-    const ssize_t n = ::read(fd, buffer, sizeof buffer);
-    if (n == 0) break;
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      throw InputError(path, 0, std::string("cannot read file: ") + std::strerror(err));
-    }
-    data.append(buffer, static_cast<std::size_t>(n));
+    const ssize_t got = ::read(fd_, buffer, n);
+    if (got >= 0) return static_cast<std::size_t>(got);
+    if (errno == EINTR) continue;
+    throw InputError(path_, 0, std::string("cannot read file: ") + std::strerror(errno));
   }
-  ::close(fd);
+}
+
+std::string InputFile::head(std::size_t n) const {
+  std::string out(n, '\0');
+  std::size_t have = 0;
+  while (have < n) {
+    const ssize_t got = ::pread(fd_, out.data() + have, n - have, static_cast<off_t>(have));
+    if (got == 0) break;
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(path_, 0, std::string("cannot read file: ") + std::strerror(errno));
+    }
+    have += static_cast<std::size_t>(got);
+  }
+  out.resize(have);
+  return out;
+}
+
+std::string read_whole_file(const std::string& path) {
+  InputFile file(path);
+  std::string data;
+  data.reserve(file.size());
+  char buffer[1 << 16];
+  while (const std::size_t n = file.read(buffer, sizeof buffer)) data.append(buffer, n);
   return data;
 }
 
@@ -81,7 +116,39 @@ bool parse_int64(std::string_view token, std::int64_t& value) {
 }
 
 TextScanner::TextScanner(std::string_view text, std::string file, char comment)
-    : text_(text), file_(std::move(file)), comment_(comment) {}
+    : size_(text.size()), text_(text), file_(std::move(file)), comment_(comment) {}
+
+TextScanner::TextScanner(InputFile& source, char comment)
+    : source_(&source),
+      source_done_(false),
+      size_(source.size()),
+      file_(source.path()),
+      comment_(comment) {}
+
+void TextScanner::ensure_line() {
+  if (source_done_) return;
+  constexpr std::size_t kChunk = std::size_t{1} << 20;
+  for (;;) {
+    const std::size_t from = std::max(pos_, scanned_);
+    if (from < buffer_.size() &&
+        std::memchr(buffer_.data() + from, '\n', buffer_.size() - from) != nullptr)
+      return;
+    scanned_ = buffer_.size();
+    // Drop what lies before the current line, then read on.
+    buffer_.erase(0, pos_);
+    scanned_ -= pos_;
+    pos_ = 0;
+    const std::size_t old_size = buffer_.size();
+    buffer_.resize(old_size + kChunk);
+    const std::size_t got = source_->read(buffer_.data() + old_size, kChunk);
+    buffer_.resize(old_size + got);
+    text_ = buffer_;
+    if (got == 0) {
+      source_done_ = true;
+      return;
+    }
+  }
+}
 
 void TextScanner::fail(const std::string& message) const {
   throw InputError(file_, line_, message);
@@ -109,6 +176,7 @@ bool TextScanner::next_record() {
     in_record_ = false;
   }
   for (;;) {
+    ensure_line();
     skip_blanks();
     if (pos_ >= text_.size()) return false;
     if (text_[pos_] == '\n') {

@@ -11,6 +11,29 @@
 
 namespace sharpmesh::detail {
 
+// A file opened for reading. Only a regular file is accepted: a FIFO with no writer would
+// block forever, and a directory, device or socket is no input. InputError(path, 0, ...)
+// when the file cannot be opened or read.
+class InputFile {
+ public:
+  explicit InputFile(const std::string& path);
+  ~InputFile();
+  InputFile(const InputFile&) = delete;
+  InputFile& operator=(const InputFile&) = delete;
+
+  const std::string& path() const { return path_; }
+  std::size_t size() const { return size_; }  // when opened
+  // Reads up to n bytes at the current position; 0 at the end of the file.
+  std::size_t read(char* buffer, std::size_t n);
+  // The first n bytes (fewer for a shorter file), without moving the position.
+  std::string head(std::size_t n) const;
+
+ private:
+  int fd_ = -1;
+  std::string path_;
+  std::size_t size_ = 0;
+};
+
 // Reads a whole file into memory; InputError(path, 0, ...) when it cannot be read.
 std::string read_whole_file(const std::string& path);
 
@@ -27,12 +50,18 @@ std::size_t capped_reserve(std::uint64_t count, std::size_t file_size,
 // token; token()/real()/integer() take tokens from the current line only, and the
 // *_continued forms move on to following lines when the current one is used up (for
 // long index lists that TetGen and OFF writers wrap).
+//
+// A scanner over an InputFile streams it: it holds the current line and a read-ahead chunk,
+// not the whole file, so a large input costs no more memory than what is parsed from it.
+// A string_view it returns (token, peek) is valid until it moves to another line
+// (next_record, expect_record, the *_continued forms).
 class TextScanner {
  public:
   TextScanner(std::string_view text, std::string file, char comment = '#');
+  explicit TextScanner(InputFile& source, char comment = '#');
 
   const std::string& file() const { return file_; }
-  std::size_t size() const { return text_.size(); }
+  std::size_t size() const { return size_; }  // of the whole text or file
   int line() const { return line_; }  // 1-based line of the current record (0 before any)
 
   // Moves to the next line holding a token; false (and line() unchanged) at end of text.
@@ -61,7 +90,14 @@ class TextScanner {
  private:
   void skip_blanks();  // within the current line, including a trailing comment
   bool at_line_end();
+  // Streaming: makes the line from pos_ to its '\n' (or the end of the file) be in text_.
+  void ensure_line();
 
+  InputFile* source_ = nullptr;
+  std::string buffer_;     // streaming: the text_ window
+  std::size_t scanned_ = 0;  // streaming: buffer_ holds no '\n' in [pos_, scanned_)
+  bool source_done_ = true;
+  std::size_t size_ = 0;
   std::string_view text_;
   std::string file_;
   char comment_;
