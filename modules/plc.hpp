@@ -179,6 +179,15 @@ class Plc {
   // Region and hole points carried over from the input (for region ids by flood fill).
   std::span<const PlcInput::Region> regions() const { return regions_; }
   std::span<const Vec3> volume_holes() const { return volume_holes_; }
+  // Their source lines, for messages (0: unknown).
+  int region_line(std::size_t k) const { return k < region_lines_.size() ? region_lines_[k] : 0; }
+  int volume_hole_line(std::size_t k) const {
+    return k < volume_hole_lines_.size() ? volume_hole_lines_[k] : 0;
+  }
+  // True when p lies outside the input's bounding box (so in the exterior region).
+  bool outside_input_box(const Vec3& p) const {
+    return (p.array() < input_lo_.array()).any() || (p.array() > input_hi_.array()).any();
+  }
 
  private:
   friend class PlcBuilder;
@@ -215,6 +224,7 @@ class Plc {
   PlcAngles angles_;
   std::vector<PlcInput::Region> regions_;
   std::vector<Vec3> volume_holes_;
+  std::vector<int> region_lines_, volume_hole_lines_;
 };
 
 // Throws InputError naming the features when `plc` has features closer than double

@@ -258,6 +258,18 @@ Plc PlcBuilder::build(const PlcInput& raw, const Plc::Options& opt) {
   compute_angles(plc);
   plc.regions_ = in.regions;
   plc.volume_holes_ = in.volume_holes;
+  plc.region_lines_ = in.region_lines;
+  plc.volume_hole_lines_ = in.volume_hole_lines;
+  // A volume hole outside the input's bounding box lies in the exterior region, where it
+  // does nothing (TetGen ignores it too); said now, not only after meshing.
+  const auto where = [&](int line) { return line > 0 ? ":" + std::to_string(line) : std::string(); };
+  for (std::size_t k = 0; k < in.volume_holes.size(); ++k)
+    if (plc.outside_input_box(in.volume_holes[k]))
+      logger()->warn("{}{}: volume hole {} at {} lies outside the input's bounding box, in the "
+                     "exterior region: it removes nothing and is ignored",
+                     in.source, where(plc.volume_hole_line(k)), k + 1,
+                     detail::fmt_point(raw.volume_holes[k]));
+
   logger()->debug("plc {}: {} points, {} segments, {} faces (box {}), min angle {:.4g} deg",
                   in.source, plc.num_points(), plc.num_segments(), plc.num_faces(),
                   opt.add_box ? "added" : "none", plc.angles_.min_overall());

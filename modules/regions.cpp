@@ -221,24 +221,26 @@ Regions Regions::compute(const MeshStore& store, std::span<const MeshTriangleOnF
 
   // Hole points, then region points.
   std::vector<Delaunay3::TetId> tets;
+  // Points outside the input's bounding box were reported by Plc::build already.
   auto locate = [&](const Vec3& p, const char* what, std::size_t k) -> Index {
     detail::tets_containing(dt, p, Delaunay3::kNoVertex, tets);
     if (tets.empty()) {
-      logger()->warn("{}: {} {} at {} lies outside the enclosing box; ignored", plc.source(), what,
-                     k, point_text(p));
+      if (!plc.outside_input_box(p))
+        logger()->warn("{}: {} {} at {} lies outside the enclosing box; ignored", plc.source(),
+                       what, k, point_text(plc.to_input(p)));
       return Regions::kNoRegion;
     }
     const Index r = detail::preferred_region(out, tets);
     if (r == Regions::kNoRegion) {  // only in tets left out (RegionLocator's boundary tets)
       logger()->debug("{}: {} {} at {} lies in boundary tets only; ignored", plc.source(), what, k,
-                      point_text(p));
+                      point_text(plc.to_input(p)));
       return r;
     }
     for (auto t : tets)
       if (out.region_of_tet(t) != r) {
         logger()->warn(
             "{}: {} {} at {} lies on an input face between regions; taken to be in region {}",
-            plc.source(), what, k, point_text(p), r);
+            plc.source(), what, k, point_text(plc.to_input(p)), r);
         break;
       }
     return r;
@@ -248,8 +250,13 @@ Regions Regions::compute(const MeshStore& store, std::span<const MeshTriangleOnF
     const Index r = locate(holes[k], "hole point", k);
     if (r == Regions::kNoRegion) continue;
     if (out.regions_[r].exterior) {
-      logger()->warn("{}: hole point {} at {} lies in the exterior region; ignored", plc.source(),
-                     k, point_text(holes[k]));
+      if (!plc.outside_input_box(holes[k])) {
+        const int line = plc.volume_hole_line(k);
+        logger()->warn("{}{}: volume hole {} at {} lies in the exterior region (connected to the "
+                       "enclosing box); ignored",
+                       plc.source(), line > 0 ? ":" + std::to_string(line) : std::string(), k + 1,
+                       point_text(plc.to_input(holes[k])));
+      }
       continue;
     }
     out.regions_[r].hole = true;
