@@ -41,6 +41,8 @@ void check_result_row(const std::string& row) {
                           "tets_below_10deg", "tets_tiny_volume", "worst_ratio"})
     CHECK_MESSAGE(has_number(row, key), key);
   CHECK(contains(row, "\"check\":{\"terminated\":\"yes\""));
+  // The child's own peak, traced (ptrace) where allowed.
+  CHECK(std::regex_search(row, std::regex("\"peak_rss_source\":\"(VmHWM|ru_maxrss)")));
 }
 
 std::string common_args() { return "--tool " + quote(SHARPMESH_TOOL) + " --timeout 120"; }
@@ -105,10 +107,33 @@ TEST_CASE("bench size: sharpmesh and tetgen side by side" * doctest::test_suite(
     }
   }
   CHECK(tetgen_rows == 2);
-  // One table row per input holds both programs: 6 cells of sharpmesh, 6 of TetGen, the ratio.
+  // One table row per input holds both programs: 7 cells of sharpmesh, 7 of TetGen, the ratio.
   CHECK(contains(r.out, "| TetGen vertices / tets |"));
-  CHECK(std::regex_search(r.out, std::regex("\\| cube \\|( [^|]+ \\|){12} [0-9.]+x \\|")));
-  CHECK(std::regex_search(r.out, std::regex("\\| pyramid \\|( [^|]+ \\|){12} [0-9.]+x \\|")));
+  CHECK(std::regex_search(r.out, std::regex("\\| cube \\|( [^|]+ \\|){14} [0-9.]+x \\|")));
+  CHECK(std::regex_search(r.out, std::regex("\\| pyramid \\|( [^|]+ \\|){14} [0-9.]+x \\|")));
+}
+
+TEST_CASE("bench size: TetGen's empty domain and its failure are recorded, not fatal" *
+          doctest::test_suite("needs:tetgen")) {
+  // fan encloses no volume (TetGen's domain is empty); lshape_hole is planar (TetGen
+  // aborts). sharpmesh stops after Step 1a (--sharpmesh-args), which keeps this fast.
+  const Result r = run_bench("size --names fan,lshape_hole --sharpmesh-args '--until 1a' " + common_args());
+  INFO(r.err);
+  INFO(r.out);
+  REQUIRE(r.code == 0);
+  const std::vector<std::string> rows = json_lines(r.out);
+  REQUIRE(rows.size() == 4u);
+  CHECK(contains(rows[0], "\"engine\":\"sharpmesh\""));
+  CHECK(contains(rows[0], " --until 1a\""));
+  CHECK(contains(rows[0], "\"stages\":[{\"stage\":\"0\""));
+  CHECK_FALSE(contains(rows[0], "\"stage\":\"1b\""));
+  CHECK(contains(rows[1], "\"engine\":\"tetgen\""));
+  CHECK(contains(rows[1], "\"terminated\":\"yes\""));
+  CHECK(contains(rows[1], "\"vertices\":0,\"tets\":0"));
+  CHECK(contains(rows[1], "\"note\":\"empty mesh"));
+  CHECK(contains(rows[3], "\"input\":\"lshape_hole\",\"source\":\"generated\",\"engine\":\"tetgen\""));
+  CHECK(contains(rows[3], "\"terminated\":\"error\""));
+  CHECK(std::regex_search(r.out, std::regex("\\| fan \\|( [^|]+ \\|){7} empty \\|")));
 }
 
 TEST_CASE("bench size: a timeout is recorded as such, not as a result") {

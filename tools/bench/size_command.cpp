@@ -222,6 +222,7 @@ struct SizeRow {
   std::string command;
   std::string terminated = "error";  // yes / timeout / error / refused (gen, convert)
   std::string error;
+  std::string note;  // e.g. an empty mesh
   TimedRun run;
   double vertices = kUnknown, tets = kUnknown;
   std::string counts_source;
@@ -323,15 +324,23 @@ std::vector<Stage> log_stages(const std::string& log) {
   return stages;
 }
 
+// The child's own peak resident set: its VmHWM where it was measured, else ru_maxrss.
+double peak_rss_mb(const TimedRun& r) { return std::isfinite(r.peak_hwm_mb) ? r.peak_hwm_mb : r.peak_mb; }
+
 JsonObject row_json(const SizeRow& r) {
   JsonObject j;
   j.add("bench", "size").add("input", r.input).add("source", r.source).add("engine", r.engine).add("kappa", r.kappa);
   j.add("command", r.command);
   j.add("terminated", r.terminated).add("exit_code", r.run.exit_code);
   if (!r.error.empty()) j.add("error", r.error);
-  j.add("wall_seconds", r.run.wall_seconds).add("cpu_seconds", r.run.cpu_seconds).add("peak_rss_mb", r.run.peak_mb);
+  j.add("wall_seconds", r.run.wall_seconds).add("cpu_seconds", r.run.cpu_seconds);
+  j.add("peak_rss_mb", peak_rss_mb(r.run));
+  if (r.run.started)
+    j.add("peak_rss_source", std::isfinite(r.run.peak_hwm_mb) ? "VmHWM as it exited (or was killed)"
+                                                               : "ru_maxrss (counts the bench's resident set at fork)");
   j.add("vertices", r.vertices).add("tets", r.tets);
   if (!r.counts_source.empty()) j.add("counts_source", r.counts_source);
+  if (!r.note.empty()) j.add("note", r.note);
   if (r.engine == "sharpmesh") {
     std::string stages = "[";
     for (std::size_t i = 0; i < r.stages.size(); ++i) {
@@ -390,6 +399,7 @@ std::string outcome_cell(const SizeRow& r) {
 // "vertices / tets", or the outcome.
 std::string size_cell(const SizeRow& r) {
   if (r.terminated != "yes" || !std::isfinite(r.vertices)) return outcome_cell(r);
+  if (r.tets == 0) return "empty";
   return count_cell(r.vertices) + " / " + count_cell(r.tets);
 }
 
@@ -414,10 +424,11 @@ std::string check_cell(const SizeRow& r) {
 }
 
 void print_table(const std::vector<SizeRow>& rows, bool with_tetgen, double kappa) {
-  std::printf("\n| input | sharpmesh vertices / tets | min dihedral | flat / <1° / <5° / <10° | check | s | CPU s |");
-  if (with_tetgen) std::printf(" TetGen vertices / tets | min dihedral | flat / <1° / <5° / <10° | check | s | CPU s | ratio of vertices |");
-  std::printf("\n| --- | ---: | ---: | ---: | --- | ---: | ---: |");
-  if (with_tetgen) std::printf(" ---: | ---: | ---: | --- | ---: | ---: | ---: |");
+  std::printf("\n| input | sharpmesh vertices / tets | min dihedral | flat / <1° / <5° / <10° | check | s | CPU s | MB |");
+  if (with_tetgen)
+    std::printf(" TetGen vertices / tets | min dihedral | flat / <1° / <5° / <10° | check | s | CPU s | MB | ratio of vertices |");
+  std::printf("\n| --- | ---: | ---: | ---: | --- | ---: | ---: | ---: |");
+  if (with_tetgen) std::printf(" ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: |");
   std::printf("\n");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const SizeRow& r = rows[i];
@@ -426,24 +437,24 @@ void print_table(const std::vector<SizeRow>& rows, bool with_tetgen, double kapp
       std::printf("| %s | %s: %s |\n", r.input.c_str(), r.engine.c_str(), r.error.c_str());
       continue;
     }
-    std::printf("| %s | %s | %s | %s | %s | %s | %s |", r.input.c_str(), size_cell(r).c_str(), angle_cell(r).c_str(),
+    std::printf("| %s | %s | %s | %s | %s | %s | %s | %s |", r.input.c_str(), size_cell(r).c_str(), angle_cell(r).c_str(),
                 slivers_cell(r).c_str(), check_cell(r).c_str(), cell(r.run.wall_seconds, 2).c_str(),
-                cell(r.run.cpu_seconds, 2).c_str());
+                cell(r.run.cpu_seconds, 2).c_str(), cell(peak_rss_mb(r.run), 0).c_str());
     if (with_tetgen) {
       const SizeRow* t = i + 1 < rows.size() && rows[i + 1].engine == "tetgen" ? &rows[i + 1] : nullptr;
       if (t) {
-        std::printf(" %s | %s | %s | %s | %s | %s | %s |", size_cell(*t).c_str(), angle_cell(*t).c_str(),
+        std::printf(" %s | %s | %s | %s | %s | %s | %s | %s |", size_cell(*t).c_str(), angle_cell(*t).c_str(),
                     slivers_cell(*t).c_str(), check_cell(*t).c_str(), cell(t->run.wall_seconds, 2).c_str(),
-                    cell(t->run.cpu_seconds, 2).c_str(),
+                    cell(t->run.cpu_seconds, 2).c_str(), cell(peak_rss_mb(t->run), 0).c_str(),
                     std::isfinite(r.vertices_vs_tetgen) ? (cell(r.vertices_vs_tetgen, 1) + "x").c_str() : "-");
       } else {
-        std::printf(" - | - | - | - | - | - | - |");
+        std::printf(" - | - | - | - | - | - | - | - |");
       }
     }
     std::printf("\n");
   }
   std::printf("\n(flat: tets of volume below 1e-9 L^3, L the input's bounding-box diagonal; <N°: tets with a dihedral "
-              "angle below N degrees; s: wall seconds; kappa %s)\n",
+              "angle below N degrees; s: wall seconds; MB: peak resident memory; kappa %s)\n",
               short_number(kappa).c_str());
 
   // The paper's Table 1 beside our multiwheel run.
@@ -614,7 +625,7 @@ int run_size_bench(const SizeBenchOptions& o, const char* argv0) {
     fs::remove(sm_prefix + ".json");
     fs::remove(sm_prefix + ".node");
     fs::remove(sm_prefix + ".ele");
-    sm.run = run_timed(sm_argv, sm_prefix + ".log", o.timeout);
+    sm.run = run_timed(sm_argv, sm_prefix + ".log", o.timeout, /*measure_peak=*/true);
     sm.terminated = terminated_of(sm.run);
     if (sm.terminated == "error") sm.error = last_line(slurp(sm_prefix + ".log"));
     if (sm.run.timed_out) {
@@ -653,15 +664,21 @@ int run_size_bench(const SizeBenchOptions& o, const char* argv0) {
       const std::vector<std::string> tg_argv{*tetgen, "-pq" + ks, poly};
       tg.command = joined(tg_argv);
       for (const char* ext : {".node", ".ele", ".face", ".edge"}) fs::remove(tg_prefix + ext);
-      tg.run = run_timed(tg_argv, base + ".tg.log", o.timeout);
+      tg.run = run_timed(tg_argv, base + ".tg.log", o.timeout, /*measure_peak=*/true);
       tg.terminated = terminated_of(tg.run);
       if (tg.terminated == "error") tg.error = last_line(slurp(base + ".tg.log"));
       if (tg.terminated == "yes") {
         tg.vertices = header_count(tg_prefix + ".node");
         tg.tets = header_count(tg_prefix + ".ele");
         tg.counts_source = ".1.node/.1.ele headers";
-        tg.shape = measure_shape(tg_prefix, diagonal);
-        tg.check = run_tool_check(tool, poly, tg_prefix, o.kappa, base + ".tg.check.log", aux_timeout);
+        if (tg.vertices == 0 && !fs::exists(tg_prefix + ".ele")) {
+          // TetGen removed every tet: its domain is empty (an open PLC encloses no volume).
+          tg.tets = 0;
+          tg.note = "empty mesh: TetGen's domain is empty (the PLC encloses no volume); no .1.ele written";
+        } else {
+          tg.shape = measure_shape(tg_prefix, diagonal);
+          tg.check = run_tool_check(tool, poly, tg_prefix, o.kappa, base + ".tg.check.log", aux_timeout);
+        }
       }
       if (sm.terminated == "yes" && tg.terminated == "yes") {
         sm.vertices_vs_tetgen = ratio(sm.vertices, tg.vertices);

@@ -9,6 +9,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/ptrace.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -34,12 +35,30 @@ struct TimedRun {
   double wall_seconds = kUnknown;
   double cpu_seconds = kUnknown;  // the child's user + system time (wait4's rusage)
   double peak_mb = kUnknown;      // the child's ru_maxrss (Linux: includes our RSS at fork)
+  // With measure_peak: the child's own VmHWM as it exits (MiB), else kUnknown.
+  double peak_hwm_mb = kUnknown;
 };
+
+// The VmHWM of process pid (/proc/PID/status) in MiB, kUnknown if unreadable.
+inline double vm_hwm_mb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("VmHWM:", 0) == 0) {
+      std::istringstream fields(line.substr(6));
+      double kib = 0;
+      if (fields >> kib) return kib / 1024.0;
+    }
+  }
+  return kUnknown;
+}
 
 // Runs argv with stdin from /dev/null and stdout+stderr to log_path, in its own process
 // group; after timeout seconds the group is killed (SIGKILL). Wall time is measured from
-// fork to reap (steady clock).
-inline TimedRun run_timed(const std::vector<std::string>& argv, const std::string& log_path, double timeout) {
+// fork to reap (steady clock). With measure_peak the child is traced (ptrace, its exit
+// event only, as run_child does) so its own VmHWM can be read as it exits: ru_maxrss also
+// counts our resident set at fork time. If tracing is refused, peak_hwm_mb stays unknown.
+inline TimedRun run_timed(const std::vector<std::string>& argv, const std::string& log_path, double timeout,
+                          bool measure_peak = false) {
   TimedRun r;
   // Everything the child needs is prepared before fork.
   std::vector<char*> args;
@@ -57,6 +76,7 @@ inline TimedRun run_timed(const std::vector<std::string>& argv, const std::strin
       ::dup2(out, 1);
       ::dup2(out, 2);
     }
+    if (measure_peak) ::ptrace(PTRACE_TRACEME, 0, nullptr, nullptr);
     ::execvp(args[0], args.data());
     ::_exit(127);
   }
@@ -64,16 +84,44 @@ inline TimedRun run_timed(const std::vector<std::string>& argv, const std::strin
   r.started = true;
   int status = 0;
   struct rusage usage {};
+  bool traced = false;
+  // A ptrace stop of the traced child: the stop after its execvp (ask for the exit event
+  // only), its exit event (read its VmHWM while its memory is still mapped), or a signal
+  // (deliver it).
+  const auto resume = [&] {
+    if (!traced) {
+      traced = true;
+      ::ptrace(PTRACE_SETOPTIONS, pid, nullptr, reinterpret_cast<void*>(PTRACE_O_TRACEEXIT));
+      ::ptrace(PTRACE_CONT, pid, nullptr, nullptr);
+    } else if ((status >> 8) == (SIGTRAP | (PTRACE_EVENT_EXIT << 8))) {
+      r.peak_hwm_mb = vm_hwm_mb(pid);
+      ::ptrace(PTRACE_CONT, pid, nullptr, nullptr);
+    } else {
+      ::ptrace(PTRACE_CONT, pid, nullptr, reinterpret_cast<void*>(static_cast<long>(WSTOPSIG(status))));
+    }
+  };
   for (;;) {
     const pid_t w = ::wait4(pid, &status, WNOHANG, &usage);
+    if (w == pid && WIFSTOPPED(status)) {
+      resume();
+      continue;
+    }
     if (w == pid) break;
     if (w < 0 && errno != EINTR) break;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (elapsed > timeout) {
       r.timed_out = true;
+      if (measure_peak) r.peak_hwm_mb = vm_hwm_mb(pid);  // its peak until now
       ::kill(-pid, SIGKILL);
       ::kill(pid, SIGKILL);
-      while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
+      for (;;) {
+        const pid_t k = ::wait4(pid, &status, 0, &usage);
+        if (k < 0 && errno == EINTR) continue;
+        if (k == pid && WIFSTOPPED(status)) {  // its exit event, or a stop that raced with the kill
+          ::ptrace(PTRACE_CONT, pid, nullptr, nullptr);
+          continue;
+        }
+        break;
       }
       break;
     }
