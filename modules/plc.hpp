@@ -113,7 +113,7 @@ class Plc {
   // The scale of every coordinate the Plc holds (points, box, face origins, region and
   // hole points): the input's coordinates times 2^scale_exponent(). Plc::build normalises
   // an input whose size (the largest side of its bounding box) is outside
-  // [2^-kScaleWindow, 2^kScaleWindow] to a size in [1, 2), so that the exact predicates
+  // [2^-kScaleWindow, 2^kScaleWindow) to a size in [1, 2), so that the exact predicates
   // and the constructions never underflow or overflow (docs/plc.md, "Scale"); every other
   // input keeps its coordinates (exponent 0). A power of two is exact in both directions,
   // so a mesh built on the Plc is the input's mesh scaled by 2^scale_exponent(): its

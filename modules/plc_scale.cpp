@@ -163,7 +163,7 @@ void check_meshable(const Plc& plc) {
                   fmt_double(gap / unit) +
                   " units in the last place of its coordinates: closer than double precision "
                   "can separate (at least " + fmt_double(detail::kMinSeparationUlps) +
-                  " are needed; use a larger box margin)");
+                  " are needed; use a larger box margin, --box-margin)");
     }
   }
 }

@@ -30,7 +30,7 @@ inline constexpr double kMinSeparationUlps = 64;
 
 // The exponent k of the scale Plc::build applies (Plc::scale_exponent()): 0 when the
 // input's size -- the largest side of its bounding box, or its largest |coordinate| when
-// all points coincide -- is within [2^-Plc::kScaleWindow, 2^Plc::kScaleWindow], else the
+// all points coincide -- is within [2^-Plc::kScaleWindow, 2^Plc::kScaleWindow), else the
 // k that brings that size into [1, 2). The points must be finite.
 int normalising_exponent(const PlcInput& in);
 
