@@ -12,9 +12,12 @@
 // --snapshots DIR writes DIR/stage_<name>.vtu after each stage, --figures DIR the SVG
 // pictures (mesh_figures.hpp). After Step 3 the mesh must conform (modules/conformity.hpp):
 // if not, the mesh is written and the tool exits 1. --check validates the written result
-// as `sharpmesh check` does and exits 1 when it is not valid. A meshing failure (e.g. the
-// vertex limit) writes the partial mesh and the stats, then propagates to main(), which
-// exits 1; bad input or usage exits 2 (docs/tool.md).
+// as `sharpmesh check` does and exits 1 when it is not valid. The outputs are checked
+// before meshing (tools/sharpmesh/outputs.hpp): none may be an input file, each must be
+// creatable. The vertex limit writes the partial mesh and the stats and exits 1; any
+// other meshing failure writes nothing (exit 1, or 2 for a PrecisionError: features closer
+// than double precision can separate); bad input or usage exits 2 (docs/tool.md, "Bad
+// input and faults").
 #include "commands.hpp"
 
 #include "sharpmesh/io/atomic_file.hpp"

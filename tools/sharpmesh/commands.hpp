@@ -4,9 +4,10 @@
 // A subcommand parses into its own options struct; its CLI11 callback (run once parsing
 // succeeded) stores the work to do in Context::run, which main() calls after setting up
 // logging. So parsing and usage errors (exit 2) happen before any work, and all errors of
-// the work itself are mapped to exit codes in one place (main.cpp, DESIGN.md "Contract
-// of the tool"): 0 success, 1 meshing failure or internal error, 2 bad input, bad usage
-// or an output file that cannot be written.
+// the work itself are mapped to exit codes in one place (main.cpp; docs/tool.md, "Exit
+// codes"): 0 success, 1 the vertex limit, an invalid result or an internal error, 2 bad
+// input (PrecisionError included), bad usage, an output that is an input file or an
+// output file that cannot be written.
 #pragma once
 
 #include "sharpmesh/modules/plc.hpp"
@@ -24,7 +25,7 @@ namespace sharpmesh::cli {
 
 // Exit codes of the tool.
 inline constexpr int kExitSuccess = 0;
-inline constexpr int kExitFailure = 1;   // meshing failure (partial mesh written) or internal error
+inline constexpr int kExitFailure = 1;   // vertex limit (partial mesh written), invalid result, internal error
 inline constexpr int kExitBadInput = 2;  // bad input file or bad usage
 
 // State shared by main() and the subcommands.
