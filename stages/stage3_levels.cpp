@@ -489,6 +489,9 @@ bool TetLevel::exterior(const MeshStore& store, const Entry& e) {
     locator_ = std::make_unique<RegionLocator>(store);
     locator_vertices_ = store.num_vertices();
   }
+  // A conforming mesh whose faces enclose nothing has no domain but the box: refine it all
+  // (the input was expected to enclose volume, modules/enclosure.hpp, and does not).
+  if (locator_->conforming() && !locator_->regions().encloses_volume()) return false;
   // A tet older than the snapshot is in it, under the same id: its region decides, as for
   // any point strictly inside it (most queued tets; a point location each was the whole
   // cost on real/Offset2, docs/collar.md). Younger tets: their centroid is located.
