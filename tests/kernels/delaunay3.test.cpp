@@ -19,6 +19,8 @@
 
 #include "sharpmesh/kernels/predicates.hpp"
 
+#include "delaunay3_fixture.hpp"
+
 #include <tbb/task_arena.h>
 
 using sharpmesh::Delaunay3;
@@ -26,45 +28,14 @@ using sharpmesh::Sign;
 using sharpmesh::Vec3;
 using VertexId = Delaunay3::VertexId;
 using TetId = Delaunay3::TetId;
+using namespace sharpmesh::test;
 
 namespace {
-
-std::vector<Vec3> random_points(std::size_t n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::vector<Vec3> p(n);
-  for (auto& x : p)
-    for (int k = 0; k < 3; ++k) x[k] = static_cast<double>(rng() >> 11) * 0x1p-53;
-  return p;
-}
-
-std::vector<Vec3> grid_points(int n, double step = 1.0) {
-  std::vector<Vec3> p;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) p.emplace_back(i * step, j * step, k * step);
-  return p;
-}
-
-// Integer points on the sphere x^2 + y^2 + z^2 = r2 (many cospherical, coplanar ones).
-std::vector<Vec3> lattice_sphere(int r2) {
-  std::vector<Vec3> p;
-  const int r = static_cast<int>(std::sqrt(static_cast<double>(r2))) + 1;
-  for (int x = -r; x <= r; ++x)
-    for (int y = -r; y <= r; ++y)
-      for (int z = -r; z <= r; ++z)
-        if (x * x + y * y + z * z == r2) p.emplace_back(x, y, z);
-  return p;
-}
 
 template <class T>
 void shuffle(std::vector<T>& v, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng() % i]);
-}
-
-std::string check_valid(const Delaunay3& dt) {
-  std::string why;
-  return dt.is_valid(&why) ? std::string("ok") : why;
 }
 
 // The tets as sorted quadruples of input coordinates (independent of vertex ids).
@@ -266,14 +237,7 @@ TEST_CASE("grid 20^3: valid, empty spheres by brute force on a sample") {
 }
 
 TEST_CASE("points on a sphere are all hull vertices") {
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> g;
-  std::vector<Vec3> pts;
-  for (int i = 0; i < 150; ++i) {
-    Vec3 p(g(rng), g(rng), g(rng));
-    pts.push_back(p.normalized());
-  }
-  Delaunay3 dt(pts);
+  Delaunay3 dt(sphere_points(150, 5));
   CHECK(check_valid(dt) == "ok");
   check_brute_force(dt);
   // Rounded to doubles, the points are only nearly cospherical; all are extreme.

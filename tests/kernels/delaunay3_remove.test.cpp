@@ -7,6 +7,8 @@
 
 #include <doctest/doctest.h>
 
+#include "delaunay3_fixture.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -22,53 +24,11 @@ using sharpmesh::Delaunay3;
 using sharpmesh::Vec3;
 using VertexId = Delaunay3::VertexId;
 using TetId = Delaunay3::TetId;
+using namespace sharpmesh::test;
 
 namespace {
 
 constexpr VertexId kInf = Delaunay3::kInfinite;
-
-std::vector<Vec3> random_points(std::size_t n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::vector<Vec3> p(n);
-  for (auto& x : p)
-    for (int k = 0; k < 3; ++k) x[k] = static_cast<double>(rng() >> 11) * 0x1p-53;
-  return p;
-}
-
-std::vector<Vec3> grid_points(int n) {
-  std::vector<Vec3> p;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) p.emplace_back(i, j, k);
-  return p;
-}
-
-// Integer points on the sphere x^2 + y^2 + z^2 = r2 (many cospherical, coplanar ones).
-std::vector<Vec3> lattice_sphere(int r2) {
-  std::vector<Vec3> p;
-  const int r = static_cast<int>(std::sqrt(static_cast<double>(r2))) + 1;
-  for (int x = -r; x <= r; ++x)
-    for (int y = -r; y <= r; ++y)
-      for (int z = -r; z <= r; ++z)
-        if (x * x + y * y + z * z == r2) p.emplace_back(x, y, z);
-  return p;
-}
-
-std::vector<Vec3> sphere_points(std::size_t n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g;
-  std::vector<Vec3> p(n);
-  for (auto& x : p) {
-    x = Vec3(g(rng), g(rng), g(rng));
-    x.normalize();
-  }
-  return p;
-}
-
-std::string check_valid(const Delaunay3& dt) {
-  std::string why;
-  return dt.is_valid(&why) ? std::string("ok") : why;
-}
 
 using Quad = std::array<VertexId, 4>;
 
