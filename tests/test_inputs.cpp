@@ -21,12 +21,15 @@ bool succeeds(const std::string& command) {
   return std::system((command + " >/dev/null 2>&1 </dev/null").c_str()) == 0;
 }
 
-// This process's scratch directory for written inputs, removed at exit.
-const fs::path& scratch() {
+constexpr std::string_view kRealPrefix = "real/";
+
+}  // namespace
+
+const fs::path& scratch_dir() {
   struct Dir {
     fs::path path;
     Dir() {
-      path = fs::temp_directory_path() / ("sharpmesh-test-inputs-" + std::to_string(::getpid()));
+      path = fs::temp_directory_path() / ("sharpmesh-test-" + std::to_string(::getpid()));
       fs::remove_all(path);
       fs::create_directories(path);
     }
@@ -38,10 +41,6 @@ const fs::path& scratch() {
   static const Dir dir;
   return dir.path;
 }
-
-constexpr std::string_view kRealPrefix = "real/";
-
-}  // namespace
 
 std::optional<std::string> corpus_dir() {
   const std::string dir = SHARPMESH_CORPUS_DIR;
@@ -78,7 +77,7 @@ std::string input_file(std::string_view name) {
   static std::map<std::string, std::string, std::less<>> written;
   const std::lock_guard lock(mutex);
   if (const auto it = written.find(name); it != written.end()) return it->second;
-  const std::string path = (scratch() / (std::string(name) + ".poly")).string();
+  const std::string path = (scratch_dir() / (std::string(name) + ".poly")).string();
   write_poly(Plc::build(gen::example(name)), path);
   written.emplace(std::string(name), path);
   return path;

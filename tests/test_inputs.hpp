@@ -20,6 +20,7 @@
 #include "sharpmesh/modules/plc.hpp"
 #include "sharpmesh/modules/plc_input.hpp"
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -44,6 +45,10 @@ Plc test_plc(std::string_view name, double box_margin = 0.1);
 // PLC, as `sharpmesh gen NAME` writes it) into this process's scratch directory, once; a
 // corpus input's own path.
 std::string input_file(std::string_view name);
+
+// This process's scratch directory (one per test executable: the pid tells them apart),
+// created on first use and removed at exit.
+const std::filesystem::path& scratch_dir();
 
 // Whether optional resource `name` (corpus, gmsh, meshio, vtk, tetgen) is present, and
 // if not, why (for the skip message).

@@ -20,24 +20,8 @@ namespace sharpmesh::tool_test {
 
 namespace fs = std::filesystem;
 
-// A scratch directory for this test process (one per executable: the pid tells them
-// apart), removed at exit.
-inline const fs::path& scratch() {
-  struct Dir {
-    fs::path path;
-    Dir() {
-      path = fs::temp_directory_path() / ("sharpmesh-tool-test-" + std::to_string(::getpid()));
-      fs::remove_all(path);
-      fs::create_directories(path);
-    }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const Dir dir;
-  return dir.path;
-}
+// A scratch directory for this test process (tests/test_inputs.hpp), removed at exit.
+inline const fs::path& scratch() { return sharpmesh::test::scratch_dir(); }
 
 inline std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
