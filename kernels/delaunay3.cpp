@@ -25,6 +25,7 @@
 
 #include "sharpmesh/kernels/predicates.hpp"
 #include "sharpmesh/kernels/spatial_sort.hpp"
+#include "sharpmesh/kernels/detail/delaunay3.hpp"
 
 namespace sharpmesh {
 
@@ -32,12 +33,7 @@ static_assert(sizeof(Delaunay3::Tet) == 32, "a tet is two uint32 quadruples");
 
 namespace {
 
-using VertexId = Delaunay3::VertexId;
-using TetId = Delaunay3::TetId;
-using Tet = Delaunay3::Tet;
-constexpr VertexId kInf = Delaunay3::kInfinite;
-constexpr std::uint32_t kMask = Delaunay3::kRefMask;
-constexpr std::uint32_t kMark = ~Delaunay3::kRefMask;  // top bit of a neighbour reference
+using namespace detail::d3;  // VertexId, TetId, Tet, kInf, kMask, kMark
 // Scratch marks during a cavity search: top bit of n[0] = in the cavity, top bit of n[1] =
 // tested, not in conflict. All marks are cleared before insert() returns.
 constexpr std::size_t kMaxTets = std::size_t{1} << 29;  // tet*4+face must fit in 31 bits

@@ -19,6 +19,7 @@
 #include "sharpmesh/kernels/delaunay3.hpp"
 
 #include "sharpmesh/kernels/predicates.hpp"
+#include "sharpmesh/kernels/detail/delaunay3.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -33,12 +34,7 @@ namespace sharpmesh {
 
 namespace {
 
-using VertexId = Delaunay3::VertexId;
-using TetId = Delaunay3::TetId;
-using Tet = Delaunay3::Tet;
-constexpr VertexId kInf = Delaunay3::kInfinite;
-constexpr std::uint32_t kMask = Delaunay3::kRefMask;
-constexpr std::uint32_t kMark = ~Delaunay3::kRefMask;
+using namespace detail::d3;  // VertexId, TetId, Tet, kInf, kMask, kMark
 
 // Face j of a positively oriented tet in outward cyclic order (the orders insertion glues
 // by: f0 = 132, f1 = 023, f2 = 031, f3 = 012). Infinite tets are oriented consistently
