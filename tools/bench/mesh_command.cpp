@@ -1,7 +1,5 @@
 #include "tools/bench/mesh_command.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -15,6 +13,7 @@
 #include <vector>
 
 #include "tools/bench/child_process.hpp"
+#include "tools/bench/command_common.hpp"
 #include "tools/bench/json.hpp"
 #include "tools/bench/stats.hpp"
 #include "tools/bench/table_format.hpp"
@@ -219,14 +218,12 @@ std::vector<fs::path> corpus_inputs(const MeshBenchOptions& o) {
 }  // namespace
 
 int run_mesh_bench(const MeshBenchOptions& o, const char* argv0) {
-  const std::string tool = o.tool.empty() ? executable_dir(argv0) + "/sharpmesh" : o.tool;
-  if (::access(tool.c_str(), X_OK) != 0) {
-    std::fprintf(stderr, "sharpmesh-bench mesh: no sharpmesh executable at %s (--tool)\n", tool.c_str());
-    return 2;
-  }
+  const auto found_tool = sharpmesh_executable(o.tool, argv0, "mesh");
+  if (!found_tool) return 2;
+  const std::string& tool = *found_tool;
   std::optional<std::string> tetgen;
   if (!o.no_tetgen) {
-    tetgen = o.tetgen.find('/') == std::string::npos ? find_on_path(o.tetgen) : std::optional(o.tetgen);
+    tetgen = tetgen_executable(o.tetgen);
     if (!tetgen) std::fprintf(stderr, "sharpmesh-bench mesh: %s not found: TetGen rows are errors\n", o.tetgen.c_str());
   }
   const auto inputs = corpus_inputs(o);
@@ -235,13 +232,7 @@ int run_mesh_bench(const MeshBenchOptions& o, const char* argv0) {
     return 2;
   }
   std::unique_ptr<TempDir> tmp;
-  std::string work = o.work;
-  if (work.empty()) {
-    tmp = std::make_unique<TempDir>();
-    work = tmp->path();
-  } else {
-    fs::create_directories(work);
-  }
+  const std::string work = work_directory(o.work, tmp);
   std::ofstream json_out;
   if (!o.json.empty()) json_out.open(o.json);
   std::vector<EngineRow> rows;

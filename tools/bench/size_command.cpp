@@ -21,6 +21,7 @@
 
 #include "sharpmesh/kernels/constructions.hpp"
 #include "tools/bench/child_process.hpp"
+#include "tools/bench/command_common.hpp"
 #include "tools/bench/json.hpp"
 #include "tools/bench/stats.hpp"
 #include "tools/bench/table_format.hpp"
@@ -390,6 +391,12 @@ std::string count_cell(double v) {
   return v < 0 ? "-" + out : out;
 }
 
+// A ratio: "2.5x", "1,419x", "-" when unknown.
+std::string ratio_cell(double v) {
+  if (!std::isfinite(v)) return "-";
+  return (v < 100 ? cell(v, 1) : count_cell(v)) + "x";
+}
+
 // What a row of the table says for a run that left no result.
 std::string outcome_cell(const SizeRow& r) {
   if (r.terminated == "timeout") return "timeout (" + cell(r.run.wall_seconds, 0) + " s)";
@@ -424,9 +431,9 @@ std::string check_cell(const SizeRow& r) {
 }
 
 void print_table(const std::vector<SizeRow>& rows, bool with_tetgen, double kappa) {
-  std::printf("\n| input | sharpmesh vertices / tets | min dihedral | flat / <1° / <5° / <10° | check | s | CPU s | MB |");
+  std::printf("\n| input | sharpmesh vertices / tets | min dihedral | tiny vol / <1° / <5° / <10° | check | s | CPU s | MB |");
   if (with_tetgen)
-    std::printf(" TetGen vertices / tets | min dihedral | flat / <1° / <5° / <10° | check | s | CPU s | MB | ratio of vertices |");
+    std::printf(" TetGen vertices / tets | min dihedral | tiny vol / <1° / <5° / <10° | check | s | CPU s | MB | ratio of vertices |");
   std::printf("\n| --- | ---: | ---: | ---: | --- | ---: | ---: | ---: |");
   if (with_tetgen) std::printf(" ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: |");
   std::printf("\n");
@@ -446,15 +453,15 @@ void print_table(const std::vector<SizeRow>& rows, bool with_tetgen, double kapp
         std::printf(" %s | %s | %s | %s | %s | %s | %s | %s |", size_cell(*t).c_str(), angle_cell(*t).c_str(),
                     slivers_cell(*t).c_str(), check_cell(*t).c_str(), cell(t->run.wall_seconds, 2).c_str(),
                     cell(t->run.cpu_seconds, 2).c_str(), cell(peak_rss_mb(t->run), 0).c_str(),
-                    std::isfinite(r.vertices_vs_tetgen) ? (cell(r.vertices_vs_tetgen, 1) + "x").c_str() : "-");
+                    ratio_cell(r.vertices_vs_tetgen).c_str());
       } else {
         std::printf(" - | - | - | - | - | - | - | - |");
       }
     }
     std::printf("\n");
   }
-  std::printf("\n(flat: tets of volume below 1e-9 L^3, L the input's bounding-box diagonal; <N°: tets with a dihedral "
-              "angle below N degrees; s: wall seconds; MB: peak resident memory; kappa %s)\n",
+  std::printf("\n(tiny vol: tets of volume below 1e-9 L^3, L the input's bounding-box diagonal: flat tets and small ones; "
+              "<N°: tets with a dihedral angle below N degrees; s: wall seconds; MB: peak resident memory; kappa %s)\n",
               short_number(kappa).c_str());
 
   // The paper's Table 1 beside our multiwheel run.
@@ -505,14 +512,12 @@ std::optional<std::vector<std::string>> gen_names(const std::string& tool, const
 }  // namespace
 
 int run_size_bench(const SizeBenchOptions& o, const char* argv0) {
-  const std::string tool = o.tool.empty() ? executable_dir(argv0) + "/sharpmesh" : o.tool;
-  if (::access(tool.c_str(), X_OK) != 0) {
-    std::fprintf(stderr, "sharpmesh-bench size: no sharpmesh executable at %s (--tool)\n", tool.c_str());
-    return 2;
-  }
+  const auto found_tool = sharpmesh_executable(o.tool, argv0, "size");
+  if (!found_tool) return 2;
+  const std::string& tool = *found_tool;
   std::optional<std::string> tetgen;
   if (!o.no_tetgen) {
-    tetgen = o.tetgen.find('/') == std::string::npos ? find_on_path(o.tetgen) : std::optional(o.tetgen);
+    tetgen = tetgen_executable(o.tetgen);
     if (!tetgen || ::access(tetgen->c_str(), X_OK) != 0) {
       std::fprintf(stderr, "sharpmesh-bench size: no TetGen executable %s (--tetgen PATH, or --no-tetgen)\n",
                    o.tetgen.c_str());
@@ -524,14 +529,7 @@ int run_size_bench(const SizeBenchOptions& o, const char* argv0) {
     return 2;
   }
   std::unique_ptr<TempDir> tmp;
-  std::string work = o.work;
-  if (work.empty()) {
-    tmp = std::make_unique<TempDir>();
-    work = tmp->path();
-  } else {
-    fs::create_directories(work);
-  }
-  work = fs::absolute(work).string();
+  const std::string work = fs::absolute(work_directory(o.work, tmp)).string();
 
   // The inputs: the generated names, then the corpus files; --names keeps those listed.
   const auto names = gen_names(tool, work);
