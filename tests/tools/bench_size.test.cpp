@@ -109,8 +109,8 @@ TEST_CASE("bench size: sharpmesh and tetgen side by side" * doctest::test_suite(
   CHECK(tetgen_rows == 2);
   // One table row per input holds both programs: 7 cells of sharpmesh, 7 of TetGen, the ratio.
   CHECK(contains(r.out, "| TetGen vertices / tets |"));
-  CHECK(std::regex_search(r.out, std::regex("\\| cube \\|( [^|]+ \\|){14} [0-9.]+x \\|")));
-  CHECK(std::regex_search(r.out, std::regex("\\| pyramid \\|( [^|]+ \\|){14} [0-9.]+x \\|")));
+  CHECK(std::regex_search(r.out, std::regex("\\| cube \\|( [^|]+ \\|){14} [0-9.,]+x \\|")));
+  CHECK(std::regex_search(r.out, std::regex("\\| pyramid \\|( [^|]+ \\|){14} [0-9.,]+x \\|")));
 }
 
 TEST_CASE("bench size: TetGen's empty domain and its failure are recorded, not fatal" *
