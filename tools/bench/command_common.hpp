@@ -1,17 +1,19 @@
 // Header-only. What the two commands that run sharpmesh and TetGen as child processes
 // (mesh_command.cpp, size_command.cpp) share in setting up a run: the executables they
-// run and their work directory.
+// run, their work directory and where their JSON lines go.
 #pragma once
 
 #include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "tools/bench/child_process.hpp"
+#include "tools/bench/json.hpp"
 
 namespace sharpmesh::bench {
 
@@ -45,5 +47,23 @@ inline std::string work_directory(const std::string& work, std::unique_ptr<TempD
   tmp = std::make_unique<TempDir>();
   return tmp->path();
 }
+
+// The commands' JSON lines, one a row: each on stdout, flushed at once, and with --json
+// (a non-empty path) in that file too, flushed likewise, so a killed run keeps its rows.
+class JsonLines {
+ public:
+  explicit JsonLines(const std::string& path) {
+    if (!path.empty()) file_.open(path);
+  }
+  void write(const JsonObject& row) {
+    const std::string line = row.str();
+    std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+    if (file_) file_ << line << '\n' << std::flush;
+  }
+
+ private:
+  std::ofstream file_;
+};
 
 }  // namespace sharpmesh::bench

@@ -233,14 +233,10 @@ int run_mesh_bench(const MeshBenchOptions& o, const char* argv0) {
   }
   std::unique_ptr<TempDir> tmp;
   const std::string work = work_directory(o.work, tmp);
-  std::ofstream json_out;
-  if (!o.json.empty()) json_out.open(o.json);
+  JsonLines json_lines(o.json);
   std::vector<EngineRow> rows;
   const auto emit = [&](const EngineRow& r) {
-    const std::string line = row_json(r).str();
-    std::printf("%s\n", line.c_str());
-    std::fflush(stdout);
-    if (json_out) json_out << line << '\n' << std::flush;
+    json_lines.write(row_json(r));
     rows.push_back(r);
   };
 

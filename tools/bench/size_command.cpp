@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -572,14 +571,10 @@ int run_size_bench(const SizeBenchOptions& o, const char* argv0) {
     inputs = chosen;
   }
 
-  std::ofstream json_out;
-  if (!o.json.empty()) json_out.open(o.json);
+  JsonLines json_lines(o.json);
   std::vector<SizeRow> rows;
   const auto emit = [&](const SizeRow& r) {
-    const std::string line = row_json(r).str();
-    std::printf("%s\n", line.c_str());
-    std::fflush(stdout);
-    if (json_out) json_out << line << '\n' << std::flush;
+    json_lines.write(row_json(r));
     rows.push_back(r);
   };
   const double aux_timeout = std::max(o.timeout, kMinAuxTimeout);
