@@ -126,23 +126,13 @@ struct EngineRow {
   std::string rate_source;
   double worst_ratio = kUnknown;
   std::string worst_ratio_source;
-  std::string check_terminated = "not run";
-  std::optional<bool> check_valid, check_triangulation, check_delaunay, check_conformity;
-  double non_delaunay = kUnknown, cospherical = kUnknown, check_worst_ratio = kUnknown;
+  CheckOutcome check;
   double rate_vs_tetgen = kUnknown;
 };
 
 void run_check(EngineRow& row, const MeshBenchOptions& o, const std::string& tool, const std::string& poly,
                const std::string& prefix, const std::string& log) {
-  const CheckOutcome c = run_tool_check(tool, poly, prefix, row.kappa, log, o.timeout);
-  row.check_terminated = c.terminated;
-  row.check_valid = c.valid;
-  row.check_triangulation = c.triangulation;
-  row.check_delaunay = c.delaunay;
-  row.check_conformity = c.conformity;
-  row.non_delaunay = c.non_delaunay;
-  row.cospherical = c.cospherical;
-  row.check_worst_ratio = c.worst_ratio;
+  row.check = run_tool_check(tool, poly, prefix, row.kappa, log, o.timeout);
 }
 
 JsonObject row_json(const EngineRow& r) {
@@ -156,17 +146,9 @@ JsonObject row_json(const EngineRow& r) {
   j.add("step3_vertices_per_s", r.step3_rate).add("step3_rate_source", r.rate_source);
   j.add("worst_ratio", r.worst_ratio).add("worst_ratio_source", r.worst_ratio_source);
   JsonObject c;
-  c.add("terminated", r.check_terminated);
-  const auto add_bool = [&c](const char* key, const std::optional<bool>& b) {
-    if (b) c.add(key, *b);
-    else c.add_null(key);
-  };
-  add_bool("valid", r.check_valid);
-  add_bool("triangulation_passed", r.check_triangulation);
-  add_bool("delaunay_passed", r.check_delaunay);
-  add_bool("conformity_passed", r.check_conformity);
-  c.add("non_delaunay_triangles", r.non_delaunay).add("cospherical_triangles", r.cospherical);
-  c.add("worst_ratio", r.check_worst_ratio);
+  c.add("terminated", r.check.terminated);
+  add_check_verdicts(c, r.check);
+  c.add("worst_ratio", r.check.worst_ratio);
   j.add("check", c);
   if (r.engine == "sharpmesh") j.add("step3_rate_vs_tetgen", r.rate_vs_tetgen);
   return j;
@@ -176,9 +158,9 @@ void print_table(const std::vector<EngineRow>& rows) {
   std::printf("\n| input | kappa | engine | terminated | wall s | peak MB | vertices | tets | Step-3 vertices/s | worst ratio | non-Delaunay triangles (cospherical) | check |\n");
   std::printf("| --- | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n");
   for (const auto& r : rows) {
-    std::string verdict = r.check_valid ? (*r.check_valid ? "pass" : "FAIL") : r.check_terminated;
-    std::string nd = cell(r.non_delaunay, 0);
-    if (std::isfinite(r.cospherical)) nd += " (" + cell(r.cospherical, 0) + ")";
+    std::string verdict = r.check.valid ? (*r.check.valid ? "pass" : "FAIL") : r.check.terminated;
+    std::string nd = cell(r.check.non_delaunay, 0);
+    if (std::isfinite(r.check.cospherical)) nd += " (" + cell(r.check.cospherical, 0) + ")";
     std::string rate = cell(r.step3_rate, 0);
     if (r.engine == "sharpmesh" && std::isfinite(r.rate_vs_tetgen)) rate += " (" + cell(r.rate_vs_tetgen, 2) + "x)";
     std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", r.input.c_str(),
@@ -333,7 +315,7 @@ int run_mesh_bench(const MeshBenchOptions& o, const char* argv0) {
             tg.rate_source = "(output vertices - input vertices) / total wall seconds";
           }
           run_check(tg, o, tool, poly, out_prefix, kb + ".tg.check.log");
-          tg.worst_ratio = tg.check_worst_ratio;
+          tg.worst_ratio = tg.check.worst_ratio;
           tg.worst_ratio_source = "sharpmesh check quality.worst_ratio (all tets)";
         }
       }

@@ -362,15 +362,7 @@ JsonObject row_json(const SizeRow& r) {
   if (!r.shape.error.empty()) j.add("shape_error", r.shape.error);
   JsonObject c;
   c.add("terminated", r.check.terminated).add("exit_code", r.check.exit_code).add("wall_seconds", r.check.wall_seconds);
-  const auto add_bool = [&c](const char* key, const std::optional<bool>& b) {
-    if (b) c.add(key, *b);
-    else c.add_null(key);
-  };
-  add_bool("valid", r.check.valid);
-  add_bool("triangulation_passed", r.check.triangulation);
-  add_bool("delaunay_passed", r.check.delaunay);
-  add_bool("conformity_passed", r.check.conformity);
-  c.add("non_delaunay_triangles", r.check.non_delaunay).add("cospherical_triangles", r.check.cospherical);
+  add_check_verdicts(c, r.check);
   c.add("min_dihedral", r.check.min_dihedral).add("max_dihedral", r.check.max_dihedral).add("worst_ratio", r.check.worst_ratio);
   if (r.check.valid) j.add("check_passed", *r.check.valid);
   else j.add_null("check_passed");

@@ -1,6 +1,7 @@
 // Header-only. Validating a mesh written by sharpmesh or TetGen with `sharpmesh check
 // INPUT PREFIX --kappa K --json` (docs/check.md) as a child process with a timeout, and
-// reading its one-line report (mesh_command.cpp, size_command.cpp).
+// reading its one-line report (mesh_command.cpp, size_command.cpp), and writing its
+// verdicts into their JSON lines.
 #pragma once
 
 #include <optional>
@@ -43,6 +44,21 @@ inline CheckOutcome run_tool_check(const std::string& tool, const std::string& i
   c.min_dihedral = json_number_in(line, "quality", "min_dihedral");
   c.max_dihedral = json_number_in(line, "quality", "max_dihedral");
   return c;
+}
+
+// A check's verdicts as the commands' JSON lines give them: "valid" and the parts (a)-(c)
+// as booleans (null where the report said nothing), then the non-Delaunay and cospherical
+// triangles.
+inline void add_check_verdicts(JsonObject& j, const CheckOutcome& c) {
+  const auto add_bool = [&j](const char* key, const std::optional<bool>& b) {
+    if (b) j.add(key, *b);
+    else j.add_null(key);
+  };
+  add_bool("valid", c.valid);
+  add_bool("triangulation_passed", c.triangulation);
+  add_bool("delaunay_passed", c.delaunay);
+  add_bool("conformity_passed", c.conformity);
+  j.add("non_delaunay_triangles", c.non_delaunay).add("cospherical_triangles", c.cospherical);
 }
 
 }  // namespace sharpmesh::bench
