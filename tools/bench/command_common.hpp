@@ -1,16 +1,19 @@
 // Header-only. What the two commands that run sharpmesh and TetGen as child processes
 // (mesh_command.cpp, size_command.cpp) share in setting up a run: the executables they
-// run, their work directory and where their JSON lines go.
+// run, their work directory, the corpus files they read and where their JSON lines go.
 #pragma once
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include "tools/bench/child_process.hpp"
 #include "tools/bench/json.hpp"
@@ -46,6 +49,24 @@ inline std::string work_directory(const std::string& work, std::unique_ptr<TempD
   }
   tmp = std::make_unique<TempDir>();
   return tmp->path();
+}
+
+// The input formats of a corpus's real/ folder (docs/benchmarks.md).
+inline const std::vector<std::string> kRealExtensions{".poly", ".smesh", ".off", ".stl", ".obj", ".mesh"};
+
+// The regular files of `dir` whose extension is one of `extensions`, sorted; none if
+// `dir` cannot be read.
+inline std::vector<std::filesystem::path> files_with_extensions(const std::filesystem::path& dir,
+                                                               const std::vector<std::string>& extensions) {
+  std::vector<std::filesystem::path> found;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file()) continue;
+    const std::string ext = e.path().extension().string();
+    if (std::find(extensions.begin(), extensions.end(), ext) != extensions.end()) found.push_back(e.path());
+  }
+  std::sort(found.begin(), found.end());
+  return found;
 }
 
 // The commands' JSON lines, one a row: each on stdout, flushed at once, and with --json

@@ -175,18 +175,11 @@ std::vector<fs::path> corpus_inputs(const MeshBenchOptions& o) {
   std::vector<fs::path> inputs;
   const fs::path root(o.corpus);
   const auto take = [&](const fs::path& dir, const std::vector<std::string>& exts) {
-    std::error_code ec;
-    std::vector<fs::path> found;
-    for (const auto& e : fs::directory_iterator(dir, ec)) {
-      if (!e.is_regular_file()) continue;
-      const std::string ext = e.path().extension().string();
-      if (std::find(exts.begin(), exts.end(), ext) != exts.end()) found.push_back(e.path());
-    }
-    std::sort(found.begin(), found.end());
+    const auto found = files_with_extensions(dir, exts);
     inputs.insert(inputs.end(), found.begin(), found.end());
   };
   take(root / "generated", {".poly"});
-  take(root / "real", {".poly", ".smesh", ".off", ".stl", ".obj", ".mesh"});
+  take(root / "real", kRealExtensions);
   if (o.files.empty()) return inputs;
   std::vector<fs::path> chosen;
   for (const auto& p : inputs) {

@@ -37,9 +37,6 @@ namespace fs = std::filesystem;
 // seconds, so a short --timeout meant for the meshing runs does not starve them.
 constexpr double kMinAuxTimeout = 120;
 
-// The input formats of CORPUS/real/ (as `sharpmesh-bench mesh`).
-const std::vector<std::string> kRealExtensions{".poly", ".smesh", ".off", ".stl", ".obj", ".mesh"};
-
 // Rand & Walkington (IMR 2008), Table 1: vertices of the multiwheel after each step.
 struct PaperStep {
   const char* step;   // as printed
@@ -531,15 +528,7 @@ int run_size_bench(const SizeBenchOptions& o, const char* argv0) {
   std::vector<Input> inputs;
   for (const auto& n : *names) inputs.push_back({n, "generated", n, n});
   if (!o.corpus.empty()) {
-    std::vector<fs::path> found;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(fs::path(o.corpus) / "real", ec)) {
-      const std::string ext = e.path().extension().string();
-      if (e.is_regular_file() && std::find(kRealExtensions.begin(), kRealExtensions.end(), ext) != kRealExtensions.end())
-        found.push_back(e.path());
-    }
-    std::sort(found.begin(), found.end());
-    for (const auto& p : found) {
+    for (const auto& p : files_with_extensions(fs::path(o.corpus) / "real", kRealExtensions)) {
       std::string stem = "real_" + p.filename().string();
       std::replace(stem.begin(), stem.end(), '.', '_');
       inputs.push_back({"real/" + p.filename().string(), "real", p.string(), stem});
