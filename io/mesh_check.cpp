@@ -1,9 +1,12 @@
 #include "sharpmesh/io/mesh_check.hpp"
 
+#include "sharpmesh/io/detail/mesh_check_geometry.hpp"
 #include "sharpmesh/kernels/constructions.hpp"
 #include "sharpmesh/kernels/predicates.hpp"
 
 #include <Eigen/Geometry>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
@@ -21,10 +24,14 @@ namespace {
 constexpr std::uint32_t kNone = ~std::uint32_t(0);
 constexpr double kPi = 3.14159265358979323846;
 
-// Faces of a right-handed tet {0, 1, 2, 3}: face k is opposite vertex k, its local
-// vertices counterclockwise seen from outside.
-constexpr int kFaceOut[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-constexpr int kTetEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+using detail::check::BoxGrid;
+using detail::check::coplanar_triangles_overlap;
+using detail::check::kFaceOut;
+using detail::check::kTetEdges;
+using detail::check::segment_crosses_triangle;
+using detail::check::TetCorners;
+using detail::check::tet_side;
+using detail::check::triangle_meets_open_tet;
 
 using Tri = std::array<std::uint32_t, 3>;
 
@@ -45,18 +52,6 @@ Tri sorted(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
   if (b > c) std::swap(b, c);
   if (a > b) std::swap(a, b);
   return {a, b, c};
-}
-
-// Exactly: does segment pq cross the closed triangle abc, p and q strictly on opposite
-// sides of its plane?
-bool segment_crosses_triangle(const double* p, const double* q, const double* a,
-                              const double* b, const double* c) {
-  const Sign sp = orient3d(a, b, c, p), sq = orient3d(a, b, c, q);
-  if (sp == Sign::zero || sq == Sign::zero || sp == sq) return false;
-  const int s1 = to_int(orient3d(p, q, a, b));
-  const int s2 = to_int(orient3d(p, q, b, c));
-  const int s3 = to_int(orient3d(p, q, c, a));
-  return (s1 >= 0 && s2 >= 0 && s3 >= 0) || (s1 <= 0 && s2 <= 0 && s3 <= 0);
 }
 
 struct DisjointSets {
@@ -122,7 +117,9 @@ class FaceGeometry {
       box2_.push_back({tlo, thi});
       lo2 = lo2.cwiseMin(tlo);
       hi2 = hi2.cwiseMax(thi);
-      area_ += 0.5 * (plc.point(t[1]) - plc.point(t[0])).cross(plc.point(t[2]) - plc.point(t[0])).norm();
+      tri_area_.push_back(
+          0.5 * (plc.point(t[1]) - plc.point(t[0])).cross(plc.point(t[2]) - plc.point(t[0])).norm());
+      area_ += tri_area_.back();
     }
     lo_ -= Vec3::Constant(tol);
     hi_ += Vec3::Constant(tol);
@@ -155,6 +152,27 @@ class FaceGeometry {
   }
 
   double area() const { return area_; }
+  std::size_t size() const { return corners_.size(); }
+  double triangle_area(std::size_t i) const { return tri_area_[i]; }
+  // A point of triangle i (rounded), away from its edges.
+  Vec3 inner_point(std::size_t i) const {
+    return (corners_[i][0] + corners_[i][1] + corners_[i][2]) / 3;
+  }
+
+  // The face's triangle nearest to p among those within the tolerance; -1 if none.
+  int locate(const Vec3& p) {
+    if ((p.array() < lo_.array()).any() || (p.array() > hi_.array()).any()) return -1;
+    const Vec2 q = local(p);
+    int best = -1;
+    double dbest = tol_;
+    for_candidates(q, q, [&](std::uint32_t i) {
+      const auto& c = corners_[i];
+      const double d = distance_point_triangle(p, c[0], c[1], c[2]);
+      if (d <= dbest) best = static_cast<int>(i), dbest = d;
+      return false;
+    });
+    return best;
+  }
 
   // Within the tolerance of the face (its triangles).
   bool contains(const Vec3& p) {
@@ -243,6 +261,7 @@ class FaceGeometry {
   Vec3 lo_, hi_;
   double slack_ = 0, area_ = 0;
   std::vector<std::array<Vec3, 3>> corners_;
+  std::vector<double> tri_area_;
   std::vector<std::array<Vec2, 2>> box2_;
   int grid_ = 1;
   Vec2 glo_, cell_;
@@ -250,6 +269,20 @@ class FaceGeometry {
   std::vector<std::uint32_t> seen_;
   std::uint32_t stamp_ = 0;
 };
+
+// Runs fn(begin, end, out) over [0, n) in fixed chunks, in parallel, and returns the
+// chunks' outputs in order (so the report's first offenders do not depend on the thread
+// count).
+template <class Out, class Fn>
+std::vector<Out> in_chunks(std::size_t n, std::size_t chunk, Fn&& fn) {
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  std::vector<Out> out(chunks);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks), [&](const auto& r) {
+    for (std::size_t c = r.begin(); c != r.end(); ++c)
+      fn(c * chunk, std::min(n, (c + 1) * chunk), out[c]);
+  });
+  return out;
+}
 
 class Checker {
  public:
@@ -272,22 +305,44 @@ class Checker {
     classify_vertices();
     check_tets();
     build_triangles();
+    tet_components();
     check_boundary();
-    check_cover();
+    choose_mode();
+    if (domain_) {
+      build_tet_grid();
+      check_boundary_overlaps();
+      check_domain_cover();
+    } else {
+      check_cover();
+    }
+    report_missing_vertices();
     build_edges();
     check_segments();
     check_faces();
     check_listed();
+    count_regions();
+    if (domain_) {
+      check_boundary_on_faces();
+      check_holes();
+    }
+    if (domain_ || o_.empty_spheres_in_hull) check_empty_spheres();
     quality();
 
     auto& a = r_.triangulation;
-    a.passed = nt_ > 0 && a.inverted_tets.count == 0 && a.flat_tets.count == 0 &&
-               a.overshared_triangles.count == 0 && a.same_side_triangles.count == 0 &&
-               a.open_boundary_edges.count == 0 && a.nonmanifold_boundary_vertices.count == 0 &&
-               a.reflex_boundary_edges.count == 0 && a.nonconvex_boundary_vertices.count == 0 &&
-               a.unused_vertices.count == 0 && a.duplicate_vertices.count == 0 &&
-               a.tet_components == 1 && a.boundary_components == 1 && a.cover_count == 1;
-    r_.delaunay.passed = r_.delaunay.violations.count == 0;
+    const bool common = nt_ > 0 && a.inverted_tets.count == 0 && a.flat_tets.count == 0 &&
+                        a.overshared_triangles.count == 0 && a.same_side_triangles.count == 0 &&
+                        a.unused_vertices.count == 0 && a.duplicate_vertices.count == 0 &&
+                        a.cover_count == 1;
+    if (domain_)
+      a.passed = common && a.open_boundary_edges.count == a.pinched_boundary_edges.count &&
+                 a.boundary_off_faces.count == 0 && a.boundary_overlaps.count == 0 &&
+                 a.filled_holes.count == 0 && a.cavities_without_holes.count == 0;
+    else
+      a.passed = common && a.open_boundary_edges.count == 0 &&
+                 a.nonmanifold_boundary_vertices.count == 0 && a.reflex_boundary_edges.count == 0 &&
+                 a.nonconvex_boundary_vertices.count == 0 && a.tet_components == 1 &&
+                 a.boundary_components == 1;
+    r_.delaunay.passed = r_.delaunay.violations.count == 0 && r_.delaunay.sphere_violations.count == 0;
     auto& c = r_.conformity;
     c.passed = c.missing_vertices.count == 0 && c.broken_segments.count == 0 &&
                c.uncovered_faces.count == 0 && c.crossing_edges.count == 0 &&
@@ -300,7 +355,12 @@ class Checker {
   const double* pt(std::uint32_t v) const { return mesh_.points[v].data(); }
   const Vec3& P(std::uint32_t v) const { return mesh_.points[v]; }
   std::int64_t id(std::uint32_t v) const { return static_cast<std::int64_t>(v) + o_.id_base; }
+  std::int64_t tid(std::uint32_t t) const { return static_cast<std::int64_t>(t) + o_.id_base; }
   std::size_t ex() const { return o_.max_examples; }
+  TetCorners corners(std::uint32_t t) const {
+    const auto& v = mesh_.tets[t];
+    return {pt(v[0]), pt(v[1]), pt(v[2]), pt(v[3])};
+  }
 
   // Duplicate coordinates, and the map between PLC points and mesh vertices (exact
   // coordinates).
@@ -330,8 +390,19 @@ class Checker {
         plc_to_mesh_[i] = *it;
         mesh_input_[*it] = i;
       } else {
-        add(r_.conformity.missing_vertices, {static_cast<std::int64_t>(i)}, ex());
+        missing_plc_.push_back(i);
       }
+    }
+  }
+
+  // A PLC vertex that is no mesh vertex is missing; for a domain only when it lies in
+  // the meshed region (in a closed tet, exactly).
+  void report_missing_vertices() {
+    for (const Index i : missing_plc_) {
+      if (domain_ && !in_closed_domain(plc_.point(i)))
+        add(r_.conformity.outside_vertices, {static_cast<std::int64_t>(i)}, ex());
+      else
+        add(r_.conformity.missing_vertices, {static_cast<std::int64_t>(i)}, ex());
     }
   }
 
@@ -351,7 +422,6 @@ class Checker {
     for (std::uint32_t v = 0; v < nv_; ++v)
       if (!used[v]) add(a.unused_vertices, {id(v)}, ex());
   }
-  std::int64_t tid(std::uint32_t t) const { return static_cast<std::int64_t>(t) + o_.id_base; }
 
   // Every triangle of every tet, grouped: boundary (one tet), interior (two: opposite
   // sides, local Delaunay), overshared (more).
@@ -373,15 +443,19 @@ class Checker {
       return x.v != y.v ? x.v < y.v : x.tf < y.tf;
     });
     nb_.assign(4 * nt_, kNone);
+    face_tri_.assign(4 * nt_, kNone);
     auto& a = r_.triangulation;
     auto& d = r_.delaunay;
     for (std::size_t i = 0, j = 0; i < recs.size(); i = j) {
       j = i + 1;
       while (j < recs.size() && recs[j].v == recs[i].v) ++j;
       const Tri& tri = recs[i].v;
+      const auto index = static_cast<std::uint32_t>(tris_.size());
       tris_.push_back(tri);
+      for (std::size_t k = i; k < j; ++k) face_tri_[recs[k].tf] = index;
       if (j - i == 1) {
         boundary_.push_back(recs[i].tf);
+        boundary_tri_.push_back(index);
         continue;
       }
       const auto tri_ids = [&] { return std::vector<std::int64_t>{id(tri[0]), id(tri[1]), id(tri[2])}; };
@@ -415,31 +489,49 @@ class Checker {
     }
     r_.num_triangles = tris_.size();
     r_.num_boundary_triangles = boundary_.size();
+    tri_face_.assign(tris_.size(), kNone);
     // Triangles grouped by their smallest vertex (tris_ is sorted).
     tri_offset_.assign(nv_ + 1, 0);
     for (const auto& t : tris_) ++tri_offset_[t[0] + 1];
     std::partial_sum(tri_offset_.begin(), tri_offset_.end(), tri_offset_.begin());
   }
 
+  // Face-connected components of the tets.
+  void tet_components() {
+    DisjointSets sets(nt_);
+    for (std::uint32_t f = 0; f < nb_.size(); ++f)
+      if (nb_[f] != kNone) sets.unite(f >> 2, nb_[f] >> 2);
+    tet_comp_.resize(nt_);
+    for (std::uint32_t t = 0; t < nt_; ++t) {
+      tet_comp_[t] = sets.find(t);
+      if (tet_comp_[t] == t) ++r_.triangulation.tet_components;
+    }
+  }
+
   // The boundary triangles: a closed, oriented 2-manifold (each edge in one triangle each
   // way round, one disk of triangles around each vertex), convex at every edge and
-  // vertex, connected.
+  // vertex, connected. Also their connected components and the volume each encloses.
   void check_boundary() {
     auto& a = r_.triangulation;
-    std::vector<Tri> out;  // outward oriented
+    auto& out = out_;  // outward oriented
     out.reserve(boundary_.size());
     Vec3 center = Vec3::Zero();
     if (nv_ > 0) {
       Vec3 lo = P(0), hi = P(0);
       for (const auto& p : mesh_.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
       center = 0.5 * (lo + hi);
+      mesh_lo_ = lo;
+      mesh_hi_ = hi;
     }
+    std::vector<double> tri_volume;
+    tri_volume.reserve(boundary_.size());
     for (const std::uint32_t tf : boundary_) {
       const auto& v = mesh_.tets[tf >> 2];
       const auto& f = kFaceOut[tf & 3];
       out.push_back({v[f[0]], v[f[1]], v[f[2]]});
       const Tri& t = out.back();
-      a.hull_volume += (P(t[0]) - center).dot((P(t[1]) - center).cross(P(t[2]) - center)) / 6;
+      tri_volume.push_back((P(t[0]) - center).dot((P(t[1]) - center).cross(P(t[2]) - center)) / 6);
+      a.hull_volume += tri_volume.back();
     }
 
     // Edges: each undirected boundary edge must occur once each way round.
@@ -466,6 +558,9 @@ class Checker {
       sets.unite(lo, hi);
       if (j - i != 2 || dirs[i].forward != 0 || dirs[i + 1].forward != 1) {
         add(a.open_boundary_edges, {id(lo), id(hi)}, ex());
+        std::size_t forward = 0;
+        for (std::size_t k = i; k < j; ++k) forward += dirs[k].forward;
+        if (j - i > 2 && 2 * forward == j - i) add(a.pinched_boundary_edges, {id(lo), id(hi)}, ex());
         continue;
       }
       const Tri& t1 = out[dirs[i].tri];
@@ -481,12 +576,18 @@ class Checker {
     std::vector<char> on_boundary(nv_, 0);
     for (const auto& t : out)
       for (auto w : t) on_boundary[w] = 1;
-    std::vector<char> root_seen(nv_, 0);
+    std::vector<std::uint32_t> comp_of_root(nv_, kNone);
     for (std::uint32_t v = 0; v < nv_; ++v)
-      if (on_boundary[v] && !root_seen[sets.find(v)]) {
-        root_seen[sets.find(v)] = 1;
-        ++a.boundary_components;
+      if (on_boundary[v] && comp_of_root[sets.find(v)] == kNone) {
+        comp_of_root[sets.find(v)] = static_cast<std::uint32_t>(a.boundary_components++);
+        bcomp_vertex_.push_back(sets.find(v));  // the component's smallest vertex
       }
+    bcomp_.resize(out.size());
+    bcomp_volume_.assign(a.boundary_components, 0);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      bcomp_[i] = comp_of_root[sets.find(out[i][0])];
+      bcomp_volume_[bcomp_[i]] += tri_volume[i];
+    }
 
     // Around each vertex: the triangles form one cycle, and every boundary neighbour is
     // on the inner side of every triangle at the vertex.
@@ -557,22 +658,27 @@ class Checker {
     return len > 0 && n.dot(P(y) - P(a)) / len <= tol_;
   }
 
+  // Hull or domain (CoverMode): automatic takes the hull when the boundary is one
+  // convex surface around one component of tets.
+  void choose_mode() {
+    const auto& a = r_.triangulation;
+    switch (o_.covers) {
+      case CoverMode::hull: domain_ = false; break;
+      case CoverMode::domain: domain_ = true; break;
+      case CoverMode::automatic:
+        domain_ = nt_ > 0 && !(a.reflex_boundary_edges.count == 0 &&
+                               a.nonconvex_boundary_vertices.count == 0 &&
+                               a.boundary_components == 1 && a.tet_components == 1);
+        break;
+    }
+    r_.triangulation.covers = domain_ ? CoverMode::domain : CoverMode::hull;
+  }
+
   // How many tets contain a generic point (exactly): a point strictly inside one tet and
   // on no face of any tet containing it.
   void check_cover() {
     auto& a = r_.triangulation;
     if (nt_ == 0) return;
-    const auto strictly_inside = [&](std::uint32_t t, const double* c) -> int {
-      // 1 strictly inside, 0 on the boundary, -1 outside
-      const auto& v = mesh_.tets[t];
-      int result = 1;
-      for (const auto& f : kFaceOut) {
-        const Sign s = orient3d(pt(v[f[0]]), pt(v[f[1]]), pt(v[f[2]]), c);
-        if (s == Sign::negative) return -1;
-        if (s == Sign::zero) result = 0;
-      }
-      return result;
-    };
     constexpr int kAttempts = 8;
     for (int attempt = 0; attempt < kAttempts; ++attempt) {
       std::uint32_t t0 = static_cast<std::uint32_t>((nt_ * attempt) / kAttempts);
@@ -580,7 +686,7 @@ class Checker {
       if (t0 >= nt_) continue;
       const auto& v = mesh_.tets[t0];
       const Vec3 c = 0.25 * (P(v[0]) + P(v[1]) + P(v[2]) + P(v[3]));
-      if (strictly_inside(t0, c.data()) != 1) continue;
+      if (tet_side(corners(t0), c.data()) != 1) continue;
       std::int64_t count = 0;
       bool generic = true;
       for (std::uint32_t t = 0; t < nt_ && generic; ++t) {
@@ -593,7 +699,7 @@ class Checker {
           outside_box = c[k] < lo || c[k] > hi;
         }
         if (outside_box) continue;
-        const int s = strictly_inside(t, c.data());
+        const int s = tet_side(corners(t), c.data());
         if (s == 1) ++count;
         else if (s == 0) generic = false;
       }
@@ -602,12 +708,293 @@ class Checker {
         break;
       }
     }
-    // Face-connected components of the tets.
+  }
+
+  // ---- domain mode: a grid of the tets, overlaps at the boundary, one witness per
+  // ---- component, point location
+
+  void build_tet_grid() {
+    tet_box_.resize(nt_);
+    for (std::uint32_t t = 0; t < nt_; ++t) {
+      const auto& v = mesh_.tets[t];
+      Vec3 lo = P(v[0]), hi = P(v[0]);
+      for (int k = 1; k < 4; ++k) lo = lo.cwiseMin(P(v[k])), hi = hi.cwiseMax(P(v[k]));
+      tet_box_[t] = {lo, hi};
+    }
+    tet_grid_.init(mesh_lo_, mesh_hi_, static_cast<double>(nt_) / 4);
+    tet_grid_.fill(nt_, [&](std::size_t t) { return std::pair{tet_box_[t][0], tet_box_[t][1]}; });
+  }
+
+  // The good tets whose boxes meet [lo, hi], each once, in increasing order.
+  void tets_near(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
+    out.clear();
+    tet_grid_.visit(lo, hi, [&](std::uint32_t t) {
+      const auto& b = tet_box_[t];
+      if (good_[t] && !((b[1].array() < lo.array()).any() || (b[0].array() > hi.array()).any()))
+        out.push_back(t);
+      return false;
+    });
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+
+  // Tets containing p (exactly, 1 strictly inside); -1 when p lies on the boundary of one.
+  std::int64_t count_containing(const Vec3& p) const {
+    std::vector<std::uint32_t> near;
+    tets_near(p, p, near);
+    std::int64_t count = 0;
+    for (const std::uint32_t t : near) {
+      const int s = tet_side(corners(t), p.data());
+      if (s == 0) return -1;
+      if (s == 1) ++count;
+    }
+    return count;
+  }
+  // p lies in a closed tet (exactly).
+  bool in_closed_domain(const Vec3& p) const {
+    std::vector<std::uint32_t> near;
+    tets_near(p, p, near);
+    for (const std::uint32_t t : near)
+      if (tet_side(corners(t), p.data()) >= 0) return true;
+    return false;
+  }
+  // p lies in a closed tet or within `tol` of one (rounded distances).
+  bool near_domain(const Vec3& p, double tol) const {
+    std::vector<std::uint32_t> near;
+    tets_near(p - Vec3::Constant(tol), p + Vec3::Constant(tol), near);
+    for (const std::uint32_t t : near) {
+      if (tet_side(corners(t), p.data()) >= 0) return true;
+      const auto& v = mesh_.tets[t];
+      for (const auto& f : kFaceOut)
+        if (distance_point_triangle(p, P(v[f[0]]), P(v[f[1]]), P(v[f[2]])) <= tol) return true;
+    }
+    return false;
+  }
+
+  // No tet but its own meets a boundary triangle in area: neither through the tet's
+  // interior nor with a face of the tet lying on the triangle's plane over part of it.
+  // Then near a generic point of the triangle only its own tet exists: one side is
+  // covered once, the other not at all (docs/check.md, the domain argument).
+  void check_boundary_overlaps() {
+    struct Hit {
+      std::uint32_t tri, tet;
+    };
+    const auto hits = in_chunks<std::vector<Hit>>(out_.size(), 1024, [&](std::size_t b, std::size_t e,
+                                                                        std::vector<Hit>& res) {
+      std::vector<std::uint32_t> near;
+      for (std::size_t i = b; i < e; ++i) {
+        const Tri& tri = out_[i];
+        const double* A = pt(tri[0]);
+        const double* B = pt(tri[1]);
+        const double* C = pt(tri[2]);
+        const Vec3 lo = P(tri[0]).cwiseMin(P(tri[1])).cwiseMin(P(tri[2]));
+        const Vec3 hi = P(tri[0]).cwiseMax(P(tri[1])).cwiseMax(P(tri[2]));
+        tets_near(lo, hi, near);
+        const std::uint32_t own = boundary_[i] >> 2;
+        for (const std::uint32_t t : near) {
+          if (t == own) continue;
+          const TetCorners tc = corners(t);
+          int pos = 0, neg = 0;
+          std::array<int, 4> side{};
+          for (int k = 0; k < 4; ++k) {
+            side[k] = to_int(orient3d(A, B, C, tc[k]));
+            pos += side[k] > 0;
+            neg += side[k] < 0;
+          }
+          bool hit = false;
+          if (pos > 0 && neg > 0) {
+            hit = triangle_meets_open_tet(A, B, C, tc);
+          } else if (pos + neg == 1) {  // a face of t on the triangle's plane
+            const int far = side[0] != 0 ? 0 : side[1] != 0 ? 1 : side[2] != 0 ? 2 : 3;
+            const auto& f = kFaceOut[far];
+            hit = coplanar_triangles_overlap(A, B, C, tc[f[0]], tc[f[1]], tc[f[2]]);
+          }
+          if (hit) res.push_back({static_cast<std::uint32_t>(i), t});
+        }
+      }
+    });
+    for (const auto& chunk : hits)
+      for (const Hit& h : chunk) {
+        const Tri& t = out_[h.tri];
+        add(r_.triangulation.boundary_overlaps, {id(t[0]), id(t[1]), id(t[2]), tid(h.tet)}, ex());
+      }
+  }
+
+  // A generic point in every face-connected component of tets, covered once.
+  void check_domain_cover() {
+    auto& a = r_.triangulation;
+    if (nt_ == 0) return;
+    constexpr int kAttempts = 8;
+    std::vector<std::int64_t> count(nt_, -2);  // per component root: -2 untried, -1 no generic point yet
+    std::vector<std::uint8_t> attempts(nt_, 0);
+    for (std::uint32_t t = 0; t < nt_; ++t) {
+      const std::uint32_t root = tet_comp_[t];
+      if (count[root] >= 0 || attempts[root] >= kAttempts || !good_[t]) continue;
+      ++attempts[root];
+      count[root] = -1;
+      const auto& v = mesh_.tets[t];
+      const Vec3 c = 0.25 * (P(v[0]) + P(v[1]) + P(v[2]) + P(v[3]));
+      if (tet_side(corners(t), c.data()) != 1) continue;
+      count[root] = count_containing(c);
+    }
+    a.cover_count = 1;
+    for (std::uint32_t t = 0; t < nt_; ++t)
+      if (tet_comp_[t] == t && count[t] != 1) {
+        a.cover_count = count[t] < 0 ? -1 : count[t];
+        break;
+      }
+  }
+
+  // ---- domain mode: after (c) has found the triangles on the faces
+
+  // Every boundary triangle lies on an input face: it is one of the face's covering
+  // triangles in (c) (three vertices on the face, its centroid in the face).
+  void check_boundary_on_faces() {
+    for (std::size_t i = 0; i < out_.size(); ++i)
+      if (tri_face_[boundary_tri_[i]] == kNone) {
+        const Tri& t = out_[i];
+        add(r_.triangulation.boundary_off_faces, {id(t[0]), id(t[1]), id(t[2])}, ex());
+      }
+  }
+
+  // The input's volume holes: none strictly inside a tet, and every cavity of the region
+  // (a boundary component enclosing a negative volume: its tets outside it) holds one,
+  // found as the innermost boundary component around the hole point (exact winding
+  // numbers by ray casting).
+  void check_holes() {
+    auto& a = r_.triangulation;
+    const std::size_t nc = bcomp_volume_.size();
+    std::vector<char> explained(nc, 0);
+    const auto holes = plc_.volume_holes();
+    for (std::size_t k = 0; k < holes.size(); ++k) {
+      const Vec3& p = holes[k];
+      std::vector<std::uint32_t> near;
+      tets_near(p, p, near);
+      int in = -1;
+      for (const std::uint32_t t : near) in = std::max(in, tet_side(corners(t), p.data()));
+      if (in == 1) {
+        add(a.filled_holes, {static_cast<std::int64_t>(k)}, ex());
+        continue;
+      }
+      if (in == 0) continue;  // on a triangle of the mesh: not judged
+      std::vector<int> w;
+      if (!winding_numbers(p, w)) continue;
+      std::uint32_t inner = kNone;
+      for (std::uint32_t c = 0; c < nc; ++c)
+        if (w[c] != 0 && (inner == kNone || std::abs(bcomp_volume_[c]) < std::abs(bcomp_volume_[inner])))
+          inner = c;
+      if (inner != kNone) explained[inner] = 1;
+    }
+    for (std::uint32_t c = 0; c < nc; ++c) {
+      if (!(bcomp_volume_[c] < 0)) continue;
+      ++a.cavities;
+      if (!explained[c]) add(a.cavities_without_holes, {id(bcomp_vertex_[c])}, ex());
+    }
+  }
+
+  // The winding number of every boundary component around p (not on the boundary),
+  // exactly: the signed crossings of a segment from p to a point far outside the mesh
+  // (positive where it leaves the tets' side). False when all of 8 directions hit an
+  // edge, a vertex or a triangle's plane.
+  bool winding_numbers(const Vec3& p, std::vector<int>& w) const {
+    static constexpr double kDirs[8][3] = {
+        {0.5377, 0.8123, 0.2251}, {-0.3271, 0.4417, 0.8355}, {0.7071, -0.5519, 0.4417},
+        {-0.6133, -0.6733, 0.4127}, {0.1913, -0.2777, -0.9414}, {-0.8721, 0.3301, -0.3611},
+        {0.4441, 0.6189, -0.6477}, {-0.2333, -0.8713, -0.4317}};
+    const Vec3 center = 0.5 * (mesh_lo_ + mesh_hi_);
+    const double reach = 2 * ((mesh_hi_ - mesh_lo_).norm() + (p - center).norm()) + 1;
+    for (const auto& d : kDirs) {
+      const Vec3 q = p + reach * Vec3(d[0], d[1], d[2]);
+      w.assign(bcomp_volume_.size(), 0);
+      bool degenerate = false;
+      for (std::size_t i = 0; i < out_.size() && !degenerate; ++i) {
+        const double* A = pt(out_[i][0]);
+        const double* B = pt(out_[i][1]);
+        const double* C = pt(out_[i][2]);
+        const Sign sp = orient3d(A, B, C, p.data()), sq = orient3d(A, B, C, q.data());
+        if (sp == Sign::zero && sq == Sign::zero) {
+          degenerate = true;  // the segment in the triangle's plane
+          break;
+        }
+        if (sp == Sign::zero || sq == Sign::zero || sp == sq) continue;
+        const int s1 = to_int(orient3d(p.data(), q.data(), A, B));
+        const int s2 = to_int(orient3d(p.data(), q.data(), B, C));
+        const int s3 = to_int(orient3d(p.data(), q.data(), C, A));
+        if (s1 != 0 && s1 == s2 && s2 == s3) {
+          w[bcomp_[i]] += sp == Sign::positive ? 1 : -1;
+        } else if ((s1 >= 0 && s2 >= 0 && s3 >= 0) || (s1 <= 0 && s2 <= 0 && s3 <= 0)) {
+          degenerate = true;  // through an edge or a vertex
+        }
+      }
+      if (!degenerate) return true;
+    }
+    return false;
+  }
+
+  // Face-connected components of tets across the triangles on no input face.
+  void count_regions() {
     DisjointSets sets(nt_);
     for (std::uint32_t f = 0; f < nb_.size(); ++f)
-      if (nb_[f] != kNone) sets.unite(f >> 2, nb_[f] >> 2);
+      if (nb_[f] != kNone && tri_face_[face_tri_[f]] == kNone) sets.unite(f >> 2, nb_[f] >> 2);
     for (std::uint32_t t = 0; t < nt_; ++t)
-      if (sets.find(t) == t) ++a.tet_components;
+      if (sets.find(t) == t) ++r_.triangulation.regions;
+  }
+
+  // (b) for the whole mesh: every tet's circumsphere against the vertices in its
+  // bounding box (a grid of the vertices), exact insphere. The box is the rounded
+  // sphere's, grown by a bound on the rounded centre's error, so that every vertex inside
+  // or on the exact sphere is tested.
+  void check_empty_spheres() {
+    auto& d = r_.delaunay;
+    d.spheres_tested = true;
+    if (nt_ == 0) return;
+    BoxGrid grid;
+    grid.init(mesh_lo_, mesh_hi_, static_cast<double>(nv_) / 2);
+    grid.fill(nv_, [&](std::size_t v) { return std::pair{P(static_cast<std::uint32_t>(v)), P(static_cast<std::uint32_t>(v))}; });
+    struct Hit {
+      std::uint32_t tet, vertex;
+      bool inside;
+      double depth;
+    };
+    constexpr double kEps = std::numeric_limits<double>::epsilon();
+    const auto hits = in_chunks<std::vector<Hit>>(nt_, 4096, [&](std::size_t b, std::size_t e,
+                                                                 std::vector<Hit>& res) {
+      for (std::size_t ti = b; ti < e; ++ti) {
+        const auto t = static_cast<std::uint32_t>(ti);
+        if (!good_[t]) continue;
+        const auto& v = mesh_.tets[t];
+        const Vec3 c = circumcenter(P(v[0]), P(v[1]), P(v[2]), P(v[3]));
+        double radius = 0, longest = 0;
+        for (int k = 0; k < 4; ++k) radius = std::max(radius, (P(v[k]) - c).norm());
+        for (const auto& ed : kTetEdges) longest = std::max(longest, (P(v[ed[0]]) - P(v[ed[1]])).norm());
+        const double det = std::abs((P(v[1]) - P(v[0])).dot((P(v[2]) - P(v[0])).cross(P(v[3]) - P(v[0]))));
+        // The centre solves a 3x3 system of determinant det: its rounding error is at
+        // most a small multiple of eps * longest^3 / det times (radius + longest).
+        const double margin = 1e-9 * radius + 64 * kEps * longest * longest * longest / det * (radius + longest);
+        const double reach = radius + margin;
+        Vec3 lo = c - Vec3::Constant(reach), hi = c + Vec3::Constant(reach);
+        const bool finite = std::isfinite(reach) && c.allFinite();
+        if (!finite) lo = mesh_lo_, hi = mesh_hi_;  // every vertex
+        grid.visit(lo, hi, [&](std::uint32_t x) {
+          if (x == v[0] || x == v[1] || x == v[2] || x == v[3]) return false;
+          if (finite && (P(x) - c).squaredNorm() > reach * reach) return false;
+          const Sign in = insphere(pt(v[1]), pt(v[0]), pt(v[2]), pt(v[3]), pt(x));
+          if (in == Sign::negative) return false;
+          const double depth = in == Sign::positive ? (radius - (P(x) - c).norm()) / radius : 0;
+          res.push_back({t, x, in == Sign::positive, depth});
+          return false;
+        });
+      }
+    });
+    for (const auto& chunk : hits)
+      for (const Hit& h : chunk) {
+        if (h.inside) {
+          add(d.sphere_violations, {tid(h.tet), id(h.vertex)}, ex());
+          if (std::isfinite(h.depth)) d.max_sphere_violation_depth = std::max(d.max_sphere_violation_depth, h.depth);
+        } else {
+          add(d.sphere_cospherical, {tid(h.tet), id(h.vertex)}, ex());
+        }
+      }
   }
 
   // Distinct edges of the tets, the vertex adjacency and the tets at each vertex.
@@ -641,15 +1028,25 @@ class Checker {
 
   // Each PLC segment as a chain of mesh edges from its first endpoint to its second,
   // through Steiner vertices within the tolerance of the segment, strictly advancing.
+  // For a domain, a segment without a chain whose midpoint is not within the tolerance
+  // of a tet lies outside the region (its interior meets no face but its own, so it is
+  // in the region or out of it as a whole).
   void check_segments() {
     auto& c = r_.conformity;
     chains_.assign(plc_.num_segments(), {});
     chain_ok_.assign(plc_.num_segments(), 0);
+    const auto broken = [&](Index s, std::int64_t at) {
+      const PlcSegment& seg = plc_.segment(s);
+      if (domain_ && !near_domain(0.5 * (plc_.point(seg.a) + plc_.point(seg.b)), tol_))
+        add(c.outside_segments, {static_cast<std::int64_t>(s)}, ex());
+      else
+        add(c.broken_segments, {static_cast<std::int64_t>(s), at}, ex());
+    };
     for (Index s = 0; s < plc_.num_segments(); ++s) {
       const PlcSegment& seg = plc_.segment(s);
       const std::uint32_t ma = plc_to_mesh_[seg.a], mb = plc_to_mesh_[seg.b];
       if (ma == kNone || mb == kNone) {
-        add(c.broken_segments, {static_cast<std::int64_t>(s), -1}, ex());
+        broken(s, -1);
         continue;
       }
       const Vec3& A = plc_.point(seg.a);
@@ -675,7 +1072,7 @@ class Checker {
           if (t < tbest) best = w, tbest = t;
         }
         if (best == kNone) {
-          add(c.broken_segments, {static_cast<std::int64_t>(s), id(u)}, ex());
+          broken(s, id(u));
           break;
         }
         chain.push_back(best);
@@ -746,6 +1143,47 @@ class Checker {
       add(r_.conformity.crossing_edges, {id(x[0]), id(x[1]), static_cast<std::int64_t>(x[2])}, ex());
   }
 
+  // The cells of face f: its triangles (Plc::face_triangles) grouped across the edges
+  // that are no segment, numbered by their first triangle. For a domain, each cell is
+  // covered by mesh triangles or lies outside the region as a whole: its relative
+  // interior meets no other face, so no boundary triangle but its own.
+  struct FaceCells {
+    std::vector<std::uint32_t> cell;  // per face triangle
+    std::uint32_t count = 0;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> directed;  // (from << 32 | to) -> face triangle, sorted
+    // The cell on the left of the directed edge x -> y (counterclockwise about the face
+    // normal); kNone if no triangle has it.
+    std::uint32_t left_of(Index x, Index y) const {
+      const std::uint64_t key = (std::uint64_t(x) << 32) | y;
+      const auto it = std::lower_bound(directed.begin(), directed.end(), std::pair{key, std::uint32_t(0)});
+      return it != directed.end() && it->first == key ? cell[it->second] : kNone;
+    }
+  };
+  FaceCells face_cells(Index f) const {
+    FaceCells fc;
+    const auto tris = plc_.face_triangles(f);
+    DisjointSets sets(tris.size());
+    for (std::uint32_t i = 0; i < tris.size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        fc.directed.push_back({(std::uint64_t(tris[i][k]) << 32) | tris[i][(k + 1) % 3], i});
+    std::sort(fc.directed.begin(), fc.directed.end());
+    for (const auto& [key, i] : fc.directed) {
+      const auto x = static_cast<Index>(key >> 32), y = static_cast<Index>(key);
+      if (plc_.find_segment(x, y) != kNoIndex) continue;
+      const std::uint64_t back = (std::uint64_t(y) << 32) | x;
+      const auto it = std::lower_bound(fc.directed.begin(), fc.directed.end(), std::pair{back, std::uint32_t(0)});
+      if (it != fc.directed.end() && it->first == back) sets.unite(i, it->second);
+    }
+    fc.cell.assign(tris.size(), kNone);
+    std::vector<std::uint32_t> dense(tris.size(), kNone);
+    for (std::uint32_t i = 0; i < tris.size(); ++i) {
+      const std::uint32_t root = sets.find(i);
+      if (dense[root] == kNone) dense[root] = fc.count++;
+      fc.cell[i] = dense[root];
+    }
+    return fc;
+  }
+
   void check_cover_of_face(Index f, const PlcFace& face, FaceGeometry& geom,
                            const std::vector<std::uint32_t>& on_list, bool verifiable) {
     auto& c = r_.conformity;
@@ -761,13 +1199,29 @@ class Checker {
     const auto push = [&](std::uint32_t from, std::uint32_t to, std::uint8_t expected) {
       dirs.push_back({edge_key(from, to), static_cast<std::uint8_t>(from < to), expected});
     };
+    // For a domain, the cells of the face holding a covering triangle (the hull: all).
+    FaceCells cells;
+    std::vector<char> covered;
+    if (domain_) {
+      cells = face_cells(f);
+      covered.assign(cells.count, 0);
+      verifiable = true;  // decided per covered cell below
+    }
     double area = 0;
     std::uint64_t count = 0;
     for (const std::uint32_t u : on_list)
       for (std::uint32_t k = tri_offset_[u]; k < tri_offset_[u + 1]; ++k) {
         Tri t = tris_[k];
         if (on_[t[1]] != f || on_[t[2]] != f) continue;
-        if (!geom.contains((P(t[0]) + P(t[1]) + P(t[2])) / 3)) continue;  // e.g. over a hole
+        const Vec3 centroid = (P(t[0]) + P(t[1]) + P(t[2])) / 3;
+        if (domain_) {
+          const int at = geom.locate(centroid);
+          if (at < 0) continue;  // e.g. over a hole
+          covered[cells.cell[static_cast<std::size_t>(at)]] = 1;
+        } else if (!geom.contains(centroid)) {
+          continue;  // e.g. over a hole
+        }
+        if (tri_face_[k] == kNone) tri_face_[k] = f;
         const Vec3 n = (P(t[1]) - P(t[0])).cross(P(t[2]) - P(t[0]));
         if (n.dot(face.normal) < 0) std::swap(t[1], t[2]);
         area += 0.5 * n.norm();
@@ -775,9 +1229,11 @@ class Checker {
         for (int e = 0; e < 3; ++e) push(t[e], t[(e + 1) % 3], 0);
       }
     c.face_triangles += count;
+    const auto is_covered = [&](std::uint32_t cell) { return !domain_ || cell == kNone || covered[cell]; };
     for (const auto& loop : face.loops)
       for (std::size_t i = 0; i < loop.size(); ++i) {
         const Index x = loop[i], y = loop[(i + 1) % loop.size()];
+        if (domain_ && !is_covered(cells.left_of(x, y))) continue;
         const Index s = plc_.find_segment(x, y);
         if (s == kNoIndex || !chain_ok_[s]) {
           verifiable = false;
@@ -789,9 +1245,20 @@ class Checker {
           along ? push(ch[j], ch[j + 1], 1) : push(ch[j + 1], ch[j], 1);
       }
     for (Index s : face.interior_segments) {
-      if (!chain_ok_[s]) continue;
+      const PlcSegment& seg = plc_.segment(s);
+      // The cells on the left of a -> b and of b -> a (the hull: both covered).
+      const bool left = !domain_ || is_covered(cells.left_of(seg.a, seg.b));
+      const bool right = !domain_ || is_covered(cells.left_of(seg.b, seg.a));
+      if (!left && !right) continue;
+      if (!chain_ok_[s]) {
+        if (domain_) verifiable = false;
+        continue;
+      }
       const auto& ch = chains_[s];
-      for (std::size_t j = 0; j + 1 < ch.size(); ++j) push(ch[j], ch[j + 1], 1), push(ch[j + 1], ch[j], 1);
+      for (std::size_t j = 0; j + 1 < ch.size(); ++j) {
+        if (left) push(ch[j], ch[j + 1], 1);
+        if (right) push(ch[j + 1], ch[j], 1);
+      }
     }
     std::sort(dirs.begin(), dirs.end(), [](const Dir& a, const Dir& b) { return a.key < b.key; });
     std::vector<std::int64_t> bad;
@@ -812,16 +1279,42 @@ class Checker {
       if (have[0] != want[0] || have[1] != want[1])
         bad = {static_cast<std::int64_t>(f), id(key_lo(dirs[i].key)), id(key_hi(dirs[i].key))};
     }
-    const double dev = geom.area() > 0 ? std::abs(area - geom.area()) / geom.area()
+    // The area the covering must have: the face's, or for a domain its covered cells'.
+    double want_area = geom.area();
+    bool any = true;
+    if (domain_) {
+      want_area = 0;
+      any = false;
+      for (std::size_t i = 0; i < geom.size(); ++i)
+        if (covered[cells.cell[i]]) want_area += geom.triangle_area(i), any = true;
+      // An uncovered cell must lie outside the region: a point inside it in no tet.
+      std::vector<char> seen(cells.count, 0);
+      for (std::size_t i = 0; i < geom.size(); ++i) {
+        const std::uint32_t cell = cells.cell[i];
+        if (covered[cell] || seen[cell]) continue;
+        seen[cell] = 1;
+        if (in_closed_domain(geom.inner_point(i))) {
+          if (bad.empty()) bad = {static_cast<std::int64_t>(f)};
+        } else {
+          add(c.outside_face_cells, {static_cast<std::int64_t>(f), static_cast<std::int64_t>(cell)}, ex());
+        }
+      }
+    }
+    if (any) {
+      const double dev = want_area > 0 ? std::abs(area - want_area) / want_area
                                        : std::numeric_limits<double>::infinity();
-    c.max_face_area_deviation = std::max(c.max_face_area_deviation, dev);
-    if (bad.empty() && (!verifiable || count == 0 || !(dev <= o_.area_tolerance)))
+      c.max_face_area_deviation = std::max(c.max_face_area_deviation, dev);
+      if (bad.empty() && (!verifiable || count == 0 || !(dev <= o_.area_tolerance)))
+        bad = {static_cast<std::int64_t>(f)};
+    } else if (bad.empty() && count > 0) {
       bad = {static_cast<std::int64_t>(f)};
+    }
     if (!bad.empty()) add(c.uncovered_faces, std::move(bad), ex());
   }
 
   // Mesh edges crossing face f, neither endpoint on it: the edges of the tets that may
-  // meet the face, found by a walk from the tets at the face's vertices.
+  // meet the face, found by a walk from the tets at the mesh vertices on the face (its
+  // vertices, its segments' chains and the vertices found on it from them).
   void find_crossings(Index f, FaceGeometry& geom, const std::vector<std::uint32_t>& on_list,
                       std::vector<std::array<std::uint32_t, 3>>& crossings) {
     std::vector<std::uint32_t> stack;
@@ -891,13 +1384,26 @@ class Checker {
   const std::size_t nv_, nt_;
   double tol_ = 0;
   CheckReport r_;
+  bool domain_ = false;                   // the statement of (a): a domain, not the hull
 
   std::vector<char> good_;                // tet is right-handed
   std::vector<std::uint32_t> mesh_input_;  // mesh vertex -> PLC vertex with its coordinates
   std::vector<std::uint32_t> plc_to_mesh_;
+  std::vector<Index> missing_plc_;        // PLC vertices that are no mesh vertex
   std::vector<Tri> tris_;                 // distinct triangles, sorted
   std::vector<std::uint32_t> tri_offset_;  // tris_ by smallest vertex
+  std::vector<Index> tri_face_;           // per triangle: the face it covers in (c), or kNone
+  std::vector<std::uint32_t> face_tri_;   // per tet face (tet * 4 + k): its triangle in tris_
   std::vector<std::uint32_t> boundary_;   // tet * 4 + face of the boundary triangles
+  std::vector<std::uint32_t> boundary_tri_;  // their triangles in tris_
+  std::vector<Tri> out_;                  // the boundary triangles, outward
+  std::vector<std::uint32_t> bcomp_;      // per boundary triangle: its boundary component
+  std::vector<double> bcomp_volume_;      // per boundary component: the volume it encloses (signed)
+  std::vector<std::uint32_t> bcomp_vertex_;  // per boundary component: its smallest vertex
+  std::vector<std::uint32_t> tet_comp_;   // per tet: its component's smallest tet
+  Vec3 mesh_lo_ = Vec3::Zero(), mesh_hi_ = Vec3::Zero();
+  BoxGrid tet_grid_;
+  std::vector<std::array<Vec3, 2>> tet_box_;
   std::vector<std::uint32_t> nb_;         // per tet face: the neighbour's tet * 4 + face
   std::vector<std::uint64_t> edges_;      // distinct edges, sorted keys
   std::vector<std::uint32_t> adj_offset_, adj_;
@@ -934,6 +1440,14 @@ class Json {
   Json& integer(std::int64_t x) {
     prefix();
     out_ += std::to_string(x);
+    need_comma_ = true;
+    return *this;
+  }
+  Json& string(std::string_view v) {  // v holds no character that needs escaping
+    prefix();
+    out_ += '"';
+    out_ += v;
+    out_ += '"';
     need_comma_ = true;
     return *this;
   }
@@ -1047,6 +1561,7 @@ std::string to_json(const CheckReport& r) {
   const auto& a = r.triangulation;
   j.key("triangulation").open('{');
   j.key("passed").boolean(a.passed);
+  j.key("covers").string(a.covers == CoverMode::domain ? "domain" : "hull");
   j.count("inverted_tets", a.inverted_tets);
   j.count("flat_tets", a.flat_tets);
   j.count("overshared_triangles", a.overshared_triangles);
@@ -1064,6 +1579,13 @@ std::string to_json(const CheckReport& r) {
   j.key("cover_count").integer(a.cover_count);
   j.key("volume").number(a.volume);
   j.key("hull_volume").number(a.hull_volume);
+  j.count("pinched_boundary_edges", a.pinched_boundary_edges);
+  j.key("regions").integer(static_cast<std::int64_t>(a.regions));
+  j.count("boundary_off_faces", a.boundary_off_faces);
+  j.count("boundary_overlaps", a.boundary_overlaps);
+  j.key("cavities").integer(static_cast<std::int64_t>(a.cavities));
+  j.count("filled_holes", a.filled_holes);
+  j.count("cavities_without_holes", a.cavities_without_holes);
   j.close('}');
 
   j.key("delaunay").open('{');
@@ -1071,6 +1593,10 @@ std::string to_json(const CheckReport& r) {
   j.count("violations", r.delaunay.violations);
   j.count("cospherical", r.delaunay.cospherical);
   j.key("max_violation_depth").number(r.delaunay.max_violation_depth);
+  j.key("spheres_tested").boolean(r.delaunay.spheres_tested);
+  j.count("sphere_violations", r.delaunay.sphere_violations);
+  j.count("sphere_cospherical", r.delaunay.sphere_cospherical);
+  j.key("max_sphere_violation_depth").number(r.delaunay.max_sphere_violation_depth);
   j.close('}');
 
   const auto& c = r.conformity;
@@ -1086,6 +1612,9 @@ std::string to_json(const CheckReport& r) {
   j.key("segment_edges").integer(static_cast<std::int64_t>(c.segment_edges));
   j.key("face_triangles").integer(static_cast<std::int64_t>(c.face_triangles));
   j.key("max_face_area_deviation").number(c.max_face_area_deviation);
+  j.count("outside_vertices", c.outside_vertices);
+  j.count("outside_segments", c.outside_segments);
+  j.count("outside_face_cells", c.outside_face_cells);
   j.close('}');
 
   const auto& q = r.quality;
@@ -1124,24 +1653,45 @@ std::string summary(const CheckReport& r) {
   s += "input: " + n(r.num_plc_vertices) + " vertices, " + n(r.num_plc_segments) + " segments, " +
        n(r.num_plc_faces) + " faces; tolerance " + fmt(r.tolerance) + "\n";
 
-  s += std::string("(a) triangulation of the convex hull: ") + (a.passed ? "ok" : "FAILED") +
-       " (volume " + fmt(a.volume) + ", enclosed by the boundary " + fmt(a.hull_volume) + ")\n";
+  const bool domain = a.covers == CoverMode::domain;
+  if (domain)
+    s += std::string("(a) triangulation of a domain bounded by input faces: ") + (a.passed ? "ok" : "FAILED") +
+         " (volume " + fmt(a.volume) + " in " + n(a.tet_components) + " components, " + n(a.regions) +
+         " regions, " + n(a.boundary_components) + " boundary components, " + n(a.cavities) + " cavities)\n";
+  else
+    s += std::string("(a) triangulation of the convex hull: ") + (a.passed ? "ok" : "FAILED") +
+         " (volume " + fmt(a.volume) + ", enclosed by the boundary " + fmt(a.hull_volume) + ")\n";
   line_if(s, a.inverted_tets, "inverted tets");
   line_if(s, a.flat_tets, "flat tets");
   line_if(s, a.overshared_triangles, "triangles in three or more tets");
   line_if(s, a.same_side_triangles, "triangles whose two tets overlap");
-  line_if(s, a.open_boundary_edges, "boundary edges not closed (open or non-manifold)");
-  line_if(s, a.nonmanifold_boundary_vertices, "boundary vertices whose triangles are not one disk");
-  line_if(s, a.reflex_boundary_edges, "reflex boundary edges (boundary not convex)");
-  line_if(s, a.nonconvex_boundary_vertices, "non-convex boundary vertices (vertex, neighbour beyond)");
-  if (a.rounded_dents.count > 0)
+  if (domain) {
+    if (a.open_boundary_edges.count > a.pinched_boundary_edges.count)
+      s += "    " + n(a.open_boundary_edges.count - a.pinched_boundary_edges.count) +
+           " boundary edges not closed (not as often one way round as the other; first non-manifold edges" +
+           list_ids(a.open_boundary_edges.first) + ")\n";
+    if (a.pinched_boundary_edges.count > 0 || a.nonmanifold_boundary_vertices.count > 0)
+      s += "    note: the boundary is pinched at " + n(a.pinched_boundary_edges.count) + " edges" +
+           list_ids(a.pinched_boundary_edges.first) + " and " + n(a.nonmanifold_boundary_vertices.count) +
+           " vertices" + list_ids(a.nonmanifold_boundary_vertices.first) + " (parts of the domain touch there)\n";
+    line_if(s, a.boundary_off_faces, "boundary triangles on no input face");
+    line_if(s, a.boundary_overlaps, "boundary triangles met by another tet (triangle, tet)");
+    line_if(s, a.filled_holes, "hole points of the input inside a tet (hole)");
+    line_if(s, a.cavities_without_holes, "cavities holding no hole point of the input (a vertex of the cavity)");
+  } else {
+    line_if(s, a.open_boundary_edges, "boundary edges not closed (open or non-manifold)");
+    line_if(s, a.nonmanifold_boundary_vertices, "boundary vertices whose triangles are not one disk");
+    line_if(s, a.reflex_boundary_edges, "reflex boundary edges (boundary not convex)");
+    line_if(s, a.nonconvex_boundary_vertices, "non-convex boundary vertices (vertex, neighbour beyond)");
+  }
+  if (!domain && a.rounded_dents.count > 0)
     s += "    note: " + n(a.rounded_dents.count) +
          " inward bends within the tolerance at Steiner points accepted as rounding" +
          list_ids(a.rounded_dents.first) + "\n";
   line_if(s, a.unused_vertices, "unused vertices");
   line_if(s, a.duplicate_vertices, "duplicate vertices");
-  if (a.tet_components != 1 && r.num_tets > 0) s += "    " + n(a.tet_components) + " face-connected components of tets\n";
-  if (a.boundary_components != 1 && r.num_tets > 0) s += "    " + n(a.boundary_components) + " boundary components\n";
+  if (!domain && a.tet_components != 1 && r.num_tets > 0) s += "    " + n(a.tet_components) + " face-connected components of tets\n";
+  if (!domain && a.boundary_components != 1 && r.num_tets > 0) s += "    " + n(a.boundary_components) + " boundary components\n";
   if (a.cover_count != 1 && r.num_tets > 0)
     s += a.cover_count < 0 ? "    no generic test point found\n"
                            : "    a generic point is covered by " + std::to_string(a.cover_count) + " tets\n";
@@ -1155,6 +1705,12 @@ std::string summary(const CheckReport& r) {
        (d.violations.count > 0 ? ", deepest violation " + fmt(d.max_violation_depth) + " of the radius" : "") +
        ")\n";
   line_if(s, d.violations, "violations (tet, neighbour, its vertex inside the sphere)");
+  if (d.spheres_tested) {
+    s += "    every tet's circumsphere against every vertex: " + n(d.sphere_violations.count) +
+         " vertices inside, " + n(d.sphere_cospherical.count) + " on the sphere" +
+         (d.sphere_violations.count > 0 ? ", deepest " + fmt(d.max_sphere_violation_depth) + " of the radius" : "") + "\n";
+    line_if(s, d.sphere_violations, "vertices inside a tet's circumsphere (tet, vertex)");
+  }
 
   s += std::string("(c) conformity to the input: ") + (c.passed ? "ok" : "FAILED") + " (" +
        n(r.num_plc_segments - c.broken_segments.count) + "/" + n(r.num_plc_segments) +
@@ -1169,6 +1725,11 @@ std::string summary(const CheckReport& r) {
   line_if(s, c.flat_tets_on_faces, "tets lying flat in a face, all four vertices on it (tet, face)");
   line_if(s, c.unlisted_faces, "listed boundary triangles that are no mesh triangle");
   line_if(s, c.unlisted_edges, "listed subsegments that are no mesh edge");
+  if (c.outside_vertices.count + c.outside_segments.count + c.outside_face_cells.count > 0)
+    s += "    note: outside the domain (not required): " + n(c.outside_vertices.count) + " vertices" +
+         list_ids(c.outside_vertices.first) + ", " + n(c.outside_segments.count) + " segments" +
+         list_ids(c.outside_segments.first) + ", " + n(c.outside_face_cells.count) + " face cells" +
+         list_ids(c.outside_face_cells.first) + "\n";
 
   s += "(d) quality: worst radius-edge ratio " + fmt(q.worst_ratio) + " (tet " +
        std::to_string(q.worst_ratio_tet) + "), " + n(q.above_kappa.count) + " tets above " +
