@@ -1,6 +1,8 @@
 // `sharpmesh check INPUT PREFIX`: validates a mesh from its files alone against its input
-// (io/mesh_check.hpp; docs/check.md). Exit 0 when the mesh triangulates the convex hull,
-// is Delaunay and conforms to the input; 1 when not; 2 when a file cannot be read.
+// (io/mesh_check.hpp; docs/check.md). Exit 0 when the mesh triangulates the convex hull
+// or a domain bounded by input faces (--hull, --domain; by default whichever the boundary
+// calls for), is Delaunay and conforms to the input; 1 when not; 2 when a file cannot be
+// read.
 #include "sharpmesh/io/mesh_check.hpp"
 #include "sharpmesh/io/read_input.hpp"
 #include "sharpmesh/io/read_tetgen_mesh.hpp"
@@ -23,6 +25,8 @@ struct CheckCommandOptions {
   double tolerance = CheckOptions{}.relative_tolerance;
   bool json = false;
   bool no_merge_coplanar = false;
+  bool hull = false, domain = false;  // the statement of (a); neither: automatic
+  bool empty_spheres = false;
 };
 
 // PREFIX may also be given as one of its files (PREFIX.node, PREFIX.ele, ...).
@@ -53,6 +57,8 @@ int run_check(const CheckCommandOptions& o, const Context& context) {
   options.kappa = o.kappa;
   options.relative_tolerance = o.tolerance;
   options.id_base = files.index_base;
+  options.covers = o.hull ? CoverMode::hull : o.domain ? CoverMode::domain : CoverMode::automatic;
+  options.empty_spheres_in_hull = o.empty_spheres;
   const CheckReport report = check_mesh(plc, files.mesh, options);
   if (o.json) {
     print_result(context, to_json(report));
@@ -71,8 +77,8 @@ void add_check_command(CLI::App& app, Context& context) {
   CLI::App* sub = app.add_subcommand(
       "check",
       "Validate a mesh (PREFIX.node/.ele, TetGen format) against its input: a triangulation of "
-      "the convex hull, Delaunay, conforming to every input vertex, segment and face; quality "
-      "histograms. Exit 0 valid, 1 invalid, 2 unreadable");
+      "the convex hull or of a domain bounded by the input's faces, Delaunay, conforming to every "
+      "input vertex, segment and face; quality histograms. Exit 0 valid, 1 invalid, 2 unreadable");
   sub->add_option("input", options->input, "The input the mesh was made from (.poly, .off, ...)")
       ->required();
   sub->add_option("prefix", options->prefix,
@@ -87,6 +93,16 @@ void add_check_command(CLI::App& app, Context& context) {
                   "of the input (max of its bounding box diagonal and largest coordinate)")
       ->check(finite_number(0, HUGE_VAL, false, "a non-negative number"))
       ->capture_default_str();
+  auto* hull = sub->add_flag("--hull", options->hull,
+                             "Prove that the tets triangulate the convex hull of their vertices "
+                             "(default: when the boundary is one convex surface)");
+  sub->add_flag("--domain", options->domain,
+                "Prove that the tets triangulate a domain bounded by the input's faces, without "
+                "its holes (default: when the boundary is not one convex surface)")
+      ->excludes(hull);
+  sub->add_flag("--empty-spheres", options->empty_spheres,
+                "Test every tet's circumsphere against every vertex for the hull too (always done "
+                "for a domain)");
   sub->add_flag("--json", options->json, "Print the report as one line of JSON");
   sub->add_flag("--no-merge-coplanar", options->no_merge_coplanar,
                 "Surface meshes (.off, .stl, ...): keep every triangle as its own face");
