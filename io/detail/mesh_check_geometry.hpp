@@ -138,9 +138,9 @@ inline int tet_side(const TetCorners& t, const double* x) {
 }
 
 // A uniform grid of cells over a box, each cell listing the items whose (closed) boxes
-// meet it. Rounded coordinates only choose cells; every cell an item's box meets is
-// listed (cells are closed, and a coordinate on a cell wall lists both), so a query box
-// visits every item whose box meets it.
+// reach it. Rounded coordinates only choose cells, monotonically, so a query box visits
+// every item whose box meets it (items whose boxes reach outside the grid's box are
+// clamped to its border cells, as are queries); a point item is listed in one cell.
 class BoxGrid {
  public:
   // About `target_cells` cells over [lo, hi] (at least one; at most 2^24).
@@ -203,10 +203,9 @@ class BoxGrid {
   std::size_t index(int x, int y, int z) const {
     return (static_cast<std::size_t>(z) * n_[1] + y) * n_[0] + x;
   }
-  // Cell ranges [x0, x1, y0, y1, z0, z1] of a box, clamped to the grid. Each end is moved
-  // out by a relative 1e-9 of a cell, so that the rounding of (x - lo) / w never drops a
-  // cell the box meets: items and queries use the same ranges, and two boxes that meet
-  // share a cell.
+  // Cell ranges [x0, x1, y0, y1, z0, z1] of a box, clamped to the grid. The rounded cell
+  // coordinate floor((x - lo) / w) is monotone in x, so a point of two boxes lies in a
+  // cell of both ranges: two boxes that meet share a cell, and a point is listed once.
   std::array<int, 6> range(const Vec3& lo, const Vec3& hi) const {
     std::array<int, 6> r{};
     for (int k = 0; k < 3; ++k) {
@@ -215,9 +214,8 @@ class BoxGrid {
         if (!(c > 0)) return 0;  // also NaN
         return c >= n_[k] - 1 ? n_[k] - 1 : static_cast<int>(c);
       };
-      const double g = 1e-9 * w_[k];
-      r[2 * k] = cell(lo[k] - g);
-      r[2 * k + 1] = cell(hi[k] + g);
+      r[2 * k] = cell(lo[k]);
+      r[2 * k + 1] = cell(hi[k]);
     }
     return r;
   }

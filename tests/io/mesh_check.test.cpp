@@ -1,9 +1,14 @@
 // The independent mesh checker (io/mesh_check.hpp): valid meshes pass (a Freudenthal-Kuhn
 // grid, TetGen's own output), and every deliberate corruption is caught by the check it
 // breaks - swapped coordinates, dropped tets, a 2-3 flip that breaks Delaunay, a Steiner
-// point moved off its face, a missing vertex, a broken segment chain.
+// point moved off its face, a missing vertex, a broken segment chain. Domain meshes (an
+// L-shaped prism, a cube with a cubic hole) pass as domains, and their corruptions (a tet
+// removed, duplicated, reflected, kept outside; a vertex inside a sphere across the
+// notch; a hole filled or left without its hole point) are caught; the exact tests and
+// the grid the domain checks use are tested on their own.
 #include "sharpmesh/io/mesh_check.hpp"
 
+#include "sharpmesh/io/detail/mesh_check_geometry.hpp"
 #include "sharpmesh/io/read_input.hpp"
 #include "sharpmesh/io/read_tetgen_mesh.hpp"
 #include "sharpmesh/modules/plc.hpp"
@@ -18,13 +23,18 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
 
 using namespace sharpmesh;
+using check_test::centroid;
 using check_test::grid_id;
+using check_test::keep_tets;
 using check_test::kuhn_grid;
+using check_test::kuhn_lshape;
+using check_test::kuhn_nested_hole;
 
 namespace {
 
@@ -484,5 +494,446 @@ TEST_CASE("TetGen's own output (tetgen -pq, -pqa): (a) and (c) pass"
     MESSAGE(name << ": " << r.num_tets << " tets, "
                     << r.delaunay.violations.count << " non-Delaunay, "
                     << r.delaunay.cospherical.count << " cospherical");
+  }
+}
+
+// ---- domain meshes ----
+
+namespace {
+
+// A Plc (without the box) from .poly text, through the reader.
+Plc plc_from_poly(const std::string& text, const std::string& name) {
+  const auto path = sharpmesh::test::scratch_dir() / (name + ".poly");
+  {
+    std::ofstream out(path);
+    out << text;
+  }
+  return build(read_input(path.string()));
+}
+
+CheckReport check_as(const Plc& plc, const TetMesh& m, CoverMode mode) {
+  CheckOptions o;
+  o.covers = mode;
+  return check_mesh(plc, m, o);
+}
+
+// The ids of a tet's boundary triangles in m (those in no other tet).
+std::vector<std::array<std::uint32_t, 3>> boundary_faces(const TetMesh& m, std::size_t t) {
+  std::vector<std::array<std::uint32_t, 3>> out;
+  const auto& v = m.tets[t];
+  for (int k = 0; k < 4; ++k) {
+    std::array<std::uint32_t, 3> f{};
+    for (int i = 0, j = 0; i < 4; ++i)
+      if (i != k) f[j++] = v[i];
+    std::sort(f.begin(), f.end());
+    bool shared = false;
+    for (std::size_t u = 0; u < m.tets.size() && !shared; ++u) {
+      if (u == t) continue;
+      shared = std::all_of(f.begin(), f.end(), [&](auto x) {
+        return std::count(m.tets[u].begin(), m.tets[u].end(), x) == 1;
+      });
+    }
+    if (!shared) out.push_back(f);
+  }
+  return out;
+}
+
+// Right-handed order of four corners.
+std::array<std::uint32_t, 4> right_handed(const TetMesh& m, std::array<std::uint32_t, 4> t) {
+  const auto& p = m.points;
+  if ((p[t[1]] - p[t[0]]).dot((p[t[2]] - p[t[0]]).cross(p[t[3]] - p[t[0]])) < 0) std::swap(t[2], t[3]);
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("(a) exact tests of the domain checks: segment and triangle against an open tet, coplanar overlap") {
+  using namespace sharpmesh::detail::check;
+  const double a[3] = {0, 0, 0}, b[3] = {1, 0, 0}, c[3] = {0, 1, 0}, d[3] = {0, 0, 1};
+  const TetCorners t = {a, b, c, d};  // right-handed
+  REQUIRE(orient3d(a, b, c, d) == Sign::negative);
+  const auto seg = [&](std::array<double, 3> u, std::array<double, 3> w) {
+    return segment_meets_open_tet(u.data(), w.data(), t);
+  };
+  CHECK(seg({0.1, 0.1, 0.1}, {5, 5, 5}));       // from inside
+  CHECK(seg({-1, 0.2, 0.2}, {2, 0.2, 0.2}));     // through
+  CHECK(seg({0.5, 0.5, -1}, {0, 0, 2}));         // in through the face a b c
+  CHECK_FALSE(seg({0, 0, 0}, {1, 0, 0}));        // an edge of the tet
+  CHECK_FALSE(seg({-1, 0, 0}, {2, 0, 0}));       // along an edge's line
+  CHECK_FALSE(seg({0.5, 0.5, 0}, {0, 0, 1}));    // in the face b c d
+  CHECK_FALSE(seg({1, 1, 1}, {2, 2, 2}));        // beyond the face b c d
+  CHECK_FALSE(seg({0.2, 0.2, 0}, {0.4, 0.1, 0}));  // in the face a b c
+  CHECK_FALSE(seg({0.5, -1, 0.5}, {0.5, 1, -0.5}));  // touches the edge a b only
+  // Through two opposite edges' interiors: a b (0.5, 0, 0) and c d (0, 0.5, 0.5), it
+  // crosses no open face but the open tet.
+  CHECK(seg({0.75, -0.25, -0.25}, {-0.25, 0.75, 0.75}));
+  const auto tri = [&](std::array<double, 3> p, std::array<double, 3> q, std::array<double, 3> r) {
+    return triangle_meets_open_tet(p.data(), q.data(), r.data(), t);
+  };
+  CHECK(tri({-1, -1, 0.2}, {3, -1, 0.2}, {-1, 3, 0.2}));   // the tet's cross-section lies inside it
+  CHECK_FALSE(tri({0, 0, 0}, {1, 0, 0}, {0, -1, 0}));     // a neighbour across the edge a b
+  CHECK_FALSE(tri({0, 0, 0}, {1, 0, 0}, {0, 1, 0}));      // the tet's own face
+  CHECK_FALSE(tri({1, 0, 0}, {0, 1, 0}, {0, 0, 1}));      // the face b c d
+  CHECK(tri({0.1, 0.1, 0.1}, {5, 0, 0}, {0, 5, 0}));      // a vertex inside
+  CHECK_FALSE(tri({2, 2, 2}, {3, 2, 2}, {2, 3, 2}));
+  const auto overlap = [](std::array<double, 3> p, std::array<double, 3> q, std::array<double, 3> r,
+                          std::array<double, 3> x, std::array<double, 3> y, std::array<double, 3> z) {
+    return coplanar_triangles_overlap(p.data(), q.data(), r.data(), x.data(), y.data(), z.data());
+  };
+  CHECK(overlap({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.2, 0.2, 0}, {2, 0.2, 0}, {0.2, 2, 0}));
+  CHECK_FALSE(overlap({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}));  // share an edge
+  CHECK_FALSE(overlap({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {2, 0, 0}, {1, 1, 0}));  // share a vertex
+  CHECK(overlap({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 0}, {0, 1, 0}, {1, 0, 0}));        // the same, flipped
+  CHECK(overlap({0, 0, 0}, {0, 0, 1}, {0, 1, 0}, {0, 0.1, 0.1}, {0, 0.2, 0.1}, {0, 0.1, 0.2}));  // x = 0, nested
+  CHECK_FALSE(overlap({0, 0, 0}, {0, 0, 1}, {0, 1, 0}, {0, 1, 1}, {0, 2, 1}, {0, 1, 2}));
+  // The Minkowski case: a wide flat triangle below a vertex, separated by its own edge.
+  CHECK_FALSE(overlap({0, 0, 0}, {-1, 1, 0}, {1, 1, 0}, {-10, -1, 0}, {0, -2, 0}, {10, -1, 0}));
+}
+
+TEST_CASE("(a) BoxGrid lists every item whose box meets a query box") {
+  using namespace sharpmesh::detail::check;
+  std::mt19937 rng(7);
+  const auto u = [&] { return static_cast<double>(rng() % 100000) / 1000; };
+  std::vector<std::array<Vec3, 2>> boxes;
+  for (int i = 0; i < 500; ++i) {
+    Vec3 lo(u(), u(), u());
+    Vec3 hi = lo + Vec3(u(), u(), u()) / 20;
+    if (i % 5 == 0) hi = lo;  // points
+    boxes.push_back({lo, hi});
+  }
+  BoxGrid grid;
+  grid.init(Vec3::Zero(), Vec3::Constant(105), 100);
+  grid.fill(boxes.size(), [&](std::size_t i) { return std::pair{boxes[i][0], boxes[i][1]}; });
+  for (int q = 0; q < 200; ++q) {
+    const Vec3 lo(u(), u(), u());
+    const Vec3 hi = q % 3 == 0 ? lo : Vec3(lo + Vec3(u(), u(), u()) / 10);
+    std::vector<std::uint32_t> found;
+    grid.visit(lo, hi, [&](std::uint32_t i) {
+      found.push_back(i);
+      return false;
+    });
+    std::sort(found.begin(), found.end());
+    for (std::uint32_t i = 0; i < boxes.size(); ++i) {
+      const bool meets = !((boxes[i][1].array() < lo.array()).any() || (boxes[i][0].array() > hi.array()).any());
+      if (meets) CHECK(std::binary_search(found.begin(), found.end(), i));
+    }
+  }
+  // Queries outside the grid's box clamp to its border cells.
+  std::size_t n = 0;
+  grid.visit(Vec3::Constant(-1e300), Vec3::Constant(1e300), [&](std::uint32_t) { return ++n, false; });
+  CHECK(n == grid.num_entries());
+}
+
+TEST_CASE("(a, domain) a Kuhn L-shaped prism passes as a domain (automatically), not as a hull") {
+  const Plc plc = plc_from_poly(check_test::lshape_poly(4), "lshape4");
+  const TetMesh m = kuhn_lshape(4);
+  CHECK(m.tets.size() == 384 - 96);
+  const CheckReport r = check_mesh(plc, m);
+  INFO(summary(r));
+  CHECK(r.valid());
+  CHECK(r.triangulation.covers == CoverMode::domain);
+  CHECK(r.triangulation.reflex_boundary_edges.count > 0);  // not a failure for a domain
+  CHECK(r.triangulation.boundary_off_faces.count == 0);
+  CHECK(r.triangulation.boundary_overlaps.count == 0);
+  CHECK(r.triangulation.cover_count == 1);
+  CHECK(r.triangulation.tet_components == 1);
+  CHECK(r.triangulation.regions == 1);
+  CHECK(r.triangulation.cavities == 0);
+  CHECK(r.triangulation.volume == doctest::Approx(48));
+  CHECK(r.delaunay.spheres_tested);
+  CHECK(r.delaunay.sphere_violations.count == 0);
+  CHECK(r.delaunay.sphere_cospherical.count > 0);  // the cells' corners
+  CHECK(r.conformity.passed);
+  CHECK(r.conformity.face_triangles == r.num_boundary_triangles);
+  const std::string j = to_json(r);
+  CHECK(j.find("\"triangulation\":{\"passed\":true,\"covers\":\"domain\"") != std::string::npos);
+  CHECK(j.find("\"spheres_tested\":true") != std::string::npos);
+
+  const CheckReport hull = check_as(plc, m, CoverMode::hull);
+  CHECK(hull.triangulation.covers == CoverMode::hull);
+  CHECK_FALSE(hull.triangulation.passed);
+  CHECK(hull.triangulation.reflex_boundary_edges.count > 0);
+  CHECK_FALSE(hull.delaunay.spheres_tested);
+  // The cube's Kuhn grid: a hull automatically, and a domain when asked.
+  const Plc cube = build(cube_input(4));
+  CHECK(check_mesh(cube, kuhn_grid(4)).triangulation.covers == CoverMode::hull);
+  const CheckReport as_domain = check_as(cube, kuhn_grid(4), CoverMode::domain);
+  INFO(summary(as_domain));
+  CHECK(as_domain.valid());
+  CHECK(as_domain.triangulation.covers == CoverMode::domain);
+}
+
+TEST_CASE("(a, domain) broken L-shapes fail with the right offender") {
+  const Plc plc = plc_from_poly(check_test::lshape_poly(6), "lshape6");
+  const TetMesh base = kuhn_lshape(6);
+  REQUIRE(check_mesh(plc, base).valid());
+  SUBCASE("a tet removed from the middle: a cavity bounded by no face") {
+    const auto inner = std::find_if(base.tets.begin(), base.tets.end(), [&](const auto& t) {
+      return std::all_of(t.begin(), t.end(), [&](auto v) {
+        const auto& p = base.points[v];
+        return p.minCoeff() > 0 && p.maxCoeff() < 6 && (p.x() < 3 || p.y() < 3) && !(p.x() == 3 && p.y() >= 3) &&
+               !(p.y() == 3 && p.x() >= 3);
+      });
+    });
+    REQUIRE(inner != base.tets.end());
+    TetMesh m = base;
+    const auto removed = *inner;
+    m.tets.erase(m.tets.begin() + (inner - base.tets.begin()));
+    const CheckReport r = check_mesh(plc, m);
+    INFO(summary(r));
+    CHECK(r.triangulation.covers == CoverMode::domain);
+    CHECK_FALSE(r.triangulation.passed);
+    CHECK(r.triangulation.boundary_off_faces.count == 4);
+    for (const auto& f : r.triangulation.boundary_off_faces.first)
+      for (auto v : f) CHECK(std::count(removed.begin(), removed.end(), static_cast<std::uint32_t>(v)) == 1);
+    CHECK(r.triangulation.boundary_components == 2);
+    CHECK(r.triangulation.cavities == 1);
+    CHECK(r.triangulation.cavities_without_holes.count == 1);
+    CHECK(r.triangulation.boundary_overlaps.count == 0);
+    CHECK(r.conformity.passed);
+  }
+  SUBCASE("a tet duplicated") {
+    TetMesh m = base;
+    m.tets.push_back(m.tets[40]);
+    const CheckReport r = check_mesh(plc, m);
+    INFO(summary(r));
+    CHECK_FALSE(r.triangulation.passed);
+    CHECK(r.triangulation.overshared_triangles.count + r.triangulation.same_side_triangles.count == 4);
+  }
+  SUBCASE("a boundary tet reflected across its boundary triangle (the triangle flipped)") {
+    // The first tet with a triangle on the bottom z = 0: its far vertex mirrored below.
+    std::size_t t = 0;
+    std::array<std::uint32_t, 3> f{};
+    for (; t < base.tets.size(); ++t) {
+      const auto bf = boundary_faces(base, t);
+      const auto it = std::find_if(bf.begin(), bf.end(), [&](const auto& g) {
+        return std::all_of(g.begin(), g.end(), [&](auto v) { return base.points[v].z() == 0; });
+      });
+      if (it != bf.end()) {
+        f = *it;
+        break;
+      }
+    }
+    REQUIRE(t < base.tets.size());
+    TetMesh m = base;
+    std::uint32_t far = 0;
+    for (auto v : m.tets[t])
+      if (std::count(f.begin(), f.end(), v) == 0) far = v;
+    m.points.push_back({m.points[far].x(), m.points[far].y(), -m.points[far].z()});
+    m.tets[t] = right_handed(m, {f[0], f[1], f[2], static_cast<std::uint32_t>(m.points.size() - 1)});
+    const CheckReport r = check_mesh(plc, m);
+    INFO(summary(r));
+    CHECK(r.triangulation.covers == CoverMode::domain);
+    CHECK_FALSE(r.triangulation.passed);
+    CHECK(r.triangulation.inverted_tets.count == 0);
+    // The reflected tet's other three triangles, and the original's left open.
+    CHECK(r.triangulation.boundary_off_faces.count >= 4);
+    CHECK(r.triangulation.boundary_overlaps.count == 0);
+  }
+  SUBCASE("an exterior tet kept: one of the notch's, against the L") {
+    const TetMesh full = kuhn_grid(6);
+    bool added = false;
+    const TetMesh m = keep_tets(full, [&](const TetMesh& g, const auto& t) {
+      const auto c = centroid(g, t);
+      if (c.x() < 3 || c.y() < 3) return true;
+      // a notch tet with a triangle on y = 3, x in [3, 4], z in [0, 1]
+      const int on = static_cast<int>(std::count_if(t.begin(), t.end(), [&](auto v) { return g.points[v].y() == 3; }));
+      if (!added && on == 3 && c.x() < 4 && c.z() < 1) return added = true;
+      return false;
+    });
+    REQUIRE(added);
+    const CheckReport r = check_mesh(plc, m);
+    INFO(summary(r));
+    CHECK(r.triangulation.covers == CoverMode::domain);
+    CHECK_FALSE(r.triangulation.passed);
+    CHECK(r.triangulation.boundary_off_faces.count == 3);
+    CHECK(r.triangulation.regions == 2);  // its triangle on y = 3 lies on a face: a region of its own
+  }
+}
+
+TEST_CASE("(b, domain) a vertex inside the circumspheres of tets across the notch: not Delaunay, (a) and (c) hold") {
+  // The cells of the arm x in [2, 4], y in [0, 2] next to the reflex edge x = y = 2 have
+  // spheres reaching beyond the notch into the other arm: a point (1.95, 2.1, 1.5) of the
+  // cell [1,2] x [2,3] x [1,2] lies in the sphere of the cell [2,3] x [1,2] x [1,2]. Local
+  // Delaunay across interior triangles cannot see it (the notch is not meshed).
+  const Plc plc = plc_from_poly(check_test::lshape_poly(4), "lshape4");
+  TetMesh m = kuhn_lshape(4);
+  const std::uint32_t xi = check_test::insert_vertex(m, Vec3(1.95, 2.1, 1.5));
+  REQUIRE(xi == m.points.size() - 1);
+  CheckOptions all;
+  all.max_examples = 1000;
+  const CheckReport r = check_mesh(plc, m, all);
+  INFO(summary(r));
+  CHECK(r.triangulation.covers == CoverMode::domain);
+  CHECK(r.triangulation.passed);
+  CHECK(r.conformity.passed);
+  CHECK_FALSE(r.delaunay.passed);
+  CHECK(r.delaunay.sphere_violations.count > 0);
+  bool across = false;  // a tet of the arm x >= 2 with the new vertex in its sphere
+  for (const auto& v : r.delaunay.sphere_violations.first)
+    if (v[1] == xi && centroid(m, m.tets[static_cast<std::size_t>(v[0])]).x() > 2) across = true;
+  CHECK(across);
+  CHECK(r.delaunay.max_sphere_violation_depth > 0);
+}
+
+TEST_CASE("(a, domain) two triangulations of one cube on top of each other: boundary overlaps") {
+  // kuhn_grid(4) and kuhn_grid(2) scaled by 2 on the same vertices: every boundary
+  // triangle lies on a face of the cube, each layer's triangles tile it, but the tets
+  // cover the cube twice.
+  TetMesh m = kuhn_grid(4);
+  const TetMesh coarse = kuhn_grid(2);
+  for (const auto& t : coarse.tets) {
+    std::array<std::uint32_t, 4> u{};
+    for (int k = 0; k < 4; ++k) {
+      const Vec3 p = 2 * coarse.points[t[k]];
+      u[k] = grid_id(4, static_cast<int>(p.x()), static_cast<int>(p.y()), static_cast<int>(p.z()));
+    }
+    m.tets.push_back(u);
+  }
+  const Plc plc = build(cube_input(4));
+  const CheckReport r = check_as(plc, m, CoverMode::domain);
+  INFO(summary(r));
+  CHECK_FALSE(r.triangulation.passed);
+  CHECK(r.triangulation.boundary_off_faces.count == 0);
+  CHECK(r.triangulation.boundary_overlaps.count > 0);
+  CHECK(r.triangulation.cover_count == 2);
+  CHECK_FALSE(r.conformity.passed);  // each face covered twice
+  CHECK_FALSE(check_mesh(plc, m).triangulation.passed);  // as a hull: two components
+}
+
+TEST_CASE("(a, domain) a cube with a cubic hole: the hole point explains the cavity; filled, it is caught") {
+  const Plc holed = plc_from_poly(check_test::nested_cubes_poly(4, true), "nested_hole4");
+  const Plc plain = plc_from_poly(check_test::nested_cubes_poly(4, false), "nested4");
+  const TetMesh m = kuhn_nested_hole(4);
+  CHECK(m.tets.size() == 384 - 48);
+  const CheckReport r = check_mesh(holed, m);
+  INFO(summary(r));
+  CHECK(r.valid());
+  CHECK(r.triangulation.covers == CoverMode::domain);
+  CHECK(r.triangulation.boundary_components == 2);
+  CHECK(r.triangulation.cavities == 1);
+  CHECK(r.triangulation.cavities_without_holes.count == 0);
+  CHECK(r.triangulation.volume == doctest::Approx(56));
+  // Without a hole point the inner cube is a region of the domain, left out.
+  const CheckReport no_hole = check_mesh(plain, m);
+  CHECK_FALSE(no_hole.triangulation.passed);
+  CHECK(no_hole.triangulation.cavities_without_holes.count == 1);
+  CHECK(no_hole.conformity.passed);
+  // The hole filled: a hull automatically (it says nothing about holes), not a domain.
+  const TetMesh full = kuhn_grid(4);
+  CHECK(check_mesh(holed, full).valid());
+  const CheckReport filled = check_as(holed, full, CoverMode::domain);
+  CHECK_FALSE(filled.triangulation.passed);
+  CHECK(filled.triangulation.filled_holes.count == 1);
+  CHECK(has_example(filled.triangulation.filled_holes, {0}));
+  CHECK(filled.triangulation.regions == 2);
+  // Both regions of the plain input meshed: a domain too.
+  CHECK(check_as(plain, full, CoverMode::domain).valid());
+}
+
+TEST_CASE("(c, domain) input features outside the domain are not required, inside they are") {
+  // The L-shaped prism with a square facet, a segment and an isolated point: in the
+  // notch (outside the domain), then inside the L, where the mesh lacks them.
+  const auto path = sharpmesh::test::scratch_dir() / "lshape4_features.poly";
+  {
+    std::ofstream out(path);
+    out << check_test::lshape_poly(4);
+  }
+  const auto with_features = [&](double x0, double y0) {
+    PlcInput in = read_input(path.string());
+    const auto n = static_cast<std::uint32_t>(in.points.size());
+    for (const Vec3& p : {Vec3(x0, y0, 1.5), Vec3(x0 + 0.5, y0, 1.5), Vec3(x0 + 0.5, y0 + 0.5, 1.5),
+                          Vec3(x0, y0 + 0.5, 1.5), Vec3(x0 + 0.2, y0 + 0.2, 2.5), Vec3(x0 + 0.6, y0 + 0.3, 3),
+                          Vec3(x0 + 0.3, y0 + 0.7, 0.5)})
+      in.points.push_back(p);
+    PlcInput::Facet square;
+    square.polygons.push_back({n, n + 1, n + 2, n + 3});
+    in.facets.push_back(square);
+    PlcInput::Segment seg;
+    seg.a = n + 4;
+    seg.b = n + 5;
+    in.segments.push_back(seg);
+    return build(in);  // point n + 6 stands alone
+  };
+  const TetMesh m = kuhn_lshape(4);
+  {
+    const Plc plc = with_features(2.75, 2.75);
+    const CheckReport r = check_mesh(plc, m);
+    INFO(summary(r));
+    CHECK(r.valid());
+    CHECK(r.conformity.outside_vertices.count == 7);
+    CHECK(r.conformity.outside_segments.count == 5);
+    CHECK(r.conformity.outside_face_cells.count == 1);
+    CHECK(has_example(r.conformity.outside_face_cells, {8, 0}));
+    CHECK(r.conformity.missing_vertices.count == 0);
+  }
+  {
+    const Plc plc = with_features(0.75, 0.75);
+    const CheckReport r = check_mesh(plc, m);
+    INFO(summary(r));
+    CHECK(r.triangulation.passed);
+    CHECK_FALSE(r.conformity.passed);
+    CHECK(r.conformity.missing_vertices.count == 7);
+    CHECK(r.conformity.broken_segments.count == 5);
+    CHECK(has_example(r.conformity.uncovered_faces, {8}));  // the square's cell, inside, has no triangles
+    CHECK(r.conformity.outside_vertices.count + r.conformity.outside_segments.count +
+              r.conformity.outside_face_cells.count == 0);
+  }
+}
+
+TEST_CASE("(b) every circumsphere, for the hull too when asked") {
+  TetMesh m;
+  m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.3, 0.3, 1}, {0.3, 0.3, -1}};
+  m.tets = {{3, 4, 0, 1}, {3, 4, 1, 2}, {3, 4, 2, 0}};
+  for (auto& t : m.tets) t = right_handed(m, t);
+  PlcInput in;
+  in.source = "points";
+  in.points = {m.points.begin(), m.points.end()};
+  CheckOptions o;
+  o.empty_spheres_in_hull = true;
+  const CheckReport r = check_mesh(build(in), m, o);
+  CHECK(r.triangulation.covers == CoverMode::hull);
+  CHECK(r.delaunay.spheres_tested);
+  CHECK(r.delaunay.violations.count == 3);
+  CHECK(r.delaunay.sphere_violations.count == 3);
+  const CheckReport k = check_mesh(cube_with_square(), kuhn_grid(kN), o);
+  CHECK(k.valid());
+  CHECK(k.delaunay.sphere_violations.count == 0);
+  CHECK(k.delaunay.sphere_cospherical.count == 384 * 4);  // each cell's other four corners
+}
+
+TEST_CASE("TetGen's -p output of non-convex inputs: (a, domain) and (c) pass"
+          * doctest::test_suite("needs:tetgen")) {
+  struct Case {
+    const char* name;
+    std::string poly;
+    const char* switches;
+  };
+  for (const Case& c : {Case{"lshape", check_test::lshape_poly(4), "-pq"},
+                        Case{"lshape", check_test::lshape_poly(4), "-pqa0.05"},
+                        Case{"nested_hole", check_test::nested_cubes_poly(4, true), "-pq"},
+                        Case{"nested_hole", check_test::nested_cubes_poly(4, true), "-pqO0a0.05"}}) {
+    const std::string name = std::string(c.name) + " tetgen " + c.switches;
+    CAPTURE(name);
+    const auto dir = sharpmesh::test::scratch_dir() / ("tetgen-" + std::string(c.name));
+    std::filesystem::create_directories(dir);
+    {
+      std::ofstream out(dir / (std::string(c.name) + ".poly"));
+      out << c.poly;
+    }
+    const std::string cmd = "cd '" + dir.string() + "' && tetgen " + c.switches + " " + c.name + ".poly >/dev/null 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    const TetgenMesh tg = read_tetgen_mesh((dir / (std::string(c.name) + ".1")).string());
+    const Plc plc = build(read_input((dir / (std::string(c.name) + ".poly")).string()));
+    CheckOptions o;
+    o.id_base = tg.index_base;
+    const CheckReport r = check_mesh(plc, tg.mesh, o);
+    INFO(summary(r));
+    CHECK(r.triangulation.covers == CoverMode::domain);
+    CHECK(r.triangulation.passed);
+    CHECK(r.conformity.passed);
+    CHECK(r.delaunay.spheres_tested);
+    MESSAGE(name << ": " << r.num_tets << " tets, " << r.delaunay.violations.count << " not locally Delaunay, "
+                 << r.delaunay.sphere_violations.count << " vertices in circumspheres");
   }
 }
