@@ -857,7 +857,7 @@ class Checker {
       }
   }
 
-  // The input's volume holes: none strictly inside a tet, and every cavity of the region
+  // The input's volume holes: none in a tet (but on an input face), and every cavity of the region
   // (a boundary component enclosing a negative volume: its tets outside it) holds one,
   // found as the innermost boundary component around the hole point (exact winding
   // numbers by ray casting).
@@ -876,7 +876,15 @@ class Checker {
         add(a.filled_holes, {static_cast<std::int64_t>(k)}, ex());
         continue;
       }
-      if (in == 0) continue;  // on a triangle of the mesh: not judged
+      if (in == 0) {
+        // On a triangle, edge or vertex of the mesh: in the domain unless on an input face
+        // (between a region and the hole, where it decides nothing).
+        bool on_face = false;
+        for (Index f = 0; f < plc_.num_faces() && !on_face; ++f)
+          on_face = FaceGeometry(plc_, f, tol_).contains(p);
+        if (!on_face) add(a.filled_holes, {static_cast<std::int64_t>(k)}, ex());
+        continue;
+      }
       std::vector<int> w;
       if (!winding_numbers(p, w)) continue;
       std::uint32_t inner = kNone;
