@@ -1,6 +1,7 @@
 #include "sharpmesh/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <streambuf>
 #include <system_error>
 #include <vector>
@@ -154,11 +156,25 @@ void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& body) {
   remove_stale_temporaries(path);
   std::string temp_path;
+  // The terminating signals wait while the temporary is created and registered: one
+  // arriving between the two would leave a file remove_temporary_files() does not know.
+  struct BlockedSignals {
+    sigset_t old;
+    BlockedSignals() {
+      sigset_t block;
+      sigemptyset(&block);
+      for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&block, sig);
+      pthread_sigmask(SIG_BLOCK, &block, &old);
+    }
+    ~BlockedSignals() { pthread_sigmask(SIG_SETMASK, &old, nullptr); }
+  };
+  std::optional<BlockedSignals> blocked(std::in_place);
   const int fd = create_temporary(path, temp_path);
   struct Registration {
     int slot;
     ~Registration() { unregister_temporary(slot); }
   } registration{register_temporary(temp_path)};
+  blocked.reset();
   auto discard = [&] {
     ::close(fd);
     ::unlink(temp_path.c_str());
