@@ -126,6 +126,7 @@ ConformityReport check_conformity(const MeshStore& store,
   std::vector<Subsegment> subs;
   const Delaunay3& d3 = store.delaunay();
   for (Index s = 0; s < plc.num_segments(); ++s) {
+    if (!options.box && plc.segment(s).box) continue;
     store.subsegments(s, subs);
     for (const Subsegment& sub : subs) {
       ++r.num_subsegments;
@@ -144,11 +145,16 @@ ConformityReport check_conformity(const MeshStore& store,
       [](const MeshTriangleOnFace& a, const MeshTriangleOnFace& b) { return a.face < b.face; });
   r.num_face_triangles = tris.size();
   const double far = std::max(1.0, (plc.box_hi() - plc.box_lo()).norm());
-  r.num_faces = plc.num_faces();
+  r.num_faces = 0;
   std::size_t begin = 0;
   for (Index f = 0; f < plc.num_faces(); ++f) {
     std::size_t end = begin;
     while (end < tris.size() && tris[end].face == f) ++end;
+    if (!options.box && plc.face(f).box) {
+      begin = end;
+      continue;
+    }
+    ++r.num_faces;
     const ConformityReport::FaceDefect d =
         check_face(store, f, std::span(tris).subspan(begin, end - begin), far,
                    r.face_mesh_triangles_not_in_mesh);

@@ -35,6 +35,9 @@ namespace sharpmesh {
 struct ConformityOptions {
   // Run Delaunay3::is_valid() (exact, O(mesh)).
   bool check_mesh_validity = true;
+  // Check the box's faces and segments too. A mesh of the enclosed domain only
+  // (QualityOptions::skip_exterior) leaves them unrefined: they are not part of it.
+  bool box = true;
   // Relative deviation allowed between a face's area and the summed area of its mesh
   // triangles (both projected on the face's plane). The areas are computed in double
   // precision from coordinates of which the Steiner ones are rounded (relative error

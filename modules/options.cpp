@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
 
 namespace sharpmesh {
 namespace {
@@ -43,9 +44,17 @@ void validate(const MeshOptions& options) {
   if (options.split_parts != 2 && options.split_parts != 4)
     throw InputError("option split_parts must be 2 or 4, got " +
                      std::to_string(options.split_parts));
-  if (!(options.box_margin > 0) || !(options.box_margin <= Plc::Options::kMaxBoxMargin))
-    throw InputError("option box_margin must be a positive number at most " +
-                     number(Plc::Options::kMaxBoxMargin) + ", got " + number(options.box_margin));
+  for (const auto& [name, margin] : {std::pair{"box_margin", options.box_margin},
+                                     std::pair{"domain_box_margin", options.domain_box_margin}})
+    if (!(margin > 0) || !(margin <= Plc::Options::kMaxBoxMargin))
+      throw InputError(std::string("option ") + name + " must be a positive number at most " +
+                       number(Plc::Options::kMaxBoxMargin) + ", got " + number(margin));
+  if (!(options.lean.direct_angle >= 0 && options.lean.direct_angle <= 180))
+    throw InputError("option lean.direct_angle must be an angle in [0, 180] degrees, got " +
+                     number(options.lean.direct_angle));
+  if (!(options.lean.cascade_fraction > 0 && options.lean.cascade_fraction <= 1))
+    throw InputError("option lean.cascade_fraction must be in (0, 1], got " +
+                     number(options.lean.cascade_fraction));
   if (!std::isfinite(options.quality.kappa) || !(options.quality.kappa >= 2))
     throw InputError("option kappa (radius-edge bound) must be a number >= 2, got " +
                      std::to_string(options.quality.kappa));

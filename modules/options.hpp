@@ -85,16 +85,58 @@ struct QualityOptions {
   // paper's termination proof needs kappa > 2; 2 (TetGen's -q default) is accepted, and
   // the vertex limit guards it. Values below 2 are refused.
   double kappa = 2.0;
-  // Refine only tetrahedra inside the input (not in the region connected to the enclosing
-  // box). Set by --drop-exterior.
+  // Refine only the enclosed domain: tetrahedra inside the input (not in the region
+  // connected to the enclosing box, nor in a hole), and leave the box's faces and segments
+  // unrefined (they are not part of the output). Set by the Mesher where the input
+  // encloses volume (stages/mesher.hpp).
   bool skip_exterior = false;
+};
+
+// What the mesh covers (docs/pipeline.md, "The domain").
+enum class Domain : std::uint8_t {
+  automatic,  // the volume the input encloses where it encloses one (modules/enclosure.hpp),
+              // else the whole enclosing box (an open input such as the paper's wheels)
+  box,        // the whole enclosing box, refined everywhere (the paper's output)
+  enclosed,   // the enclosed volume; an input that encloses none is refused before meshing
+};
+
+// How the mesh is made (docs/pipeline.md, "Strategies").
+enum class Strategy : std::uint8_t {
+  lean,   // Step 3 straight after Step 0 where no input angle is small (LeanOptions), the
+          // paper's steps where one is or where that refinement cascades
+  paper,  // the paper's steps 0, 1a, 1b, 2a, 2b, 2c, 3 on every input
+};
+
+// Options of the lean strategy (stages/mesher.hpp).
+struct LeanOptions {
+  // Ruppert's refinement alone (Step 3 right after Step 0: no set-up steps, no collar) is
+  // tried when no input angle (Plc::angles().min_overall(): face-face, segment-segment,
+  // segment-face) is below direct_angle degrees. Its termination is proven without small
+  // angles; near them it may cascade, and then the paper's steps run instead. 45: the
+  // pyramid (48.2 degrees between segments) meshes directly, while inputs at 30 degrees
+  // (real/c22.mesh, the 12-spoke wheel) cascaded in every attempt measured, and an attempt
+  // costs time before the guard stops it (docs/pipeline.md, "Strategies").
+  double direct_angle = 45;
+  // The attempt counts as cascading, and stops, when a point is inserted closer than
+  // cascade_fraction x the input's feature gap (modules/feature_gap.hpp: the smallest
+  // distance between disjoint features, at most twice the smallest local feature size)
+  // to another vertex: Ruppert's refinement of an input without small angles keeps its
+  // points a constant times the local feature size apart. In (0, 1].
+  double cascade_fraction = 1.0 / 32;
 };
 
 // Options of the paper's pipeline (Rand & Walkington, Section 4).
 struct MeshOptions {
   // The enclosing box is the bounding box of the input enlarged on every side by
-  // box_margin times the length of its longest side (Plc::Options::box_margin).
+  // box_margin times the length of its longest side (Plc::Options::box_margin) when the
+  // mesh covers the whole box, by domain_box_margin times it when only the enclosed domain
+  // is refined: the box is then only a container, and far from the input its points and
+  // segments neither encroach on the input's features nor witness their feature size.
   double box_margin = 0.1;
+  double domain_box_margin = 1.0;
+  Domain domain = Domain::automatic;
+  Strategy strategy = Strategy::lean;
+  LeanOptions lean;
   // Step 2a: every subsegment is split into this many equal parts. 4 is the paper's
   // algorithm (Lemma 5); 2 is the practical variant of its Section 5. Only 2 and 4.
   int split_parts = 4;
@@ -108,17 +150,20 @@ struct MeshOptions {
   QualityOptions quality;
   PipelineOptions pipeline;
 
-  // The Plc::Options these options imply (box margin; other fields at their defaults).
-  Plc::Options plc_options() const {
+  // The Plc::Options these options imply (box margin for a mesh of the whole box, or of
+  // the domain only; other fields at their defaults).
+  Plc::Options plc_options(bool domain_only = false) const {
     Plc::Options o;
-    o.box_margin = box_margin;
+    o.box_margin = domain_only ? domain_box_margin : box_margin;
     return o;
   }
 };
 
 // Throws InputError naming the option and its value when an option is out of range
 // (split_parts not 2 or 4, threads < 0 or above kMaxThreads, max_vertices above
-// kMaxVertexLimit, box_margin not positive or above Plc::Options::kMaxBoxMargin,
+// kMaxVertexLimit, box_margin or domain_box_margin not positive or above
+// Plc::Options::kMaxBoxMargin, lean.direct_angle outside [0, 180], lean.cascade_fraction
+// outside (0, 1],
 // progress_interval negative or not finite, kappa below 2 or not finite, a collar
 // threshold outside (0, 180]).
 void validate(const MeshOptions& options);

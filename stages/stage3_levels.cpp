@@ -39,8 +39,9 @@ bool strictly_in_box(const Plc& plc, const Vec3& c) {
 
 // --- UnprotectedSubsegmentLevel ------------------------------------------------------
 
-UnprotectedSubsegmentLevel::UnprotectedSubsegmentLevel(std::shared_ptr<detail::Stage3Shared> shared)
-    : shared_(or_new(std::move(shared))) {}
+UnprotectedSubsegmentLevel::UnprotectedSubsegmentLevel(std::shared_ptr<detail::Stage3Shared> shared,
+                                                       bool skip_box)
+    : shared_(or_new(std::move(shared))), skip_box_(skip_box) {}
 
 bool UnprotectedSubsegmentLevel::encroached(const MeshStore& store, const Subsegment& s) {
   if (is_protected_subsegment(store, s)) return false;
@@ -59,6 +60,7 @@ bool UnprotectedSubsegmentLevel::encroached(const MeshStore& store, const Subseg
 }
 
 void UnprotectedSubsegmentLevel::push(const MeshStore& store, const Subsegment& s) {
+  if (skip_box_ && store.plc().segment(s.segment).box) return;
   queue_.push({store.length(s), s.segment, store.parameter(s.segment, s.a), s.a, s.b});
 }
 
@@ -114,7 +116,7 @@ Conflict UnprotectedSubsegmentLevel::veto(const MeshStore& store, const Refineme
     store.subsegments_at(u, scratch_);
     for (const Subsegment& s : scratch_)
       if (in_diametral_sphere(pt(store, s.a), pt(store, s.b), cp) == Sign::positive &&
-          !is_protected_subsegment(store, s))
+          !is_protected_subsegment(store, s) && !(skip_box_ && store.plc().segment(s.segment).box))
         hits.push_back(s);
   }
   if (!hits.empty()) {
@@ -189,8 +191,8 @@ void UnprotectedSubsegmentLevel::report(StageReport& report) const {
 
 // --- QualityFaceLevel ----------------------------------------------------------------
 
-QualityFaceLevel::QualityFaceLevel(std::shared_ptr<detail::Stage3Shared> shared)
-    : shared_(or_new(std::move(shared))) {}
+QualityFaceLevel::QualityFaceLevel(std::shared_ptr<detail::Stage3Shared> shared, bool skip_box)
+    : shared_(or_new(std::move(shared))), skip_box_(skip_box) {}
 
 bool QualityFaceLevel::is_mesh_face(const MeshStore& store, const std::array<Index, 3>& t,
                                     std::array<Index, 2>* apex, const Star* star) {
@@ -257,6 +259,7 @@ bool QualityFaceLevel::encroached(const MeshStore& store, const FaceTriangleRef&
 
 void QualityFaceLevel::push(const MeshStore& store, const FaceTriangleRef& t, bool forced,
                             bool destroyed, const Star* star) {
+  if (skip_box_ && store.plc().face(t.face).box) return;
   const Key k = key(t);
   if (queued_.count(k)) {
     if (forced) forced_.insert(k);
@@ -340,6 +343,7 @@ Conflict QualityFaceLevel::veto(const MeshStore& store, const Refinement& r) {
   thread_local std::vector<FaceTriangleRef> hits;
   hits.clear();
   auto consider = [&](const FaceTriangleRef& t) {
+    if (skip_box_ && store.plc().face(t.face).box) return;
     const std::array<Index, 3> k = fm.corners(t);
     if (!in_circumball(store, k, c)) return;
     if (collar.collar_triangle_piece(store, k[0], k[1], k[2]) != kNoIndex) return;

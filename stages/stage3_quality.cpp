@@ -475,8 +475,9 @@ std::vector<std::unique_ptr<RefinementLevel>> make_stage3_levels(const QualityOp
   auto shared = std::make_shared<detail::Stage3Shared>();
   std::vector<std::unique_ptr<RefinementLevel>> levels;
   levels.push_back(std::make_unique<CollarLevel>(shared));
-  levels.push_back(std::make_unique<UnprotectedSubsegmentLevel>(shared));
-  levels.push_back(std::make_unique<QualityFaceLevel>(shared));
+  // A mesh of the enclosed domain (skip_exterior) leaves the box's faces and segments alone.
+  levels.push_back(std::make_unique<UnprotectedSubsegmentLevel>(shared, options.skip_exterior));
+  levels.push_back(std::make_unique<QualityFaceLevel>(shared, options.skip_exterior));
   levels.push_back(std::make_unique<TetLevel>(options, shared));
   return levels;
 }

@@ -181,7 +181,10 @@ class CollarLevel : public RefinementLevel {
 
 class UnprotectedSubsegmentLevel : public RefinementLevel {
  public:
-  explicit UnprotectedSubsegmentLevel(std::shared_ptr<detail::Stage3Shared> shared = nullptr);
+  // skip_box: leave the box's subsegments alone (a mesh of the enclosed domain only:
+  // QualityOptions::skip_exterior; the box is then only a container).
+  explicit UnprotectedSubsegmentLevel(std::shared_ptr<detail::Stage3Shared> shared = nullptr,
+                                      bool skip_box = false);
   std::string_view name() const override { return "subsegments"; }
   void initialize(const MeshStore& store) override;
   std::size_t queue_size() const override { return queue_.size(); }
@@ -226,12 +229,15 @@ class UnprotectedSubsegmentLevel : public RefinementLevel {
   Entry last_{};
   bool last_forced_ = false;
   std::vector<Subsegment> scratch_;
+  bool skip_box_ = false;
   std::uint64_t forced_splits_ = 0, unresolved_ = 0, in_collar_ = 0, stale_ = 0;
 };
 
 class QualityFaceLevel : public RefinementLevel {
  public:
-  explicit QualityFaceLevel(std::shared_ptr<detail::Stage3Shared> shared = nullptr);
+  // skip_box: leave the box's face triangles alone (as UnprotectedSubsegmentLevel's).
+  explicit QualityFaceLevel(std::shared_ptr<detail::Stage3Shared> shared = nullptr,
+                            bool skip_box = false);
   std::string_view name() const override { return "face triangles"; }
   void initialize(const MeshStore& store) override;
   std::size_t queue_size() const override { return queue_.size(); }
@@ -305,6 +311,7 @@ class QualityFaceLevel : public RefinementLevel {
   std::set<Key> dropped_keys_;
   std::vector<FaceTriangleRef> scratch_;
   Star star_;  // of the last inserted vertex, for its new triangles
+  bool skip_box_ = false;
   std::uint64_t forced_splits_ = 0, outside_box_ = 0, at_unresolved_ = 0, stale_ = 0;
 };
 

@@ -69,8 +69,9 @@ TEST_CASE("bench size: sharpmesh on cube and pyramid, measured and checked, one 
     // sharpmesh's mesh is conforming Delaunay: check passes.
     CHECK(contains(row, "\"check_passed\":true"));
     CHECK(contains(row, "\"delaunay_passed\":true"));
-    // Its per-stage vertex counts, Steps 0 to 3.
-    for (const char* stage : {"0", "1a", "1b", "2a", "2b", "2c", "3"})
+    // Its per-stage vertex counts: the cube and the pyramid have no small angle, so
+    // sharpmesh runs Step 3 right after Step 0.
+    for (const char* stage : {"0", "3"})
       CHECK_MESSAGE(std::regex_search(row, std::regex(std::string("\\{\"stage\":\"") + stage +
                                                       "\",\"completed\":true,\"vertices\":[0-9]")),
                     stage);

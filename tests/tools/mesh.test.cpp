@@ -90,9 +90,9 @@ TEST_CASE("mesh writes the TetGen files (and the formats asked for) up to the la
     CHECK_MESSAGE(contains(json, std::string("\"stage\": ") + stage), stage);
   CHECK(contains(json, "\"completed\": true"));
   CHECK(contains(json, "\"plc\": {\"vertices\": 5, \"segments\": 8, \"faces\": 5}"));
-  // The mesh written is the mesh after the last stage.
+  // The mesh written is the mesh after the last stage (of the domain the pyramid encloses).
   const long n = node_count(prefix.string() + ".node");
-  CHECK(contains(json, "\"vertices\": " + std::to_string(n) + ",\n  \"tets\""));
+  CHECK(contains(json, "\"written\": {\"vertices\": " + std::to_string(n) + ","));
   CHECK(contains(r.out, "stage 2a:"));
 }
 
@@ -126,7 +126,7 @@ TEST_CASE("the vertex limit exits 1 with the partial mesh and the stats written"
   const fs::path stats = scratch() / "limited.json";
   const Result r =
       run("mesh " + quote(input_file("pyramid")) + " -o " + quote(prefix.string()) +
-          " --max-vertices 60 --stats " + quote(stats.string()));
+          " --strategy paper --max-vertices 60 --stats " + quote(stats.string()));
   CHECK(r.code == 1);
   CHECK(contains(r.err, "stage 1b: vertex limit of 60 vertices reached"));
   REQUIRE(fs::exists(prefix.string() + ".node"));
@@ -204,10 +204,12 @@ TEST_CASE(
 }
 
 TEST_CASE("tets carry region ids from the flood fill; --drop-exterior leaves out the exterior") {
-  // The cube conforms after Step 2b: the exterior (0) and the cube (1).
+  // The cube conforms after Step 2b: the exterior (0) and the cube (1), all written with
+  // --keep-box.
   const fs::path full = scratch() / "regions-full", kept = scratch() / "regions-kept";
   const fs::path stats = scratch() / "regions.json";
-  Result r = run("mesh " + quote(input_file("cube")) + " --until 2b -o " +
+  // One box margin for both runs, so that they make the same mesh.
+  Result r = run("mesh " + quote(input_file("cube")) + " --until 2b --keep-box --box-margin 0.1 -o " +
                  quote(full.string()) + " --stats " + quote(stats.string()));
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
@@ -226,7 +228,7 @@ TEST_CASE("tets carry region ids from the flood fill; --drop-exterior leaves out
   CHECK(contains(json, "\"conformity\": {\"after\": \"2b\", \"conforms\": true"));
   CHECK(contains(r.out, "conformity: ok"));
 
-  r = run("mesh " + quote(input_file("cube")) + " --until 2b --drop-exterior -o " +
+  r = run("mesh " + quote(input_file("cube")) + " --until 2b --drop-exterior --box-margin 0.1 -o " +
           quote(kept.string()) + " --stats " + quote(stats.string()));
   REQUIRE(r.code == 0);
   const std::map<long, long> inside = ele_regions(kept.string() + ".ele");
@@ -244,14 +246,16 @@ TEST_CASE("--drop-exterior on a PLC that encloses no volume is refused with exit
   const Result r = run("mesh " + quote(input_file("wheel12")) +
                        " --until 1a --drop-exterior -o " + quote(prefix.string()));
   CHECK(r.code == 2);
-  CHECK(contains(r.err, "wheel12.poly: --drop-exterior: the input encloses no volume"));
+  CHECK(contains(r.err, "wheel12.poly: the input encloses no volume"));
+  CHECK(contains(r.err, "--drop-exterior"));
+  CHECK(contains(r.err, "refused before meshing"));
   CHECK_FALSE(fs::exists(prefix.string() + ".node"));
   CHECK_FALSE(fs::exists(prefix.string() + ".ele"));
 }
 
 TEST_CASE("--check validates the written mesh: exit 0 when valid, 1 when not") {
   const fs::path prefix = scratch() / "checked";
-  Result r = run("mesh " + quote(input_file("cube")) + " --until 2b --check -o " +
+  Result r = run("mesh " + quote(input_file("cube")) + " --until 2b --keep-box --check -o " +
                  quote(prefix.string()));
   CAPTURE(r.err);
   CHECK(r.code == 0);
@@ -267,7 +271,7 @@ TEST_CASE("--check validates the written mesh: exit 0 when valid, 1 when not") {
   // After Step 0 the pyramid's segments are not all mesh edges: the check fails, exit 1,
   // the mesh and the stats are written all the same.
   const fs::path stats = scratch() / "checked.json";
-  r = run("mesh " + quote(input_file("pyramid")) + " --until 0 --check -o " +
+  r = run("mesh " + quote(input_file("pyramid")) + " --until 0 --keep-box --check -o " +
           quote(prefix.string()) + " --stats " + quote(stats.string()));
   CHECK(r.code == 1);
   CHECK(contains(r.out, "result: INVALID"));
@@ -279,7 +283,7 @@ TEST_CASE("--figures writes the face series, the histograms and the stage chart 
   const fs::path dir = scratch() / "figures";
   const fs::path prefix = scratch() / "fig";
   const Result r =
-      run("mesh " + quote(input_file("cube")) + " --until 2b -o " +
+      run("mesh " + quote(input_file("cube")) + " --until 2b --keep-box -o " +
           quote(prefix.string()) + " --figures " + quote(dir.string()) + " --figure-faces 0,3");
   CAPTURE(r.err);
   REQUIRE(r.code == 0);
@@ -367,7 +371,8 @@ TEST_CASE("--kappa, --collar and --keep-2b-mesh change the result") {
     REQUIRE(r.code == 0);
     return node_count(prefix.string() + ".node");
   };
-  const std::string cube = quote(input_file("cube"));
+  // (The paper's steps: Step 3 alone leaves the cube its 8 corners at every kappa.)
+  const std::string cube = quote(input_file("cube")) + " --strategy paper";
   CHECK(vertices(cube + " --kappa 8") < vertices(cube + " --kappa 4"));
   const std::string pyramid = quote(input_file("pyramid"));
   CHECK(vertices(pyramid + " --until 2c --collar none") <

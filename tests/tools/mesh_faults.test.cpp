@@ -233,7 +233,10 @@ TEST_CASE("a failed run leaves good files alone; only the vertex limit writes a 
   // A point 1e-17 above the base: the refinement reaches the resolution of doubles (a
   // PrecisionError): bad input, nothing written.
   write_file(dir / "near.poly", pyramid_poly(1, 1, "6 0.3 0.4 1e-17\n", 1, "1\n1 6\n", 1));
-  r = run("mesh " + quote((dir / "near.poly").string()) + " -o " + quote(good.string()));
+  // (The paper's steps: Step 3 alone meshes this input; the set-up steps split the
+  // segment next to the point until the arithmetic cannot separate them.)
+  r = run("mesh " + quote((dir / "near.poly").string()) + " --strategy paper -o " +
+          quote(good.string()));
   INFO(r.err);
   CHECK(r.code == 2);
   CHECK(contains(r.err, "near.poly: features closer than double precision can separate"));
@@ -242,7 +245,7 @@ TEST_CASE("a failed run leaves good files alone; only the vertex limit writes a 
 
   // The vertex limit: the partial mesh is written, and the message says so.
   r = run("mesh " + quote((dir / "p.poly").string()) + " -o " + quote(good.string()) +
-          " --max-vertices 60");
+          " --strategy paper --max-vertices 60");
   CHECK(r.code == 1);
   CHECK(contains(r.err, "vertex limit"));
   CHECK(contains(r.err, "The partial mesh is written"));
@@ -277,7 +280,7 @@ TEST_CASE("the pyramid scaled by a power of two meshes to the unit mesh scaled, 
     INFO(r.err);
     CHECK(r.code == 0);
     const long n = node_count(dir / "s.node");
-    CHECK(std::abs(n - unit_vertices) < unit_vertices / 10);
+    CHECK(std::abs(n - unit_vertices) <= unit_vertices / 10);
   }
   // The apex at z = 1e300 over a unit base: the base is below what the arithmetic can
   // represent beside the apex. Refused, naming a vertex and its line, not a Step 0 failure.

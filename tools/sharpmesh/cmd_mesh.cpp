@@ -35,6 +35,7 @@
 #include "sharpmesh/modules/quality_report.hpp"
 #include "sharpmesh/modules/regions.hpp"
 #include "sharpmesh/stages/default_pipeline.hpp"
+#include "sharpmesh/stages/mesher.hpp"
 #include "tools/sharpmesh/mesh_figures.hpp"
 #include "tools/sharpmesh/outputs.hpp"
 
@@ -59,12 +60,14 @@ struct MeshCommandOptions {
   int split_parts = 4;
   int threads = 0;
   std::size_t max_vertices = PipelineOptions{}.max_vertices;
-  double box_margin = MeshOptions{}.box_margin;
+  std::optional<double> box_margin;  // default: MeshOptions' (box and domain)
   double kappa = QualityOptions{}.kappa;
   std::string collar = "where-needed";
   bool keep_2b_mesh = false;
   std::string face_witnesses = "off-face";
   bool drop_exterior = false;
+  bool keep_box = false;
+  std::string strategy = "lean";
   bool check = false;
   std::vector<std::string> formats;
   std::string stats;
@@ -134,8 +137,10 @@ struct RunSummary {
 
 const char* json_bool(bool b) { return b ? "true" : "false"; }
 
-std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const Pipeline& p,
+std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const Mesher& m,
                        const RunSummary& sum, const std::string& error) {
+  const Pipeline& p = m.pipeline();
+  const MeshPlan& plan = m.plan();
   std::ostringstream os;
   os.precision(9);
   os << "{\n  \"input\": " << json_string(o.input) << ",\n";
@@ -143,11 +148,25 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
      << ", \"faces\": " << in.faces << "},\n";
   os << "  \"options\": {\"until\": " << json_string(o.until)
      << ", \"split_parts\": " << o.split_parts << ", \"threads\": " << o.threads
-     << ", \"max_vertices\": " << o.max_vertices << ", \"box_margin\": " << o.box_margin
+     << ", \"max_vertices\": " << o.max_vertices << ", \"box_margin\": " << plan.box_margin
      << ", \"kappa\": " << o.kappa << ", \"collar\": " << json_string(o.collar)
      << ", \"keep_2b_mesh\": " << json_bool(o.keep_2b_mesh)
      << ", \"face_witnesses\": " << json_string(o.face_witnesses)
-     << ", \"drop_exterior\": " << json_bool(o.drop_exterior) << "},\n";
+     << ", \"drop_exterior\": " << json_bool(o.drop_exterior)
+     << ", \"keep_box\": " << json_bool(o.keep_box) << ", \"strategy\": " << json_string(o.strategy)
+     << "},\n";
+  os << "  \"plan\": {\"domain\": " << json_string(plan.domain_only ? "enclosed" : "box")
+     << ", \"strategy\": " << json_string(m.strategy())
+     << ", \"feature_gap\": " << plan.feature_gap
+     << ", \"fallback\": " << (m.fallback_reason().empty() ? std::string("null") : json_string(m.fallback_reason()))
+     << ", \"abandoned_stages\": [";
+  for (std::size_t i = 0; i < m.abandoned().size(); ++i) {
+    const StageReport& r = m.abandoned()[i];
+    os << (i ? ", " : "") << "{\"stage\": " << json_string(r.stage) << ", \"completed\": "
+       << json_bool(r.completed) << ", \"vertices\": " << r.vertices << ", \"seconds\": " << r.seconds
+       << "}";
+  }
+  os << "]},\n";
   os << "  \"stages\": [";
   bool first = true;
   for (const StageReport& r : p.reports()) {
@@ -211,19 +230,28 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
 int run_mesh(const MeshCommandOptions& o, const Context& context) {
   MeshOptions options;
   options.split_parts = o.split_parts;
-  options.box_margin = o.box_margin;
+  if (o.box_margin) options.box_margin = options.domain_box_margin = *o.box_margin;
   options.pipeline.threads = o.threads;
   options.pipeline.max_vertices = o.max_vertices;
   options.quality.kappa = o.kappa;
-  options.quality.skip_exterior = o.drop_exterior;
   options.collar.policy = collar_policy(o.collar);
   options.collar.rebuild = !o.keep_2b_mesh;
   options.face_witnesses_disjoint = o.face_witnesses == "disjoint";
+  options.domain = o.drop_exterior ? Domain::enclosed : o.keep_box ? Domain::box : Domain::automatic;
+  options.strategy = o.strategy == "paper" ? Strategy::paper : Strategy::lean;
   validate(options);
 
   const PlcInput input = read_input(o.input);
+  // The domain and the strategy are decided from the input before any meshing
+  // (stages/mesher.hpp); the box margin depends on the domain, so the Plc is built again
+  // when the first one's margin is not the plan's.
   Plc plc = Plc::build(input, options.plc_options());
+  const MeshPlan plan = plan_mesh(plc, options, o.until);
+  if (plan.box_margin != options.plc_options().box_margin)
+    plc = Plc::build(input, options.plc_options(plan.domain_only));
   print_result(context, describe(plc));
+  print_result(context, plan.domain_reason);
+  print_result(context, plan.strategy_reason);
   const InputCounts counts = input_counts(plc);
 
   // The outputs, checked before any work (tools/sharpmesh/outputs.hpp): none may be an
@@ -249,59 +277,61 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   check_can_write(outputs);
 
   std::optional<MeshFigures> figures;
+  std::vector<Index> figure_faces;
   if (!o.figures.empty()) {
-    std::vector<Index> faces;
     if (o.figure_faces.empty()) {
       const Index f = default_figure_face(plc);
-      if (f != kNoIndex) faces.push_back(f);
+      if (f != kNoIndex) figure_faces.push_back(f);
     }
     for (const long long f : o.figure_faces) {
       if (f < 0 || f >= static_cast<long long>(plc.num_faces()))
         throw InputError(o.input + ": --figure-faces: there is no face " + std::to_string(f) +
                          " (face ids 0-" + std::to_string(plc.num_faces() - 1) +
                          ", the box's last, as in the .face markers)");
-      faces.push_back(static_cast<Index>(f));
+      figure_faces.push_back(static_cast<Index>(f));
     }
     std::error_code ec;
     std::filesystem::create_directories(o.figures, ec);
     if (ec) throw OutputError(o.figures + ": cannot create the figure directory: " + ec.message());
     check_can_write({(std::filesystem::path(o.figures) / "stages.svg").string()});
-    figures.emplace(o.figures, std::move(faces));
   }
-
-  Pipeline pipeline = make_default_pipeline(std::move(plc), options, o.until);
-
   if (!o.snapshots.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.snapshots, ec);
     if (ec)
       throw OutputError(o.snapshots + ": cannot create the snapshot directory: " + ec.message());
     check_can_write({(std::filesystem::path(o.snapshots) / "stage_0.vtu").string()});
-    pipeline.add_snapshot_observer([&o, &context](const MeshStore& store, const StageReport& r) {
-      const std::string path =
-          (std::filesystem::path(o.snapshots) / ("stage_" + r.stage + ".vtu")).string();
-      write_output(path, [&] { write_vtu(to_tet_mesh(store), path); });
-      print_result(context, "wrote " + path);
-    });
   }
-  if (figures)
-    pipeline.add_snapshot_observer(
-        [&figures](const MeshStore& store, const StageReport& r) { figures->record(store, r); });
+
+  Mesher mesher(std::move(plc), plan, options, o.until);
+  // Observers on every pipeline the Mesher runs (a direct attempt given up, then the
+  // paper's steps: the figures start again with the second).
+  mesher.set_preparer([&](Pipeline& pipeline) {
+    if (!o.snapshots.empty())
+      pipeline.add_snapshot_observer([&o, &context](const MeshStore& store, const StageReport& r) {
+        const std::string path =
+            (std::filesystem::path(o.snapshots) / ("stage_" + r.stage + ".vtu")).string();
+        write_output(path, [&] { write_vtu(to_tet_mesh(store), path); });
+        print_result(context, "wrote " + path);
+      });
+    if (!o.figures.empty()) {
+      figures.emplace(o.figures, figure_faces);
+      pipeline.add_snapshot_observer(
+          [&figures](const MeshStore& store, const StageReport& r) { figures->record(store, r); });
+    }
+  });
 
   // Writes the outputs of the mesh as it is (`error`: the meshing failure, empty after a
   // complete run) and returns the exit code; throws MeshingError when the mesh after
   // Step 3 does not conform (after writing it).
   auto write_outputs = [&](const std::string& error) -> int {
+    const Pipeline& pipeline = mesher.pipeline();
     const MeshStore& store = pipeline.store();
     const std::vector<MeshTriangleOnFace> face_triangles = mesh_face_triangles(store);
     const Regions regions = compute_regions(store, face_triangles);
-    // A partial mesh is written whole: its regions may be merged (it need not conform).
-    const bool drop = o.drop_exterior && error.empty();
-    if (drop && !regions.encloses_volume())
-      throw InputError(o.input +
-                       ": --drop-exterior: the input encloses no volume (every "
-                       "tetrahedron is in the exterior region, connected to the enclosing box, "
-                       "or in a hole), so nothing would be left to write");
+    // The domain where the input encloses volume (the plan); a partial mesh is written
+    // whole: its regions may be merged (it need not conform).
+    const bool drop = plan.domain_only && error.empty() && regions.encloses_volume();
     RunSummary sum;
     sum.regions = &regions;
     sum.dropped = drop;
@@ -311,6 +341,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
       // Delaunay3::is_valid costs about as much as a stage: required after Step 3 only.
       ConformityOptions co;
       co.check_mesh_validity = after_step3;
+      co.box = !plan.domain_only;  // a domain mesh leaves the box's faces unrefined
       sum.conformity = check_conformity(store, face_triangles, co);
       sum.conformity_after = reports.empty() ? std::string() : reports.back().stage;
       print_result(context, sum.conformity->summary());
@@ -382,7 +413,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
       }
     }
     if (!o.stats.empty()) {
-      const std::string json = stats_json(o, counts, pipeline, sum, error);
+      const std::string json = stats_json(o, counts, mesher, sum, error);
       write_output(o.stats,
                    [&] { write_file_atomically(o.stats, [&](std::ostream& os) { os << json; }); });
       print_result(context, "wrote " + o.stats);
@@ -400,7 +431,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   };
 
   try {
-    pipeline.run();
+    mesher.run();
   } catch (const VertexLimitError& e) {
     // The one failure that writes: the partial mesh shows where the refinement ran away.
     logger()->error("meshing stopped: {}; writing the partial mesh", e.what());
@@ -416,7 +447,10 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
     // Any other failure leaves every existing file as it was.
     throw MeshingError(std::string(e.what()) + " (nothing written)");
   }
-  for (const StageReport& r : pipeline.reports()) {
+  if (!mesher.fallback_reason().empty())
+    print_result(context, "strategy: the paper's steps after all (Step 3 right after Step 0 gave up: " +
+                              mesher.fallback_reason() + ")");
+  for (const StageReport& r : mesher.pipeline().reports()) {
     std::ostringstream line;
     line.precision(3);
     line << std::fixed << "stage " << r.stage << ": " << r.vertices << " vertices (+" << r.inserted
@@ -432,8 +466,9 @@ void add_mesh_command(CLI::App& app, Context& context) {
   auto o = std::make_shared<MeshCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "mesh",
-      "Mesh a PLC with Rand & Walkington's algorithm: a conforming Delaunay tetrahedralization "
-      "of its enclosing box, radius-edge ratio <= kappa away from the collar");
+      "Mesh a PLC: a conforming Delaunay tetrahedralization of the volume it encloses (of its "
+      "enclosing box where it encloses none), radius-edge ratio <= kappa away from the collar "
+      "of Rand & Walkington's algorithm");
   cmd->add_option("INPUT", o->input, "Input PLC (.poly .smesh .node .off .stl .obj .mesh)")
       ->required();
   cmd->add_option("-o,--output", o->prefix,
@@ -466,10 +501,20 @@ void add_mesh_command(CLI::App& app, Context& context) {
   cmd->add_flag("--keep-2b-mesh", o->keep_2b_mesh,
                 "Step 2c: keep the Step 2b mesh instead of rebuilding from the PLC and the "
                 "segment vertices (the variant the paper's analysis covers)");
-  cmd->add_flag("--drop-exterior", o->drop_exterior,
-                "Leave the exterior region (connected to the box) and the holes out of the "
-                "outputs, and out of Step 3's quality refinement; refused for an input that "
-                "encloses no volume");
+  CLI::Option* drop = cmd->add_flag(
+      "--drop-exterior", o->drop_exterior,
+      "Mesh the enclosed volume only (the default where the input encloses one), and refuse "
+      "an input that encloses none before meshing");
+  cmd->add_flag("--keep-box", o->keep_box,
+                "Mesh and write the whole enclosing box, refined everywhere (the paper's output) "
+                "instead of only the volume the input encloses")
+      ->excludes(drop);
+  cmd->add_option("--strategy", o->strategy,
+                  "lean: Step 3 right after Step 0 where no input angle is below 45 degrees "
+                  "(the paper's steps where one is, or where that refinement cascades); paper: "
+                  "the paper's steps 0, 1a, 1b, 2a, 2b, 2c, 3 on every input")
+      ->check(CLI::IsMember({"lean", "paper"}))
+      ->capture_default_str();
   cmd->add_option("--threads", o->threads,
                   "Worker threads (0: all cores; at most " +
                       std::to_string(PipelineOptions::kMaxThreads) + ")")
@@ -485,10 +530,10 @@ void add_mesh_command(CLI::App& app, Context& context) {
                                std::to_string(PipelineOptions::kMaxVertexLimit)))
       ->capture_default_str();
   cmd->add_option("--box-margin", o->box_margin,
-                  "Enclosing box margin, relative to the input's longest side")
+                  "Enclosing box margin, relative to the input's longest side (default: 0.1 "
+                  "when the whole box is meshed, 1 when only the enclosed volume is)")
       ->check(finite_number(0, Plc::Options::kMaxBoxMargin, true,
-                            "a positive number at most 1e6"))
-      ->capture_default_str();
+                            "a positive number at most 1e6"));
   std::vector<std::string> formats;
   for (std::string_view f : mesh_formats()) formats.emplace_back(f);
   cmd->add_option("--format", o->formats,
