@@ -320,8 +320,8 @@ class Checker {
     check_segments();
     check_faces();
     check_listed();
-    count_regions();
     if (domain_) {
+      count_regions();
       check_boundary_on_faces();
       check_holes();
     }
@@ -443,7 +443,6 @@ class Checker {
       return x.v != y.v ? x.v < y.v : x.tf < y.tf;
     });
     nb_.assign(4 * nt_, kNone);
-    face_tri_.assign(4 * nt_, kNone);
     auto& a = r_.triangulation;
     auto& d = r_.delaunay;
     for (std::size_t i = 0, j = 0; i < recs.size(); i = j) {
@@ -452,7 +451,6 @@ class Checker {
       const Tri& tri = recs[i].v;
       const auto index = static_cast<std::uint32_t>(tris_.size());
       tris_.push_back(tri);
-      for (std::size_t k = i; k < j; ++k) face_tri_[recs[k].tf] = index;
       if (j - i == 1) {
         boundary_.push_back(recs[i].tf);
         boundary_tri_.push_back(index);
@@ -489,7 +487,6 @@ class Checker {
     }
     r_.num_triangles = tris_.size();
     r_.num_boundary_triangles = boundary_.size();
-    tri_face_.assign(tris_.size(), kNone);
     // Triangles grouped by their smallest vertex (tris_ is sorted).
     tri_offset_.assign(nv_ + 1, 0);
     for (const auto& t : tris_) ++tri_offset_[t[0] + 1];
@@ -672,6 +669,7 @@ class Checker {
         break;
     }
     r_.triangulation.covers = domain_ ? CoverMode::domain : CoverMode::hull;
+    if (domain_) tri_face_.assign(tris_.size(), kNone);
   }
 
   // How many tets contain a generic point (exactly): a point strictly inside one tet and
@@ -713,25 +711,28 @@ class Checker {
   // ---- domain mode: a grid of the tets, overlaps at the boundary, one witness per
   // ---- component, point location
 
+  std::array<Vec3, 2> tet_box(std::uint32_t t) const {
+    const auto& v = mesh_.tets[t];
+    Vec3 lo = P(v[0]), hi = P(v[0]);
+    for (int k = 1; k < 4; ++k) lo = lo.cwiseMin(P(v[k])), hi = hi.cwiseMax(P(v[k]));
+    return {lo, hi};
+  }
+
   void build_tet_grid() {
-    tet_box_.resize(nt_);
-    for (std::uint32_t t = 0; t < nt_; ++t) {
-      const auto& v = mesh_.tets[t];
-      Vec3 lo = P(v[0]), hi = P(v[0]);
-      for (int k = 1; k < 4; ++k) lo = lo.cwiseMin(P(v[k])), hi = hi.cwiseMax(P(v[k]));
-      tet_box_[t] = {lo, hi};
-    }
-    tet_grid_.init(mesh_lo_, mesh_hi_, static_cast<double>(nt_) / 4);
-    tet_grid_.fill(nt_, [&](std::size_t t) { return std::pair{tet_box_[t][0], tet_box_[t][1]}; });
+    tet_grid_.init(mesh_lo_, mesh_hi_, static_cast<double>(nt_) / 8);
+    tet_grid_.fill(nt_, [&](std::size_t t) {
+      const auto b = tet_box(static_cast<std::uint32_t>(t));
+      return std::pair{b[0], b[1]};
+    });
   }
 
   // The good tets whose boxes meet [lo, hi], each once, in increasing order.
   void tets_near(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
     out.clear();
     tet_grid_.visit(lo, hi, [&](std::uint32_t t) {
-      const auto& b = tet_box_[t];
-      if (good_[t] && !((b[1].array() < lo.array()).any() || (b[0].array() > hi.array()).any()))
-        out.push_back(t);
+      if (!good_[t]) return false;
+      const auto b = tet_box(t);
+      if (!((b[1].array() < lo.array()).any() || (b[0].array() > hi.array()).any())) out.push_back(t);
       return false;
     });
     std::sort(out.begin(), out.end());
@@ -942,8 +943,14 @@ class Checker {
   // Face-connected components of tets across the triangles on no input face.
   void count_regions() {
     DisjointSets sets(nt_);
-    for (std::uint32_t f = 0; f < nb_.size(); ++f)
-      if (nb_[f] != kNone && tri_face_[face_tri_[f]] == kNone) sets.unite(f >> 2, nb_[f] >> 2);
+    for (std::uint32_t f = 0; f < nb_.size(); ++f) {
+      if (nb_[f] == kNone || nb_[f] < f) continue;
+      const auto& v = mesh_.tets[f >> 2];
+      const auto& k = kFaceOut[f & 3];
+      const Tri tri = sorted(v[k[0]], v[k[1]], v[k[2]]);
+      const auto at = std::lower_bound(tris_.begin(), tris_.end(), tri) - tris_.begin();
+      if (tri_face_[static_cast<std::size_t>(at)] == kNone) sets.unite(f >> 2, nb_[f] >> 2);
+    }
     for (std::uint32_t t = 0; t < nt_; ++t)
       if (sets.find(t) == t) ++r_.triangulation.regions;
   }
@@ -959,14 +966,13 @@ class Checker {
     BoxGrid grid;
     grid.init(mesh_lo_, mesh_hi_, static_cast<double>(nv_) / 2);
     grid.fill(nv_, [&](std::size_t v) { return std::pair{P(static_cast<std::uint32_t>(v)), P(static_cast<std::uint32_t>(v))}; });
-    struct Hit {
-      std::uint32_t tet, vertex;
-      bool inside;
-      double depth;
+    // Per chunk of tets: the counts, the first offenders, the deepest violation.
+    struct Found {
+      CheckCount inside, on;
+      double depth = 0;
     };
     constexpr double kEps = std::numeric_limits<double>::epsilon();
-    const auto hits = in_chunks<std::vector<Hit>>(nt_, 4096, [&](std::size_t b, std::size_t e,
-                                                                 std::vector<Hit>& res) {
+    const auto found = in_chunks<Found>(nt_, 4096, [&](std::size_t b, std::size_t e, Found& res) {
       for (std::size_t ti = b; ti < e; ++ti) {
         const auto t = static_cast<std::uint32_t>(ti);
         if (!good_[t]) continue;
@@ -988,21 +994,27 @@ class Checker {
           if (finite && (P(x) - c).squaredNorm() > reach * reach) return false;
           const Sign in = insphere(pt(v[1]), pt(v[0]), pt(v[2]), pt(v[3]), pt(x));
           if (in == Sign::negative) return false;
-          const double depth = in == Sign::positive ? (radius - (P(x) - c).norm()) / radius : 0;
-          res.push_back({t, x, in == Sign::positive, depth});
+          if (in == Sign::positive) {
+            add(res.inside, {tid(t), id(x)}, ex());
+            const double depth = (radius - (P(x) - c).norm()) / radius;
+            if (std::isfinite(depth)) res.depth = std::max(res.depth, depth);
+          } else {
+            add(res.on, {tid(t), id(x)}, ex());
+          }
           return false;
         });
       }
     });
-    for (const auto& chunk : hits)
-      for (const Hit& h : chunk) {
-        if (h.inside) {
-          add(d.sphere_violations, {tid(h.tet), id(h.vertex)}, ex());
-          if (std::isfinite(h.depth)) d.max_sphere_violation_depth = std::max(d.max_sphere_violation_depth, h.depth);
-        } else {
-          add(d.sphere_cospherical, {tid(h.tet), id(h.vertex)}, ex());
-        }
-      }
+    const auto merge = [&](CheckCount& into, const CheckCount& from) {
+      into.count += from.count;
+      for (const auto& ids : from.first)
+        if (into.first.size() < ex()) into.first.push_back(ids);
+    };
+    for (const Found& f : found) {
+      merge(d.sphere_violations, f.inside);
+      merge(d.sphere_cospherical, f.on);
+      d.max_sphere_violation_depth = std::max(d.max_sphere_violation_depth, f.depth);
+    }
   }
 
   // Distinct edges of the tets, the vertex adjacency and the tets at each vertex.
@@ -1229,7 +1241,7 @@ class Checker {
         } else if (!geom.contains(centroid)) {
           continue;  // e.g. over a hole
         }
-        if (tri_face_[k] == kNone) tri_face_[k] = f;
+        if (domain_ && tri_face_[k] == kNone) tri_face_[k] = f;
         const Vec3 n = (P(t[1]) - P(t[0])).cross(P(t[2]) - P(t[0]));
         if (n.dot(face.normal) < 0) std::swap(t[1], t[2]);
         area += 0.5 * n.norm();
@@ -1400,8 +1412,7 @@ class Checker {
   std::vector<Index> missing_plc_;        // PLC vertices that are no mesh vertex
   std::vector<Tri> tris_;                 // distinct triangles, sorted
   std::vector<std::uint32_t> tri_offset_;  // tris_ by smallest vertex
-  std::vector<Index> tri_face_;           // per triangle: the face it covers in (c), or kNone
-  std::vector<std::uint32_t> face_tri_;   // per tet face (tet * 4 + k): its triangle in tris_
+  std::vector<Index> tri_face_;           // domain: per triangle, the face it covers in (c), or kNone
   std::vector<std::uint32_t> boundary_;   // tet * 4 + face of the boundary triangles
   std::vector<std::uint32_t> boundary_tri_;  // their triangles in tris_
   std::vector<Tri> out_;                  // the boundary triangles, outward
@@ -1411,7 +1422,6 @@ class Checker {
   std::vector<std::uint32_t> tet_comp_;   // per tet: its component's smallest tet
   Vec3 mesh_lo_ = Vec3::Zero(), mesh_hi_ = Vec3::Zero();
   BoxGrid tet_grid_;
-  std::vector<std::array<Vec3, 2>> tet_box_;
   std::vector<std::uint32_t> nb_;         // per tet face: the neighbour's tet * 4 + face
   std::vector<std::uint64_t> edges_;      // distinct edges, sorted keys
   std::vector<std::uint32_t> adj_offset_, adj_;

@@ -141,10 +141,10 @@ struct CheckReport {
     // of the region touch along an edge); also counted in open_boundary_edges. Not a
     // failure in domain mode.
     CheckCount pinched_boundary_edges;  // [u, w]
+    // Domain mode only (zero for the hull):
     // Face-connected components of the tets across triangles that lie on no input face
     // (the input's regions the mesh covers, as a mesher's flood fill finds them).
     std::uint64_t regions = 0;
-    // Domain mode only (zero for the hull):
     CheckCount boundary_off_faces;  // [a, b, c]: a boundary triangle (outward) on no input face
     CheckCount boundary_overlaps;   // [a, b, c, tet]: another tet meets the boundary triangle in area
     std::uint64_t cavities = 0;     // boundary components enclosing a cavity (negative enclosed volume)
