@@ -68,6 +68,7 @@ struct MeshCommandOptions {
   bool drop_exterior = false;
   bool keep_box = false;
   std::string strategy = "lean";
+  double direct_angle = LeanOptions{}.direct_angle;
   bool check = false;
   std::vector<std::string> formats;
   std::string stats;
@@ -239,6 +240,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   options.face_witnesses_disjoint = o.face_witnesses == "disjoint";
   options.domain = o.drop_exterior ? Domain::enclosed : o.keep_box ? Domain::box : Domain::automatic;
   options.strategy = o.strategy == "paper" ? Strategy::paper : Strategy::lean;
+  options.lean.direct_angle = o.direct_angle;
   validate(options);
 
   const PlcInput input = read_input(o.input);
@@ -514,6 +516,11 @@ void add_mesh_command(CLI::App& app, Context& context) {
                   "(the paper's steps where one is, or where that refinement cascades); paper: "
                   "the paper's steps 0, 1a, 1b, 2a, 2b, 2c, 3 on every input")
       ->check(CLI::IsMember({"lean", "paper"}))
+      ->capture_default_str();
+  cmd->add_option("--direct-angle", o->direct_angle,
+                  "lean: try Step 3 right after Step 0 when no input angle is below this many "
+                  "degrees (0: on every input)")
+      ->check(finite_number(0, 180, false, "an angle from 0 to 180 degrees"))
       ->capture_default_str();
   cmd->add_option("--threads", o->threads,
                   "Worker threads (0: all cores; at most " +
