@@ -41,6 +41,9 @@ struct PipelineOptions {
   // and one summary line per stage.
   bool log_progress = true;
   double progress_interval = 1.0;
+  // Log a stage that fails at error level; false: at info level, for a failure the caller
+  // expects and handles (the lean strategy's direct attempt, stages/mesher.hpp).
+  bool failure_is_error = true;
 };
 
 // Where Step 2c places a collar (Rand & Walkington, Step 2c and Section 5).

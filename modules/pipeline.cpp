@@ -128,8 +128,9 @@ const StageReport& Pipeline::step() {
   if (error) {
     failed_ = true;
     if (options_.log_progress)
-      logger()->error("stage {} failed after {:.2f} s with {} vertices: {}", name,
-                      report.seconds, report.vertices, report.error);
+      logger()->log(options_.failure_is_error ? spdlog::level::err : spdlog::level::info,
+                    "stage {} failed after {:.2f} s with {} vertices: {}", name, report.seconds,
+                    report.vertices, report.error);
     std::rethrow_exception(error);
   }
   if (options_.log_progress)

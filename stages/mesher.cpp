@@ -116,7 +116,9 @@ Mesher::Mesher(Plc plc, MeshPlan plan, MeshOptions options, std::string until)
 void Mesher::start(bool direct) {
   MeshPlan p = plan_;
   p.direct = direct;
-  pipeline_.emplace(make_planned_pipeline(plc_, p, options_, until_));
+  MeshOptions o = options_;
+  o.pipeline.failure_is_error = !direct;  // a direct attempt that fails is replaced, not an error
+  pipeline_.emplace(make_planned_pipeline(plc_, p, o, until_));
   strategy_ = direct ? "direct" : "paper";
   if (prepare_) prepare_(*pipeline_);
 }
