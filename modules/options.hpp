@@ -141,8 +141,11 @@ struct MeshOptions {
   Strategy strategy = Strategy::lean;
   LeanOptions lean;
   // Step 2a: every subsegment is split into this many equal parts. 4 is the paper's
-  // algorithm (Lemma 5); 2 is the practical variant of its Section 5. Only 2 and 4.
-  int split_parts = 4;
+  // algorithm (Lemma 5); 2 is the practical variant of its Section 5, the default: on the
+  // whole corpus matrix (docs/results.md, "The matrix at d2d872c"; 384 settings) every run
+  // with 2 parts conformed and satisfied Theorem 4, it finished wherever 4 parts did and
+  // on 19 settings more, with about half the vertices. Only 2 and 4.
+  int split_parts = 2;
   // Step 2b: which mesh vertices count as witnesses of Face Encroachment. false: every
   // vertex off the face (the paper's rule); true: only vertices on features disjoint
   // from the face, as in the local feature size (not the paper's rule; it stops 2b from

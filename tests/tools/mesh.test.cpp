@@ -110,10 +110,11 @@ TEST_CASE("--until stops after the named stage; --snapshots writes a .vtu per st
   CHECK(node_count(prefix.string() + ".node") == 30 + 26 + 82);
 }
 
-TEST_CASE("--split-parts 2 gives fewer vertices after 2a than 4") {
+TEST_CASE("--split-parts 2 (the default) gives fewer vertices after 2a than 4") {
   const fs::path p4 = scratch() / "p4", p2 = scratch() / "p2";
   REQUIRE(
-      run("mesh " + quote(input_file("cube")) + " --until 2a -o " + quote(p4.string()))
+      run("mesh " + quote(input_file("cube")) + " --until 2a -o " + quote(p4.string()) +
+          " --split-parts 4")
           .code == 0);
   REQUIRE(run("mesh " + quote(input_file("cube")) + " --until 2a -o " +
               quote(p2.string()) + " --split-parts 2")

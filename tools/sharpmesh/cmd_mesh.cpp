@@ -57,7 +57,7 @@ struct MeshCommandOptions {
   std::string input;
   std::string prefix;  // default: the input's file name without extension, in the cwd
   std::string until;
-  int split_parts = 4;
+  int split_parts = MeshOptions{}.split_parts;
   int threads = 0;
   std::size_t max_vertices = PipelineOptions{}.max_vertices;
   std::optional<double> box_margin;  // default: MeshOptions' (box and domain)
@@ -485,8 +485,8 @@ void add_mesh_command(CLI::App& app, Context& context) {
       ->check(finite_number(2, HUGE_VAL, false, "a number >= 2"))
       ->capture_default_str();
   cmd->add_option("--split-parts", o->split_parts,
-                  "Step 2a splits every subsegment into this many parts (4: the paper's "
-                  "algorithm; 2: its Section 5 variant)")
+                  "Step 2a splits every subsegment into this many parts (2: the paper's "
+                  "Section 5 variant, default; 4: its algorithm, Lemma 5)")
       ->check(CLI::IsMember({2, 4}))
       ->capture_default_str();
   cmd->add_option("--collar", o->collar,
