@@ -147,6 +147,17 @@ int create_temporary(const std::string& path, std::string& temp_path) {
 
 }  // namespace
 
+TerminatingSignalsBlocked::TerminatingSignalsBlocked() {
+  sigset_t block;
+  sigemptyset(&block);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&block, sig);
+  pthread_sigmask(SIG_BLOCK, &block, &old_);
+}
+
+TerminatingSignalsBlocked::~TerminatingSignalsBlocked() {
+  pthread_sigmask(SIG_SETMASK, &old_, nullptr);
+}
+
 void remove_temporary_files() noexcept {
   for (TempSlot& slot : g_temp_slots)
     if (slot.state.load() == 2) ::unlink(slot.path);
@@ -158,17 +169,7 @@ void write_file_atomically(const std::string& path,
   std::string temp_path;
   // The terminating signals wait while the temporary is created and registered: one
   // arriving between the two would leave a file remove_temporary_files() does not know.
-  struct BlockedSignals {
-    sigset_t old;
-    BlockedSignals() {
-      sigset_t block;
-      sigemptyset(&block);
-      for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&block, sig);
-      pthread_sigmask(SIG_BLOCK, &block, &old);
-    }
-    ~BlockedSignals() { pthread_sigmask(SIG_SETMASK, &old, nullptr); }
-  };
-  std::optional<BlockedSignals> blocked(std::in_place);
+  std::optional<TerminatingSignalsBlocked> blocked(std::in_place);
   const int fd = create_temporary(path, temp_path);
   struct Registration {
     int slot;

@@ -3,6 +3,7 @@
 // which is flushed, synced and then renamed over the target in one step.
 #pragma once
 
+#include <csignal>
 #include <functional>
 #include <ostream>
 #include <string>
@@ -20,6 +21,20 @@ namespace sharpmesh {
 // removed.
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& body);
+
+// While alive, SIGINT, SIGTERM and SIGHUP wait (blocked in the calling thread, delivered
+// when it ends): for a sequence of renames that must not be cut in two, such as the
+// commit of a set of files that belong together.
+class TerminatingSignalsBlocked {
+ public:
+  TerminatingSignalsBlocked();
+  ~TerminatingSignalsBlocked();
+  TerminatingSignalsBlocked(const TerminatingSignalsBlocked&) = delete;
+  TerminatingSignalsBlocked& operator=(const TerminatingSignalsBlocked&) = delete;
+
+ private:
+  sigset_t old_;
+};
 
 // Removes every temporary file that write_file_atomically calls (of any thread) have open
 // at this moment. Async-signal-safe (it only reads atomics and calls unlink), so that a

@@ -7,7 +7,10 @@
 // file k+1, so the content of every file is on disk in its temporary file before the
 // first rename; the renames then happen from the last file back to the first. A failure
 // while producing or writing any content therefore leaves every target as it was, with no
-// temporary left behind. Only a failure of the final sync, close or rename of file k after
+// temporary left behind. SIGINT, SIGTERM and SIGHUP are blocked from the moment every
+// content is written until the last rename, so a signal never leaves a mixed set: it
+// comes before (nothing replaced, the handler removes the temporaries) or after (every
+// file replaced). Only a failure of the final sync, close or rename of file k after
 // files k+1.. were renamed can leave a mixed set (the error still propagates); targets
 // that are directories are refused before anything is written, which removes the one
 // such failure that is foreseeable.
@@ -18,6 +21,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -54,6 +58,12 @@ class WriteSet {
         throw std::system_error(std::make_error_code(std::errc::is_a_directory),
                                 "cannot write " + f.path);
     }
+    // Set once every content is in its temporary, cleared when the last rename is done
+    // (or failed): a terminating signal waits for the whole sequence of renames.
+    struct Unblock {
+      const WriteSet& set;
+      ~Unblock() { set.blocked_.reset(); }
+    } unblock{*this};
     commit_from(0);
     return paths();
   }
@@ -65,7 +75,10 @@ class WriteSet {
   };
 
   void commit_from(std::size_t k) const {
-    if (k == files_.size()) return;
+    if (k == files_.size()) {
+      blocked_.emplace();
+      return;
+    }
     write_file_atomically(files_[k].path, [this, k](std::ostream& os) {
       try {
         files_[k].body(os);
@@ -79,6 +92,7 @@ class WriteSet {
   }
 
   std::vector<File> files_;
+  mutable std::optional<TerminatingSignalsBlocked> blocked_;
 };
 
 }  // namespace sharpmesh::detail

@@ -452,16 +452,28 @@ TEST_CASE("a run stopped by a signal while writing leaves no temporaries over go
     return 0;
   };
 
-  // SIGINT: the handler removes the temporaries; the good files stay.
+  // What the run writes when it is not interrupted (the same files under another prefix).
+  const fs::path full = dir / "full";
+  REQUIRE(run("mesh " + quote((dir / "p.poly").string()) + " -o " + quote(full.string()) +
+              " --format vtu,mesh,msh -q")
+              .code == 0);
+  const std::string after = mesh_set(full);
+  REQUIRE(after != before);
+
+  // SIGINT: the handler removes the temporaries; the good files stay, or, when the signal
+  // came while the renames were under way (it waits for them), every file is the new one:
+  // never a mix.
   const int got = interrupt(SIGINT);
   REQUIRE(got == SIGINT);
   CHECK(!any_temporary(dir));
-  CHECK(mesh_set(good) == before);
+  const std::string now = mesh_set(good);
+  CHECK((now == before || now == after));
 
   // SIGKILL leaves its temporaries; the next run writing the same files removes them.
+  // (SIGKILL cannot wait for the renames: one landing between two of them leaves a mixed
+  // set, which is why the set is not compared here.)
   REQUIRE(interrupt(SIGKILL) == SIGKILL);
   CHECK(any_temporary(dir));
-  CHECK(mesh_set(good) == before);
   REQUIRE(run("mesh " + quote((dir / "p.poly").string()) + " -o " + quote(good.string()) +
               " --until 0 --format vtu,mesh,msh")
               .code == 0);
