@@ -69,6 +69,12 @@ void validate(const MeshOptions& options) {
   threshold("face_face_threshold", options.collar.face_face_threshold);
   threshold("segment_segment_threshold", options.collar.segment_segment_threshold);
   threshold("segment_face_threshold", options.collar.segment_face_threshold);
+  if (!(options.slivers.min_dihedral > 0 && options.slivers.min_dihedral <= 60))
+    throw InputError("option slivers.min_dihedral must be an angle in (0, 60] degrees, got " +
+                     number(options.slivers.min_dihedral));
+  if (!(options.slivers.budget > 0) || !std::isfinite(options.slivers.budget))
+    throw InputError("option slivers.budget must be a positive number, got " +
+                     number(options.slivers.budget));
   validate(options.pipeline);
 }
 

@@ -93,6 +93,24 @@ struct QualityOptions {
   // unrefined (they are not part of the output). Set by the Mesher where the input
   // encloses volume (stages/mesher.hpp).
   bool skip_exterior = false;
+  // Split tetrahedra whose smallest dihedral angle is below sliver_angle degrees too (as
+  // tets above kappa, after them; 0: off, Step 3 itself). The sliver stage sets it
+  // (stages/stage_slivers.hpp): slivers are proposed until the stage has inserted
+  // sliver_budget vertices.
+  double sliver_angle = 0;
+  std::size_t sliver_budget = 0;
+};
+
+// The sliver stage after Step 3 (stages/stage_slivers.hpp).
+struct SliverOptions {
+  bool enabled = true;
+  // Tetrahedra with a dihedral angle below this (degrees, in (0, 60]) and whose circumcenter
+  // is not near the collar are split at their circumcenter (or the lower levels' point).
+  double min_dihedral = 10;
+  // Slivers are proposed until the stage has inserted budget x (vertices at its start) + 64
+  // vertices (> 0): splitting slivers has no termination proof, so the stage stops
+  // proposing them there (and drains what the lower levels still hold).
+  double budget = 0.5;
 };
 
 // What the mesh covers (docs/pipeline.md, "The domain").
@@ -154,6 +172,7 @@ struct MeshOptions {
   bool face_witnesses_disjoint = false;
   CollarOptions collar;
   QualityOptions quality;
+  SliverOptions slivers;
   PipelineOptions pipeline;
 
   // The Plc::Options these options imply (box margin for a mesh of the whole box, or of
@@ -171,7 +190,8 @@ struct MeshOptions {
 // Plc::Options::kMaxBoxMargin, lean.direct_angle outside [0, 180], lean.cascade_fraction
 // outside (0, 1],
 // progress_interval negative or not finite, kappa below 2 or not finite, a collar
-// threshold outside (0, 180]).
+// threshold outside (0, 180], slivers.min_dihedral outside (0, 60], slivers.budget not
+// positive and finite).
 void validate(const MeshOptions& options);
 void validate(const PipelineOptions& options);
 

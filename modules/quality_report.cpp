@@ -110,6 +110,22 @@ std::string QualityReport::to_json() const {
   number(j, "min_dihedral", min_dihedral);
   j += ", ";
   number(j, "max_dihedral", max_dihedral);
+  j += ", ";
+  number(j, "min_dihedral_not_near_collar", min_dihedral_not_near_collar);
+  auto counts = [&](const char* key, const std::array<std::size_t, 3>& c) {
+    j += ", \"";
+    j += key;
+    j += "\": {";
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%s\"below_%g\": ", i ? ", " : "", kSmallDihedral[i]);
+      j += buf;
+      j += std::to_string(c[i]);
+    }
+    j += "}";
+  };
+  counts("small_dihedral_near_collar", small_dihedral_near_collar);
+  counts("small_dihedral_not_near_collar", small_dihedral_not_near_collar);
   j += ", \"theorem4\": ";
   j += theorem4_holds() ? "true" : "false";
   j += "}";
@@ -190,18 +206,31 @@ QualityReport quality_report(const MeshStore& store, double kappa, std::span<con
     ++r.tets;
     const double ratio = radius_edge_ratio(a, b, c, e);
     r.worst_ratio = std::max(r.worst_ratio, ratio);
+    double smallest = 180;
     for (double x : dihedral_angles(a, b, c, e)) {
-      r.min_dihedral = std::min(r.min_dihedral, x * kDeg);
+      smallest = std::min(smallest, x * kDeg);
       r.max_dihedral = std::max(r.max_dihedral, x * kDeg);
     }
+    r.min_dihedral = std::min(r.min_dihedral, smallest);
     const bool bad = ratio > kappa;
     if (bad) ++r.bad;
-    // Only tetrahedra that could raise worst_ratio_not_near_collar need the search.
-    if (!bad && ratio <= r.worst_ratio_not_near_collar) return;
+    const bool small = smallest < QualityReport::kSmallDihedral.back();
+    // Only tetrahedra that could change a count or an extreme away from the collar need
+    // the search.
+    if (!bad && !small && ratio <= r.worst_ratio_not_near_collar &&
+        smallest >= r.min_dihedral_not_near_collar)
+      return;
     const Vec3 o = tet_circumcenter(store, t);
     const bool near = o.allFinite() && near_collar(o);
     if (near && bad) ++r.near_collar;
-    if (!near) r.worst_ratio_not_near_collar = std::max(r.worst_ratio_not_near_collar, ratio);
+    if (!near) {
+      r.worst_ratio_not_near_collar = std::max(r.worst_ratio_not_near_collar, ratio);
+      r.min_dihedral_not_near_collar = std::min(r.min_dihedral_not_near_collar, smallest);
+    }
+    for (std::size_t i = 0; i < QualityReport::kSmallDihedral.size(); ++i) {
+      if (smallest >= QualityReport::kSmallDihedral[i]) continue;
+      ++(near ? r.small_dihedral_near_collar : r.small_dihedral_not_near_collar)[i];
+    }
   });
   if (r.tets == 0) r.min_dihedral = 0;
   return r;

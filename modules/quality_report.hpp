@@ -7,6 +7,7 @@
 
 #include "sharpmesh/modules/mesh_store.hpp"
 
+#include <array>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -31,6 +32,15 @@ struct QualityReport {
   double worst_ratio_not_near_collar = 0;
   // Extreme dihedral angles over all tetrahedra, degrees (0 and 0 without tets).
   double min_dihedral = 0, max_dihedral = 0;
+  // Smallest dihedral angle over the tetrahedra whose circumcenter is not near the collar
+  // (180 if there are none): what a finite-element code meets away from the sharp features.
+  double min_dihedral_not_near_collar = 180;
+  // Tetrahedra with a dihedral angle below kSmallDihedral[i] degrees, counted by where
+  // their circumcenter is: near the collar (as near_collar) or not. A tet below 1 degree
+  // also counts below 5 and 10.
+  static constexpr std::array<double, 3> kSmallDihedral{1, 5, 10};
+  std::array<std::size_t, 3> small_dihedral_near_collar{};
+  std::array<std::size_t, 3> small_dihedral_not_near_collar{};
 
   // Theorem 4: every bad tetrahedron is near the collar.
   bool theorem4_holds() const { return near_collar == bad; }

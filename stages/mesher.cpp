@@ -6,6 +6,7 @@
 #include "sharpmesh/stages/default_pipeline.hpp"
 #include "sharpmesh/stages/stage0_delaunay.hpp"
 #include "sharpmesh/stages/stage3_quality.hpp"
+#include "sharpmesh/stages/stage_slivers.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -100,12 +101,18 @@ Pipeline make_planned_pipeline(Plc plc, const MeshPlan& plan, const MeshOptions&
                                std::string_view until) {
   MeshOptions o = options;
   o.quality.skip_exterior = o.quality.skip_exterior || plan.domain_only;
-  if (!plan.direct) return make_default_pipeline(std::move(plc), o, until);
+  const bool slivers = o.slivers.enabled && until.empty();
+  if (!plan.direct) {
+    Pipeline p = make_default_pipeline(std::move(plc), o, until);
+    if (slivers) p.add(make_sliver_stage(o.quality, o.slivers));
+    return p;
+  }
   Pipeline p(std::move(plc), o.pipeline);
   p.add(make_stage0());
   std::vector<std::unique_ptr<RefinementLevel>> levels = make_stage3_levels(o.quality);
   levels.push_back(make_cascade_guard(o.lean.cascade_fraction * plan.feature_gap));
   p.add(std::make_unique<RefinementStage>("3", std::move(levels)));
+  if (slivers) p.add(make_sliver_stage(o.quality, o.slivers));
   return p;
 }
 

@@ -98,8 +98,9 @@ class Mesher {
 Mesher mesh(const PlcInput& input, const MeshOptions& options, std::string_view until = {});
 
 // The pipeline the plan runs (without the direct attempt's fallback): [0, direct 3] or the
-// paper's steps up to `until`, with skip_exterior set by the plan. Step 3 of a direct
-// pipeline carries the cascade guard (make_cascade_guard).
+// paper's steps up to `until`, with skip_exterior set by the plan, and then the sliver
+// stage (stages/stage_slivers.hpp) where MeshOptions::slivers.enabled and `until` is
+// empty. Step 3 of a direct pipeline carries the cascade guard (make_cascade_guard).
 Pipeline make_planned_pipeline(Plc plc, const MeshPlan& plan, const MeshOptions& options,
                                std::string_view until = {});
 

@@ -10,6 +10,7 @@
 #include "sharpmesh/modules/quality_report.hpp"
 
 #include <algorithm>
+#include <numbers>
 #include <cmath>
 #include <limits>
 
@@ -461,7 +462,8 @@ void QualityFaceLevel::report(StageReport& report) const {
 // --- TetLevel ------------------------------------------------------------------------
 
 TetLevel::TetLevel(const QualityOptions& options, std::shared_ptr<detail::Stage3Shared> shared)
-    : options_(options), shared_(or_new(std::move(shared))) {}
+    : options_(options), shared_(or_new(std::move(shared))),
+      sliver_radians_(options.sliver_angle * std::numbers::pi / 180) {}
 
 void TetLevel::consider(const MeshStore& store, std::uint32_t tet) {
   const Delaunay3& d = store.delaunay();
@@ -472,7 +474,13 @@ void TetLevel::consider(const MeshStore& store, std::uint32_t tet) {
   // order in which a tetrahedron stores its vertices (which may depend on its history).
   std::sort(e.v.begin(), e.v.end());
   e.ratio = tet_radius_edge_ratio(store, tet);
-  if (!(e.ratio > options_.kappa)) return;
+  if (!(e.ratio > options_.kappa)) {
+    // A sliver (QualityOptions::sliver_angle): queued below every tet above kappa.
+    if (!(options_.sliver_angle > 0) || budget_used_ >= options_.sliver_budget) return;
+    const auto angles = dihedral_angles(store.point(e.v[0]), store.point(e.v[1]),
+                                        store.point(e.v[2]), store.point(e.v[3]));
+    if (!(*std::min_element(angles.begin(), angles.end()) < sliver_radians_)) return;
+  }
   e.tet = tet;
   queue_.push(e.ratio, e);
   peak_queue_ = std::max<std::uint64_t>(peak_queue_, queue_.size());
@@ -508,6 +516,7 @@ bool TetLevel::exterior(const MeshStore& store, const Entry& e) {
 void TetLevel::initialize(const MeshStore& store) {
   queue_.reset(options_.kappa);
   collar_rejected_ = stale_ = degenerate_ = exterior_skipped_ = recheck_rounds_ = peak_queue_ = 0;
+  sliver_splits_ = sliver_over_budget_ = budget_used_ = 0;
   rejected_.clear();
   collar_changed_ = false;
   locator_.reset();
@@ -528,6 +537,11 @@ std::optional<Refinement> TetLevel::next(const MeshStore& store) {
     queue_.pop();
     if (!alive(store, last_)) {
       ++stale_;
+      continue;
+    }
+    const bool sliver = !(last_.ratio > options_.kappa);
+    if (sliver && budget_used_ >= options_.sliver_budget) {
+      ++sliver_over_budget_;
       continue;
     }
     if (options_.skip_exterior && exterior(store, last_)) {
@@ -595,6 +609,7 @@ Conflict TetLevel::screen(const MeshStore& store, const Refinement& r) {
 void TetLevel::defer() { queue_.push(last_.ratio, last_); }
 
 void TetLevel::inserted(const MeshStore& store, const Insertion& insertion) {
+  if (options_.sliver_angle > 0) ++budget_used_;
   if (store.vertex(insertion.vertex).kind == VertexKind::collar) collar_changed_ = true;
   store.delaunay().incident_tets(insertion.vertex, tets_);
   for (std::uint32_t t : tets_) consider(store, t);
@@ -607,6 +622,11 @@ void TetLevel::report(StageReport& report) const {
   report.add_counter("tet queue peak", peak_queue_);
   report.add_counter("exterior tets skipped", exterior_skipped_);
   report.add_counter("recheck rounds of rejected tets", recheck_rounds_);
+  if (options_.sliver_angle > 0) {
+    report.add_counter("sliver splits", sliver_splits_);
+    report.add_counter("insertions counted against the sliver budget", budget_used_);
+    report.add_counter("slivers left over the budget", sliver_over_budget_);
+  }
 }
 
 }  // namespace sharpmesh

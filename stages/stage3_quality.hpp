@@ -315,6 +315,11 @@ class QualityFaceLevel : public RefinementLevel {
   std::uint64_t forced_splits_ = 0, outside_box_ = 0, at_unresolved_ = 0, stale_ = 0;
 };
 
+// With QualityOptions::sliver_angle > 0 (the sliver stage), tetrahedra of ratio <= kappa
+// whose smallest dihedral angle is below it are queued too, below every tet above kappa
+// (the lowest bucket, oldest first), and split the same way, rejection rule included,
+// until the stage has inserted QualityOptions::sliver_budget vertices (by any level: a
+// sliver at a face is mostly removed by the face split its circumcenter forces).
 class TetLevel : public RefinementLevel {
  public:
   TetLevel(const QualityOptions& options, std::shared_ptr<detail::Stage3Shared> shared = nullptr);
@@ -333,11 +338,14 @@ class TetLevel : public RefinementLevel {
   void defer() override;
   // Inserts through the conflict region screen() computed (Stage3Shared::insert).
   Insertion apply(MeshStore& store, const PointRequest& p) override {
+    if (!(last_.ratio > options_.kappa)) ++sliver_splits_;
     return shared_->insert(store, p);
   }
   void inserted(const MeshStore& store, const Insertion& insertion) override;
   // Counters: "rejected: in a collar simplex circumball", "tets without a usable split
-  // point", "tet stale pops".
+  // point", "tet stale pops"; with QualityOptions::sliver_angle, "sliver splits" (its own),
+  // "insertions counted against the sliver budget" (all levels') and "slivers left over
+  // the budget".
   void report(StageReport& report) const override;
 
   // Whether p lies strictly inside the circumball of a collar simplex whose vertices
@@ -377,6 +385,9 @@ class TetLevel : public RefinementLevel {
   Entry last_{};
   std::vector<std::uint32_t> tets_;
   std::uint64_t collar_rejected_ = 0, stale_ = 0, degenerate_ = 0, peak_queue_ = 0;
+  double sliver_radians_ = 0;
+  std::size_t sliver_splits_ = 0, budget_used_ = 0;
+  std::uint64_t sliver_over_budget_ = 0;
 };
 
 // The levels of Step 3, in chain order: [CollarLevel, UnprotectedSubsegmentLevel,

@@ -35,6 +35,8 @@ Pipeline run_until(const std::string& name, const std::string& until) {
 struct Brute {
   std::size_t tets = 0, bad = 0, near = 0;
   double worst = 0, worst_not_near = 0, min_dihedral = 180, max_dihedral = 0;
+  double min_dihedral_not_near = 180;
+  std::array<std::size_t, 3> small_near{}, small_not_near{};
 };
 
 // Every tetrahedron against every collar simplex.
@@ -67,9 +69,11 @@ Brute brute(const MeshStore& store, double kappa) {
     ++b.tets;
     const double r = radius_edge_ratio(p0, p1, p2, p3);
     b.worst = std::max(b.worst, r);
+    double smallest = 180;
     for (double a : dihedral_angles(p0, p1, p2, p3)) {
       b.min_dihedral = std::min(b.min_dihedral, a * 180 / std::numbers::pi);
       b.max_dihedral = std::max(b.max_dihedral, a * 180 / std::numbers::pi);
+      smallest = std::min(smallest, a * 180 / std::numbers::pi);
     }
     const Vec3 o = tet_circumcenter(store, t);
     bool near = false;
@@ -82,6 +86,10 @@ Brute brute(const MeshStore& store, double kappa) {
       if (near) ++b.near;
     }
     if (!near) b.worst_not_near = std::max(b.worst_not_near, r);
+    if (!near) b.min_dihedral_not_near = std::min(b.min_dihedral_not_near, smallest);
+    const double limits[3] = {1, 5, 10};
+    for (int i = 0; i < 3; ++i)
+      if (smallest < limits[i]) ++(near ? b.small_near : b.small_not_near)[i];
   });
   return b;
 }
@@ -98,6 +106,9 @@ void check_against_brute(const MeshStore& store, double kappa) {
   CHECK(q.worst_ratio_not_near_collar == b.worst_not_near);
   CHECK(q.min_dihedral == doctest::Approx(b.min_dihedral));
   CHECK(q.max_dihedral == doctest::Approx(b.max_dihedral));
+  CHECK(q.min_dihedral_not_near_collar == doctest::Approx(b.min_dihedral_not_near));
+  CHECK(q.small_dihedral_near_collar == b.small_near);
+  CHECK(q.small_dihedral_not_near_collar == b.small_not_near);
   CHECK(q.theorem4_holds() == (b.near == b.bad));
 }
 
@@ -139,13 +150,36 @@ TEST_CASE("quality_report finds every tetrahedron near a collared subsegment (br
   check_against_brute(store, 2.0);
 }
 
+TEST_CASE("quality_report after a real collar (Step 2c of a needle): small dihedral angles counted "
+          "near and away from it as by brute force") {
+  // A 30-degree needle: collared (below 90 degrees), small enough for the brute force.
+  MeshOptions o;
+  o.pipeline.log_progress = false;
+  o.pipeline.check_invariants = false;
+  Pipeline p = make_default_pipeline(Plc::build(gen::needle(30), Plc::Options()), o, "2c");
+  p.run();
+  const QualityReport q = quality_report(p.store(), 2.0);
+  CHECK(q.collar_triangles > 0);
+  // Step 2c's mesh is not a quality mesh: small angles on both sides of the collar.
+  CHECK(q.small_dihedral_near_collar[2] > 0);
+  CHECK(q.small_dihedral_not_near_collar[2] > 0);
+  CHECK(q.min_dihedral_not_near_collar >= q.min_dihedral);
+  for (std::size_t i = 1; i < 3; ++i) {
+    CHECK(q.small_dihedral_near_collar[i - 1] <= q.small_dihedral_near_collar[i]);
+    CHECK(q.small_dihedral_not_near_collar[i - 1] <= q.small_dihedral_not_near_collar[i]);
+  }
+  check_against_brute(p.store(), 2.0);
+}
+
 TEST_CASE("quality_report's JSON names every field") {
   const Pipeline p = run_until("cube", "0");
   const QualityReport q = quality_report(p.store(), 2.0);
   const std::string j = q.to_json();
   for (const char* key : {"\"kappa\": 2", "\"tets\": ", "\"collar_triangles\": 0", "\"collar_subsegments\": 0",
                           "\"worst_ratio\": ", "\"bad\": ", "\"near_collar\": 0",
-                          "\"worst_ratio_not_near_collar\": ", "\"min_dihedral\": ", "\"max_dihedral\": ",
+                          "\"worst_ratio_not_near_collar\": ", "\"min_dihedral\": ", "\"max_dihedral\": ", "\"min_dihedral_not_near_collar\": ",
+                          "\"small_dihedral_near_collar\": {\"below_1\": ",
+                          "\"small_dihedral_not_near_collar\": {\"below_1\": ",
                           "\"theorem4\": "}) {
     CAPTURE(key);
     CHECK(j.find(key) != std::string::npos);

@@ -113,7 +113,9 @@ TEST_CASE("a direct attempt that cascades gives way to the paper's steps, which 
   CHECK(m.abandoned().back().stage == "3");
   CHECK_FALSE(m.abandoned().back().completed);
   CHECK(m.fallback_reason().find("refinement cascade") != std::string::npos);
-  REQUIRE(m.pipeline().reports().size() == 7);  // 0, 1a, 1b, 2a, 2b, 2c, 3 on a fresh store
+  // 0, 1a, 1b, 2a, 2b, 2c, 3 on a fresh store, and the sliver stage
+  REQUIRE(m.pipeline().reports().size() == 8);
+  CHECK(m.pipeline().reports().back().stage == "slivers");
   check_result(m, 2);
 }
 

@@ -340,7 +340,7 @@ TEST_CASE("the complete pipeline: a conforming mesh, Theorem 4 in --stats, --che
   CHECK(contains(r.out, "theorem 4: holds"));
   CHECK(contains(r.out, "result: valid"));
   const std::string json = slurp(stats);
-  CHECK(contains(json, "\"conformity\": {\"after\": \"3\", \"conforms\": true"));
+  CHECK(contains(json, "\"conformity\": {\"after\": \"slivers\", \"conforms\": true"));
   CHECK(contains(json, "\"mesh_valid\": true"));
   CHECK(contains(json, "\"theorem4\": {\"kappa\": 2,"));
   CHECK(contains(json, "\"theorem4\": true}"));

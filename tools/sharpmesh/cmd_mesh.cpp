@@ -69,6 +69,8 @@ struct MeshCommandOptions {
   bool keep_box = false;
   std::string strategy = "lean";
   double direct_angle = LeanOptions{}.direct_angle;
+  bool no_slivers = false;
+  double sliver_angle = SliverOptions{}.min_dihedral;
   bool check = false;
   std::vector<std::string> formats;
   std::string stats;
@@ -155,6 +157,7 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
      << ", \"face_witnesses\": " << json_string(o.face_witnesses)
      << ", \"drop_exterior\": " << json_bool(o.drop_exterior)
      << ", \"keep_box\": " << json_bool(o.keep_box) << ", \"strategy\": " << json_string(o.strategy)
+     << ", \"slivers\": " << json_bool(!o.no_slivers) << ", \"sliver_angle\": " << o.sliver_angle
      << "},\n";
   os << "  \"plan\": {\"domain\": " << json_string(plan.domain_only ? "enclosed" : "box")
      << ", \"strategy\": " << json_string(m.strategy())
@@ -241,6 +244,8 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   options.domain = o.drop_exterior ? Domain::enclosed : o.keep_box ? Domain::box : Domain::automatic;
   options.strategy = o.strategy == "paper" ? Strategy::paper : Strategy::lean;
   options.lean.direct_angle = o.direct_angle;
+  options.slivers.enabled = !o.no_slivers;
+  options.slivers.min_dihedral = o.sliver_angle;
   validate(options);
 
   const PlcInput input = read_input(o.input);
@@ -338,7 +343,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
     sum.regions = &regions;
     sum.dropped = drop;
     const std::span<const StageReport> reports = pipeline.reports();
-    const bool after_step3 = error.empty() && !reports.empty() && reports.back().stage == "3";
+    const bool after_step3 = error.empty() && !reports.empty() && (reports.back().stage == "3" || reports.back().stage == "slivers");
     if (after_step3 || !o.stats.empty()) {
       // Delaunay3::is_valid costs about as much as a stage: required after Step 3 only.
       ConformityOptions co;
@@ -369,6 +374,15 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
            << " of them near the collar; worst ratio " << q.worst_ratio << ", "
            << q.worst_ratio_not_near_collar << " away from the collar)";
       print_result(context, line.str());
+      std::ostringstream angles;
+      angles.precision(4);
+      angles << "dihedral angles: min " << q.min_dihedral << " deg ("
+             << q.min_dihedral_not_near_collar << " away from the collar); tets below 1/5/10 deg: "
+             << q.small_dihedral_not_near_collar[0] << "/" << q.small_dihedral_not_near_collar[1]
+             << "/" << q.small_dihedral_not_near_collar[2] << " away from the collar, "
+             << q.small_dihedral_near_collar[0] << "/" << q.small_dihedral_near_collar[1] << "/"
+             << q.small_dihedral_near_collar[2] << " near it";
+      print_result(context, angles.str());
       if (!q.theorem4_holds())
         logger()->warn("Theorem 4 does not hold: {} tets above kappa are not near the collar",
                        q.bad - q.near_collar);
@@ -521,6 +535,14 @@ void add_mesh_command(CLI::App& app, Context& context) {
                   "lean: try Step 3 right after Step 0 when no input angle is below this many "
                   "degrees (0: on every input)")
       ->check(finite_number(0, 180, false, "an angle from 0 to 180 degrees"))
+      ->capture_default_str();
+  cmd->add_flag("--no-slivers", o->no_slivers,
+                "Leave out the sliver stage after Step 3 (which splits tets with a dihedral "
+                "angle below --sliver-angle away from the collar)");
+  cmd->add_option("--sliver-angle", o->sliver_angle,
+                  "The sliver stage splits tets with a dihedral angle below this many degrees "
+                  "whose circumcenter is not near the collar")
+      ->check(finite_number(0, 60, true, "an angle above 0 and at most 60 degrees"))
       ->capture_default_str();
   cmd->add_option("--threads", o->threads,
                   "Worker threads (0: all cores; at most " +
