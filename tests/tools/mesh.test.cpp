@@ -263,11 +263,13 @@ TEST_CASE("--check validates the written mesh: exit 0 when valid, 1 when not") {
   CHECK(contains(r.out, "checked " + prefix.string() + " against "));
   CHECK(contains(r.out, "(c) conformity to the input: ok"));
   CHECK(contains(r.out, "result: valid"));
-  // With --drop-exterior the full mesh (a triangulation of the box) is what is checked.
+  // With --drop-exterior the domain written is what is checked, as a domain bounded by
+  // the input faces.
   r = run("mesh " + quote(input_file("cube")) +
           " --until 2b --check --drop-exterior -o " + quote(prefix.string()));
   CHECK(r.code == 0);
-  CHECK(contains(r.out, "checked the full mesh"));
+  CHECK(contains(r.out, "checked " + prefix.string() + " against "));
+  CHECK(contains(r.out, "(a) triangulation of a domain bounded by input faces: ok"));
   CHECK(contains(r.out, "result: valid"));
   // After Step 0 the pyramid's segments are not all mesh edges: the check fails, exit 1,
   // the mesh and the stats are written all the same.

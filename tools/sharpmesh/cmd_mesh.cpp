@@ -409,16 +409,14 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
       check.kappa = o.kappa;
       CheckReport report;
       std::string what;
-      if (drop) {
-        // The kept tets do not fill the hull of their vertices: check the full mesh.
-        report = check_mesh(checked_plc, full, check);
-        what = "the full mesh (all tets of the box; ids 0-based)";
-      } else {
-        const TetgenMesh written = read_tetgen_mesh(prefix);
-        check.id_base = written.index_base;
-        report = check_mesh(checked_plc, written.mesh, check);
-        what = prefix;
-      }
+      // The files just written, read back. A domain's tets do not fill the hull of their
+      // vertices: (a) is then proved for a domain bounded by the input faces
+      // (docs/check.md), which also tests every tet's circumsphere.
+      if (drop) check.covers = CoverMode::domain;
+      const TetgenMesh written = read_tetgen_mesh(prefix);
+      check.id_base = written.index_base;
+      report = check_mesh(checked_plc, written.mesh, check);
+      what = prefix;
       std::string text = summary(report);
       if (!text.empty() && text.back() == '\n') text.pop_back();
       print_result(context, "checked " + what + " against " + o.input + "\n" + text);
