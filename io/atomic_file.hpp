@@ -1,5 +1,5 @@
 // Writing a file so that a failure never leaves a half-written file over a good one
-// (DESIGN.md, "Bad input"): the body writes into a temporary file in the same directory,
+// (docs/architecture.md, "Bad input"): the body writes into a temporary file in the same directory,
 // which is flushed, synced and then renamed over the target in one step.
 #pragma once
 

@@ -1,5 +1,5 @@
-// Options of the meshing pipeline: plain documented structs with defaults (DESIGN.md,
-// "Stages and the pipeline"). PipelineOptions configure the runner (modules/pipeline.hpp)
+// Options of the meshing pipeline: plain documented structs with defaults (docs/pipeline.md,
+// "Options"). PipelineOptions configure the runner (modules/pipeline.hpp)
 // for any list of stages; MeshOptions add what the paper's stages take
 // (stages/default_pipeline.hpp).
 #pragma once

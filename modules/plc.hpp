@@ -5,7 +5,7 @@
 // incidence, an O(1) disjointness query (the paper's 1-feature-size and lfs witnesses are
 // decided by it), the enclosing box as part of the complex, and the angles between
 // adjacent features (where a collar is needed). Built from a PlcInput by Plc::build, which
-// validates first (DESIGN.md, "Bad input") and throws InputError.
+// validates first (docs/architecture.md, "Bad input") and throws InputError.
 #pragma once
 
 #include "sharpmesh/modules/plc_input.hpp"
@@ -104,7 +104,7 @@ class Plc {
   };
 
   // Validates and builds. Throws InputError naming the file, line or feature ids and the
-  // measured quantity for every problem listed in DESIGN.md's "Bad input".
+  // measured quantity for every problem listed in docs/architecture.md, "Bad input".
   static Plc build(const PlcInput& input, const Options& options);
   static Plc build(const PlcInput& input) { return build(input, Options{}); }
 
