@@ -12,6 +12,9 @@ packages=(
   valgrind              # benchmarks: callgrind instruction counts (valgrind/callgrind.h)
   gmsh python3-meshio   # tests: the written .msh/.mesh/.vtu files load in gmsh and meshio
   python3-vtk9          # tests: the .vtu loads in VTK's XML reader (the one ParaView uses)
+  python3-dev pybind11-dev python3-pybind11  # the Python module (tools/python/)
+  python3-numpy python3-pytest               # ... its arrays and its tests (tests/python/)
+  python3-pip python3-venv                   # ... installing its wheel (docs/python.md)
 )
 missing=()
 for p in "${packages[@]}"; do
