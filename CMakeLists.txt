@@ -16,6 +16,7 @@ option(SHARPMESH_BUILD_TOOLS "Build the sharpmesh tool and benchmarks" ON)
 option(SHARPMESH_BUILD_EXAMPLES "Build the example programs (examples/)" ON)
 option(SHARPMESH_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(SHARPMESH_SANITIZE "Build everything with AddressSanitizer + UBSan" OFF)
+option(SHARPMESH_PYTHON "Build the Python module (tools/python/) where Python 3 and pybind11 are found" ON)
 
 include(GNUInstallDirs)
 
@@ -86,6 +87,9 @@ if(SHARPMESH_BUILD_TOOLS OR SHARPMESH_BUILD_TESTS)
 endif()
 if(SHARPMESH_BUILD_TOOLS)
   add_subdirectory(tools)
+endif()
+if(SHARPMESH_PYTHON)
+  add_subdirectory(tools/python)
 endif()
 
 if(SHARPMESH_BUILD_TESTS)
