@@ -98,6 +98,8 @@ if(SHARPMESH_BUILD_EXAMPLES AND TARGET sharpmesh_tool)
   set_tests_properties(install/consumer PROPERTIES TIMEOUT 900)
 endif()
 
+add_subdirectory(python)  # the Python package's pytest suite (tests/python/), as python/pytest
+
 # libFuzzer targets for every reader (clang only): cmake -DSHARPMESH_BUILD_FUZZERS=ON -DCMAKE_CXX_COMPILER=clang++
 if(SHARPMESH_BUILD_FUZZERS)
   add_subdirectory(fuzz)
