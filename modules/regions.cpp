@@ -303,6 +303,15 @@ Regions Regions::compute(const MeshStore& store, std::span<const MeshTriangleOnF
   return out;
 }
 
+std::vector<char> Regions::dropped_tet_flags(const Delaunay3& dt) const {
+  std::vector<char> flags(dt.num_tet_slots(), 0);
+  dt.for_each_finite_tet([&](Delaunay3::TetId t) {
+    const Index r = region_of_tet(t);
+    flags[t] = r != kNoRegion && regions_[r].dropped() ? 1 : 0;
+  });
+  return flags;
+}
+
 Regions compute_regions(const MeshStore& store) {
   const std::vector<MeshTriangleOnFace> faces = mesh_face_triangles(store);
   return compute_regions(store, faces);

@@ -70,6 +70,10 @@ class Regions {
   bool encloses_volume() const;
   // Number of finite tets in dropped (exterior or hole) regions.
   std::size_t num_dropped_tets() const;
+  // One flag per tet slot of `dt` (the Delaunay3 the regions were computed on): 1 for the
+  // tets of dropped regions, as quality_report's `excluded` takes them (the tets a domain
+  // mesh leaves out).
+  std::vector<char> dropped_tet_flags(const Delaunay3& dt) const;
 
  private:
   friend Regions compute_regions(const MeshStore&, std::span<const MeshTriangleOnFace>);

@@ -117,6 +117,16 @@ TEST_CASE("region and hole points set the attributes") {
     CHECK(r.regions()[2].hole);
     CHECK(r.regions()[2].dropped());
     CHECK(r.encloses_volume());  // the top half is kept
+    // dropped_tet_flags: exactly the tets of the exterior and the hole, per tet slot.
+    const std::vector<char> flags = r.dropped_tet_flags(s.delaunay());
+    REQUIRE(flags.size() == s.delaunay().num_tet_slots());
+    std::size_t flagged = 0;
+    s.delaunay().for_each_finite_tet([&](Delaunay3::TetId t) {
+      CHECK(flags[t] == (r.regions()[r.region_of_tet(t)].dropped() ? 1 : 0));
+      flagged += flags[t];
+    });
+    CHECK(flagged == r.num_dropped_tets());
+    CHECK(flagged < s.delaunay().num_finite_tets());
   }
   SUBCASE("holes in both halves: nothing is left to keep") {
     PlcInput in = bipyramid(2);

@@ -33,14 +33,7 @@ void check_result(const Mesher& m, double kappa) {
   INFO(c.summary());
   CHECK(c.conforms());
   std::vector<char> excluded;
-  if (m.plan().domain_only) {
-    const Regions regions = compute_regions(store);
-    excluded.assign(store.delaunay().num_tet_slots(), 0);
-    store.delaunay().for_each_finite_tet([&](Delaunay3::TetId t) {
-      const Index r = regions.region_of_tet(t);
-      excluded[t] = r != Regions::kNoRegion && regions.regions()[r].dropped();
-    });
-  }
+  if (m.plan().domain_only) excluded = compute_regions(store).dropped_tet_flags(store.delaunay());
   CHECK(quality_report(store, kappa, excluded).theorem4_holds());
 }
 

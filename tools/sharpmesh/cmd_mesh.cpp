@@ -358,13 +358,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
       // the circumball of a collar simplex.
       // With --drop-exterior, over the tets written (Step 3 refined only those).
       std::vector<char> excluded;
-      if (drop) {
-        excluded.assign(store.delaunay().num_tet_slots(), 0);
-        store.delaunay().for_each_finite_tet([&](Delaunay3::TetId t) {
-          const Index ri = regions.region_of_tet(t);
-          excluded[t] = ri != Regions::kNoRegion && regions.regions()[ri].dropped() ? 1 : 0;
-        });
-      }
+      if (drop) excluded = regions.dropped_tet_flags(store.delaunay());
       sum.quality = quality_report(store, o.kappa, excluded);
       const QualityReport& q = *sum.quality;
       std::ostringstream line;
