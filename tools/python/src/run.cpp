@@ -430,13 +430,7 @@ Outputs make_outputs(const Pipeline& pipeline, const MeshPlan& plan, const PlcIn
   sum.conformity_after = reports.empty() ? std::string() : reports.back().stage;
   if (after_step3) {
     std::vector<char> excluded;
-    if (drop) {
-      excluded.assign(store.delaunay().num_tet_slots(), 0);
-      store.delaunay().for_each_finite_tet([&](Delaunay3::TetId t) {
-        const Index ri = regions.region_of_tet(t);
-        excluded[t] = ri != Regions::kNoRegion && regions.regions()[ri].dropped() ? 1 : 0;
-      });
-    }
+    if (drop) excluded = regions.dropped_tet_flags(store.delaunay());
     sum.quality = quality_report(store, s.options.quality.kappa, excluded);
   }
   TetMesh full = to_tet_mesh(store, regions, face_triangles);
