@@ -10,9 +10,9 @@
 #include "sharpmesh/modules/quality_report.hpp"
 
 #include <algorithm>
-#include <numbers>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace sharpmesh {
 
