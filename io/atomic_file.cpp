@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <mutex>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
@@ -147,7 +148,15 @@ int create_temporary(const std::string& path, std::string& temp_path) {
 
 }  // namespace
 
+namespace {
+std::recursive_mutex& write_gate() {
+  static std::recursive_mutex gate;
+  return gate;
+}
+}  // namespace
+
 TerminatingSignalsBlocked::TerminatingSignalsBlocked() {
+  write_gate().lock();
   sigset_t block;
   sigemptyset(&block);
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&block, sig);
@@ -156,6 +165,12 @@ TerminatingSignalsBlocked::TerminatingSignalsBlocked() {
 
 TerminatingSignalsBlocked::~TerminatingSignalsBlocked() {
   pthread_sigmask(SIG_SETMASK, &old_, nullptr);
+  write_gate().unlock();
+}
+
+void quiesce_and_remove_temporary_files() noexcept {
+  write_gate().lock();  // never released: the process is about to end
+  remove_temporary_files();
 }
 
 void remove_temporary_files() noexcept {

@@ -22,9 +22,12 @@ namespace sharpmesh {
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& body);
 
-// While alive, SIGINT, SIGTERM and SIGHUP wait (blocked in the calling thread, delivered
-// when it ends): for a sequence of renames that must not be cut in two, such as the
-// commit of a set of files that belong together.
+// While alive, SIGINT, SIGTERM and SIGHUP wait: for a step that must not be cut in two
+// (creating and registering a temporary, the renames of a set of files that belong
+// together). It blocks them in the calling thread (a handler-based program: they are
+// delivered when it ends) and holds the process's write gate, which
+// quiesce_and_remove_temporary_files() takes (a program whose signals are taken by a
+// thread of its own, where blocking one thread is not enough: the sharpmesh tool).
 class TerminatingSignalsBlocked {
  public:
   TerminatingSignalsBlocked();
@@ -41,5 +44,12 @@ class TerminatingSignalsBlocked {
 // program's SIGINT or SIGTERM handler can call it before the process ends; the library
 // installs no handler itself (the sharpmesh tool does, tools/sharpmesh/main.cpp).
 void remove_temporary_files() noexcept;
+
+// For a thread that waits for the terminating signals (sigwait) while every other thread
+// blocks them: waits until no TerminatingSignalsBlocked is alive (no temporary half
+// registered, no set of renames under way), removes the registered temporaries, and
+// returns holding the write gate, so no thread starts another write; the caller then ends
+// the process. Not async-signal-safe.
+void quiesce_and_remove_temporary_files() noexcept;
 
 }  // namespace sharpmesh

@@ -11,6 +11,10 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <thread>
+
+#include <pthread.h>
+#include <signal.h>
 
 #ifndef SHARPMESH_VERSION
 #define SHARPMESH_VERSION "0.1.0"  // the project version; CMake may pass the real one
@@ -20,15 +24,28 @@ namespace {
 
 // SIGINT, SIGTERM, SIGHUP: remove the temporary files being written (a half-written
 // output is never renamed into place, io/atomic_file.hpp), then die of the signal as
-// before, so the caller still sees it.
-void on_terminating_signal(int sig) {
-  sharpmesh::remove_temporary_files();
-  std::signal(sig, SIG_DFL);
-  std::raise(sig);
-}
-
-void install_signal_handlers() {
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, on_terminating_signal);
+// before, so the caller still sees it. The signals are blocked in the main thread before
+// any other thread exists, so every thread (oneTBB's workers too) inherits the mask, and
+// one thread of the tool's own takes them with sigwait: a handler would run in whichever
+// thread the kernel picks, where the writer's own blocking does not reach, and could
+// remove the temporaries while one is half registered or a set of renames is half done.
+// quiesce_and_remove_temporary_files waits for those steps to finish.
+void install_signal_thread() {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, sig);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread([set] {
+    int sig = 0;
+    if (sigwait(&set, &sig) != 0) return;
+    sharpmesh::quiesce_and_remove_temporary_files();
+    std::signal(sig, SIG_DFL);
+    sigset_t one;
+    sigemptyset(&one);
+    sigaddset(&one, sig);
+    pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
+    std::raise(sig);
+  }).detach();
 }
 
 void print_error(const std::string& message) {
@@ -108,7 +125,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  install_signal_handlers();
+  install_signal_thread();
   try {
     return run(argc, argv);
   } catch (const std::exception& e) {  // e.g. allocation failure while setting up
