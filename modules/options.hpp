@@ -138,6 +138,14 @@ struct LeanOptions {
   // (real/c22.mesh, the 12-spoke wheel) cascaded in every attempt measured, and an attempt
   // costs time before the guard stops it (docs/pipeline.md, "Strategies").
   double direct_angle = 45;
+  // Where the paper's steps run (an input with a small angle and no `until`), first try
+  // them without Steps 2a and 2b: Step 2c on the 1b segment vertices, kept only where
+  // Lemma 7 holds then (modules/collar_check.hpp, checked after 2c), else the paper's
+  // steps on a fresh store. 2.5-3x fewer vertices where it holds (docs/results.md,
+  // "Leaving out 2a and 2b"); Lemma 6's bounds, which 2a and 2b establish, are not
+  // established, so its Step 3 has no termination proof: off by default until it has
+  // run over the whole corpus matrix.
+  bool collar_after_1b = false;
   // The attempt counts as cascading, and stops, when a point is inserted closer than
   // cascade_fraction x the input's feature gap (modules/feature_gap.hpp: the smallest
   // distance between disjoint features, at most twice the smallest local feature size)

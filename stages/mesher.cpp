@@ -1,15 +1,21 @@
 #include "sharpmesh/stages/mesher.hpp"
 
+#include "sharpmesh/modules/collar_check.hpp"
 #include "sharpmesh/modules/enclosure.hpp"
 #include "sharpmesh/modules/feature_gap.hpp"
 #include "sharpmesh/modules/log.hpp"
 #include "sharpmesh/stages/default_pipeline.hpp"
 #include "sharpmesh/stages/stage0_delaunay.hpp"
+#include "sharpmesh/stages/stage1a_groom.hpp"
+#include "sharpmesh/stages/stage1b_fs1.hpp"
+#include "sharpmesh/stages/stage2c_collar.hpp"
 #include "sharpmesh/stages/stage3_quality.hpp"
 #include "sharpmesh/stages/stage_slivers.hpp"
 
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 #include <stdexcept>
 #include <utility>
 
@@ -86,8 +92,13 @@ MeshPlan plan_mesh(const Plc& plc, const MeshOptions& options, std::string_view 
   } else if (options.strategy == Strategy::paper) {
     plan.strategy_reason = "strategy: the paper's steps (as asked)";
   } else if (angle < options.lean.direct_angle) {
-    plan.strategy_reason = "strategy: the paper's steps (smallest input angle " + degrees(angle) +
-                           " degrees, below " + degrees(options.lean.direct_angle) + ")";
+    plan.collar_after_1b = options.lean.collar_after_1b;
+    plan.strategy_reason =
+        std::string(plan.collar_after_1b ? "strategy: Steps 0, 1a, 1b, 2c, 3 where Lemma 7 then "
+                                           "holds, else the paper's steps"
+                                         : "strategy: the paper's steps") +
+        " (smallest input angle " + degrees(angle) + " degrees, below " +
+        degrees(options.lean.direct_angle) + ")";
   } else {
     plan.direct = true;
     plan.feature_gap = feature_gap(plc);
@@ -97,11 +108,39 @@ MeshPlan plan_mesh(const Plc& plc, const MeshOptions& options, std::string_view 
   return plan;
 }
 
+std::unique_ptr<Stage> make_lemma7_guard() {
+  class Guard : public Stage {
+   public:
+    std::string_view name() const override { return "lemma 7"; }
+    StageReport run(MeshStore& store, const RunContext&) override {
+      const std::vector<CollarViolation> v = check_lemma7(store);
+      if (!v.empty()) {
+        std::string text = to_string(v);
+        const std::size_t end = text.find('\n');
+        if (end != std::string::npos) text.resize(end);
+        throw CollarGuardError("Lemma 7 does not hold after Step 2c without 2a and 2b (" +
+                               std::to_string(v.size()) + " violations; " + text + ")");
+      }
+      StageReport r;
+      r.add_counter("violations", 0);
+      return r;
+    }
+  };
+  return std::make_unique<Guard>();
+}
+
 Pipeline make_planned_pipeline(Plc plc, const MeshPlan& plan, const MeshOptions& options,
                                std::string_view until) {
   MeshOptions o = options;
   o.quality.skip_exterior = o.quality.skip_exterior || plan.domain_only;
   const bool slivers = o.slivers.enabled && until.empty();
+  if (plan.collar_after_1b && !plan.direct) {
+    Pipeline p(std::move(plc), o.pipeline);
+    p.add(make_stage0()).add(make_stage1a()).add(make_stage1b()).add(make_stage2c(o.collar));
+    p.add(make_lemma7_guard()).add(make_stage3(o.quality));
+    if (slivers) p.add(make_sliver_stage(o.quality, o.slivers));
+    return p;
+  }
   if (!plan.direct) {
     Pipeline p = make_default_pipeline(std::move(plc), o, until);
     if (slivers) p.add(make_sliver_stage(o.quality, o.slivers));
@@ -120,32 +159,37 @@ Mesher::Mesher(Plc plc, MeshPlan plan, MeshOptions options, std::string until)
     : plc_(std::move(plc)), plan_(std::move(plan)), options_(std::move(options)),
       until_(std::move(until)) {}
 
-void Mesher::start(bool direct) {
+void Mesher::start(Attempt attempt) {
   MeshPlan p = plan_;
-  p.direct = direct;
+  p.direct = attempt == Attempt::direct;
+  p.collar_after_1b = attempt == Attempt::collar_after_1b;
   MeshOptions o = options_;
-  o.pipeline.failure_is_error = !direct;  // a direct attempt that fails is replaced, not an error
+  // An attempt that fails is replaced, not an error.
+  o.pipeline.failure_is_error = attempt == Attempt::paper;
   pipeline_.emplace(make_planned_pipeline(plc_, p, o, until_));
-  strategy_ = direct ? "direct" : "paper";
+  strategy_ = attempt == Attempt::direct            ? "direct"
+              : attempt == Attempt::collar_after_1b ? "collar after 1b"
+                                                    : "paper";
   if (prepare_) prepare_(*pipeline_);
 }
 
 void Mesher::run() {
   if (ran_) throw std::logic_error("Mesher::run: already run");
   ran_ = true;
-  if (plan_.direct) {
-    start(true);
+  if (plan_.direct || plan_.collar_after_1b) {
+    start(plan_.direct ? Attempt::direct : Attempt::collar_after_1b);
     try {
       pipeline_->run();
       return;
     } catch (const MeshingError& e) {
       fallback_reason_ = e.what();
       abandoned_.assign(pipeline_->reports().begin(), pipeline_->reports().end());
-      logger()->info("Step 3 right after Step 0 gave up ({}); the paper's steps instead",
+      logger()->info("{} gave up ({}); the paper's steps instead",
+                     plan_.direct ? "Step 3 right after Step 0" : "Steps 0, 1a, 1b, 2c, 3",
                      fallback_reason_);
     }
   }
-  start(false);
+  start(Attempt::paper);
   pipeline_->run();
 }
 

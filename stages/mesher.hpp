@@ -38,10 +38,18 @@ class CascadeError : public MeshingError {
   using MeshingError::MeshingError;
 };
 
+// Lemma 7 does not hold after a Step 2c built on the 1b segment vertices
+// (LeanOptions::collar_after_1b): the paper's steps are needed.
+class CollarGuardError : public MeshingError {
+ public:
+  using MeshingError::MeshingError;
+};
+
 // What is decided before meshing (plan_mesh).
 struct MeshPlan {
   bool domain_only = false;  // refine and write the enclosed volume only
   bool direct = false;       // Step 3 right after Step 0 (the lean strategy's attempt)
+  bool collar_after_1b = false;  // Steps 0, 1a, 1b, 2c, 3 first (LeanOptions::collar_after_1b)
   double box_margin = 0.1;   // the box margin the Plc must be built with
   double feature_gap = 0;    // modules/feature_gap.hpp (direct only)
   std::string domain_reason;    // one line each, for the tool's summary
@@ -66,22 +74,24 @@ class Mesher {
   Mesher(Plc plc, MeshPlan plan, MeshOptions options, std::string until = {});
 
   void set_preparer(PipelinePreparer prepare) { prepare_ = std::move(prepare); }
-  // Runs the plan; a direct attempt that fails with a MeshingError is abandoned (logged,
-  // its reports kept) and the paper's steps run on a fresh store. Throws what the pipeline
+  // Runs the plan; a direct or collar-after-1b attempt that fails with a MeshingError is
+  // abandoned (logged, its reports kept) and the paper's steps run on a fresh store. Throws what the pipeline
   // that makes the mesh throws. Once only (std::logic_error after).
   void run();
 
   const MeshPlan& plan() const { return plan_; }
   Pipeline& pipeline() { return *pipeline_; }
   const Pipeline& pipeline() const { return *pipeline_; }
-  // "direct" (Step 3 after Step 0) or "paper" (the paper's steps, perhaps up to a stage).
+  // "direct" (Step 3 after Step 0), "collar after 1b" (Steps 0, 1a, 1b, 2c, 3) or "paper"
+  // (the paper's steps, perhaps up to a stage).
   const std::string& strategy() const { return strategy_; }
   // The reports of a direct attempt given up, and why; empty otherwise.
   const std::vector<StageReport>& abandoned() const { return abandoned_; }
   const std::string& fallback_reason() const { return fallback_reason_; }
 
  private:
-  void start(bool direct);
+  enum class Attempt { direct, collar_after_1b, paper };
+  void start(Attempt attempt);
   Plc plc_;
   MeshPlan plan_;
   MeshOptions options_;
@@ -100,7 +110,9 @@ Mesher mesh(const PlcInput& input, const MeshOptions& options, std::string_view 
 // The pipeline the plan runs (without the direct attempt's fallback): [0, direct 3] or the
 // paper's steps up to `until`, with skip_exterior set by the plan, and then the sliver
 // stage (stages/stage_slivers.hpp) where MeshOptions::slivers.enabled and `until` is
-// empty. Step 3 of a direct pipeline carries the cascade guard (make_cascade_guard).
+// empty. Step 3 of a direct pipeline carries the cascade guard (make_cascade_guard); a
+// collar-after-1b pipeline is 0, 1a, 1b, 2c, the Lemma 7 guard (make_lemma7_guard), 3 (and
+// the sliver stage).
 Pipeline make_planned_pipeline(Plc plc, const MeshPlan& plan, const MeshOptions& options,
                                std::string_view until = {});
 
@@ -108,5 +120,9 @@ Pipeline make_planned_pipeline(Plc plc, const MeshPlan& plan, const MeshOptions&
 // closer than `min_distance` to one of its new Delaunay neighbours (its nearest vertex is
 // one), throws CascadeError. Put last in a chain, it watches every level's insertions.
 std::unique_ptr<RefinementLevel> make_cascade_guard(double min_distance);
+
+// A Stage ("lemma 7") that checks Lemma 7 on the store (check_lemma7) and throws
+// CollarGuardError naming the first violation when it does not hold.
+std::unique_ptr<Stage> make_lemma7_guard();
 
 }  // namespace sharpmesh

@@ -145,3 +145,38 @@ TEST_CASE("the Mesher's result does not depend on the thread count") {
     CHECK(out[0].tets.size() == out[1].tets.size());
   }
 }
+
+TEST_CASE("collar after 1b: Steps 0, 1a, 1b, 2c, 3 where Lemma 7 holds after 2c, fewer vertices") {
+  MeshOptions o = quiet();
+  o.lean.collar_after_1b = true;
+  Mesher m = mesh(gen::example("cube_slit2deg"), o);
+  CHECK(m.plan().collar_after_1b);
+  CHECK(m.strategy() == "collar after 1b");
+  CHECK(m.abandoned().empty());
+  std::vector<std::string> stages;
+  for (const StageReport& r : m.pipeline().reports()) stages.push_back(r.stage);
+  CHECK(stages == std::vector<std::string>{"0", "1a", "1b", "2c", "lemma 7", "3", "slivers"});
+  check_result(m, 2);
+  Mesher paper = mesh(gen::example("cube_slit2deg"), quiet());
+  CHECK(paper.strategy() == "paper");
+  // 2c on the 1b vertices: 281 against 711 (measured), and far fewer after Step 3.
+  CHECK(3 * m.pipeline().store().num_vertices() < 2 * paper.pipeline().store().num_vertices());
+}
+
+TEST_CASE("collar after 1b gives way to the paper's steps where Lemma 7 fails without 2a and 2b") {
+  // The 12-spoke wheel: end subsegments at the hub whose circumballs meet the disjoint
+  // plane (2b's local-feature-size bound is what keeps them off it).
+  MeshOptions o = quiet();
+  o.lean.collar_after_1b = true;
+  Mesher m = mesh(gen::example("wheel12"), o);
+  CHECK(m.strategy() == "paper");
+  REQUIRE_FALSE(m.abandoned().empty());
+  CHECK(m.abandoned().back().stage == "lemma 7");
+  CHECK_FALSE(m.abandoned().back().completed);
+  CHECK(m.fallback_reason().find("Lemma 7 does not hold") != std::string::npos);
+  CHECK(m.pipeline().reports().size() == 8);  // the paper's seven and the sliver stage
+  check_result(m, 2);
+  // Off by default; never on inputs the direct attempt takes.
+  CHECK_FALSE(plan_mesh(Plc::build(gen::example("wheel12")), quiet()).collar_after_1b);
+  CHECK_FALSE(plan_mesh(Plc::build(gen::cube()), o).collar_after_1b);
+}

@@ -420,3 +420,20 @@ TEST_CASE("--figures shades the collar simplices from Step 2c on") {
   for (std::size_t i = 0; i < 5; ++i) CHECK(collar[i] == 0);
   CHECK(collar[5] > 0);
 }
+
+TEST_CASE("--collar-after-1b: Steps 0, 1a, 1b, 2c, 3 on the slit cube, said in the output and the stats") {
+  const fs::path prefix = scratch() / "slit-after-1b";
+  const fs::path stats = scratch() / "slit-after-1b.json";
+  const Result r = run("mesh " + quote(input_file("cube_slit2deg")) + " --collar-after-1b -o " +
+                       quote(prefix.string()) + " --stats " + quote(stats.string()));
+  CAPTURE(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(contains(r.out, "strategy: Steps 0, 1a, 1b, 2c, 3 where Lemma 7 then holds"));
+  CHECK(contains(r.out, "stage lemma 7:"));
+  CHECK_FALSE(contains(r.out, "stage 2b:"));
+  CHECK(contains(r.out, "conformity: ok ("));
+  CHECK(contains(r.out, "theorem 4: holds"));
+  const std::string json = slurp(stats);
+  CHECK(contains(json, "\"collar_after_1b\": true"));
+  CHECK(contains(json, "\"strategy\": \"collar after 1b\""));
+}

@@ -70,6 +70,7 @@ struct MeshCommandOptions {
   std::string strategy = "lean";
   double direct_angle = LeanOptions{}.direct_angle;
   bool no_slivers = false;
+  bool collar_after_1b = false;
   double sliver_angle = SliverOptions{}.min_dihedral;
   bool check = false;
   std::vector<std::string> formats;
@@ -158,6 +159,7 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
      << ", \"drop_exterior\": " << json_bool(o.drop_exterior)
      << ", \"keep_box\": " << json_bool(o.keep_box) << ", \"strategy\": " << json_string(o.strategy)
      << ", \"slivers\": " << json_bool(!o.no_slivers) << ", \"sliver_angle\": " << o.sliver_angle
+     << ", \"collar_after_1b\": " << json_bool(o.collar_after_1b)
      << "},\n";
   os << "  \"plan\": {\"domain\": " << json_string(plan.domain_only ? "enclosed" : "box")
      << ", \"strategy\": " << json_string(m.strategy())
@@ -245,6 +247,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   options.strategy = o.strategy == "paper" ? Strategy::paper : Strategy::lean;
   options.lean.direct_angle = o.direct_angle;
   options.slivers.enabled = !o.no_slivers;
+  options.lean.collar_after_1b = o.collar_after_1b;
   options.slivers.min_dihedral = o.sliver_angle;
   validate(options);
 
@@ -456,8 +459,10 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
     throw MeshingError(std::string(e.what()) + " (nothing written)");
   }
   if (!mesher.fallback_reason().empty())
-    print_result(context, "strategy: the paper's steps after all (Step 3 right after Step 0 gave up: " +
-                              mesher.fallback_reason() + ")");
+    print_result(context, std::string("strategy: the paper's steps after all (") +
+                              (mesher.plan().direct ? "Step 3 right after Step 0"
+                                                    : "Steps 0, 1a, 1b, 2c, 3") +
+                              " gave up: " + mesher.fallback_reason() + ")");
   for (const StageReport& r : mesher.pipeline().reports()) {
     std::ostringstream line;
     line.precision(3);
@@ -528,6 +533,10 @@ void add_mesh_command(CLI::App& app, Context& context) {
                   "degrees (0: on every input)")
       ->check(finite_number(0, 180, false, "an angle from 0 to 180 degrees"))
       ->capture_default_str();
+  cmd->add_flag("--collar-after-1b", o->collar_after_1b,
+                "lean, where the paper's steps run: first try Steps 0, 1a, 1b, 2c, 3 without 2a and "
+                "2b, kept where Lemma 7 holds after 2c (the paper's steps otherwise); no termination "
+                "proof, off by default");
   cmd->add_flag("--no-slivers", o->no_slivers,
                 "Leave out the sliver stage after Step 3 (which splits tets with a dihedral "
                 "angle below --sliver-angle away from the collar)");
