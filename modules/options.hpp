@@ -142,10 +142,11 @@ struct LeanOptions {
   // them without Steps 2a and 2b: Step 2c on the 1b segment vertices, kept only where
   // Lemma 7 holds then (modules/collar_check.hpp, checked after 2c), else the paper's
   // steps on a fresh store. 2.5-3x fewer vertices where it holds (docs/results.md,
-  // "Leaving out 2a and 2b"); Lemma 6's bounds, which 2a and 2b establish, are not
-  // established, so its Step 3 has no termination proof: off by default until it has
-  // run over the whole corpus matrix.
-  bool collar_after_1b = false;
+  // "Leaving out 2a and 2b"). Lemma 6's bounds, which 2a and 2b establish, are not
+  // established, so its Step 3 has no termination proof (neither has split_parts 2); on
+  // the whole corpus at kappa 2 it finished wherever the paper's steps did, and on two
+  // CAD parts more, every mesh conforming with Theorem 4: the default.
+  bool collar_after_1b = true;
   // The attempt counts as cascading, and stops, when a point is inserted closer than
   // cascade_fraction x the input's feature gap (modules/feature_gap.hpp: the smallest
   // distance between disjoint features, at most twice the smallest local feature size)

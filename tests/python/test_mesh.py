@@ -121,8 +121,15 @@ def test_sharp_case_gets_a_collar_and_theorem_4():
     points, faces = needle(10)
     m = sharpmesh.tetrahedralize(points, faces, check=True)
     check_mesh_arrays(m)
-    assert m.stats["plan"]["strategy"] == "paper"
-    assert [s["stage"] for s in m.stats["stages"]] == list(sharpmesh.STAGES) + ["slivers"]
+    # Steps 0, 1a, 1b, 2c, 3 where Lemma 7 holds after 2c (the default), else the paper's.
+    assert m.stats["plan"]["strategy"] == "collar after 1b"
+    assert m.stats["options"]["collar_after_1b"] is True
+    assert [s["stage"] for s in m.stats["stages"]] == ["0", "1a", "1b", "2c", "lemma 7", "3",
+                                                      "slivers"]
+    paper = sharpmesh.tetrahedralize(points, faces, collar_after_1b=False)
+    assert paper.stats["plan"]["strategy"] == "paper"
+    assert [s["stage"] for s in paper.stats["stages"]] == list(sharpmesh.STAGES) + ["slivers"]
+    assert len(m.points) < len(paper.points)
     assert (m.point_kinds == sharpmesh.POINT_KINDS.index("collar")).any()
     assert m.stats["theorem4"]["theorem4"] is True
     assert m.stats["check"]["valid"] is True
@@ -165,7 +172,8 @@ def test_snapshots_after_every_stage():
 def test_progress_sees_every_stage():
     points, faces = needle(10)
     calls = []
-    sharpmesh.tetrahedralize(points, faces, progress=lambda stage, c: calls.append((stage, c)))
+    sharpmesh.tetrahedralize(points, faces, collar_after_1b=False,
+                             progress=lambda stage, c: calls.append((stage, c)))
     done = [stage for stage, c in calls if c["completed"]]
     assert done[:7] == list(sharpmesh.STAGES)
     assert all({"vertices", "inserted", "queue", "seconds", "rate"} <= set(c) for _, c in calls)

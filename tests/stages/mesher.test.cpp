@@ -157,7 +157,9 @@ TEST_CASE("collar after 1b: Steps 0, 1a, 1b, 2c, 3 where Lemma 7 holds after 2c,
   for (const StageReport& r : m.pipeline().reports()) stages.push_back(r.stage);
   CHECK(stages == std::vector<std::string>{"0", "1a", "1b", "2c", "lemma 7", "3", "slivers"});
   check_result(m, 2);
-  Mesher paper = mesh(gen::example("cube_slit2deg"), quiet());
+  MeshOptions off = quiet();
+  off.lean.collar_after_1b = false;
+  Mesher paper = mesh(gen::example("cube_slit2deg"), off);
   CHECK(paper.strategy() == "paper");
   // 2c on the 1b vertices: 281 against 711 (measured), and far fewer after Step 3.
   CHECK(3 * m.pipeline().store().num_vertices() < 2 * paper.pipeline().store().num_vertices());
@@ -176,7 +178,10 @@ TEST_CASE("collar after 1b gives way to the paper's steps where Lemma 7 fails wi
   CHECK(m.fallback_reason().find("Lemma 7 does not hold") != std::string::npos);
   CHECK(m.pipeline().reports().size() == 8);  // the paper's seven and the sliver stage
   check_result(m, 2);
-  // Off by default; never on inputs the direct attempt takes.
-  CHECK_FALSE(plan_mesh(Plc::build(gen::example("wheel12")), quiet()).collar_after_1b);
+  // On by default where the paper's steps run; never where the direct attempt runs.
+  CHECK(plan_mesh(Plc::build(gen::example("wheel12")), quiet()).collar_after_1b);
+  MeshOptions off = quiet();
+  off.lean.collar_after_1b = false;
+  CHECK_FALSE(plan_mesh(Plc::build(gen::example("wheel12")), off).collar_after_1b);
   CHECK_FALSE(plan_mesh(Plc::build(gen::cube()), o).collar_after_1b);
 }

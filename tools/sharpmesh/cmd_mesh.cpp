@@ -70,7 +70,7 @@ struct MeshCommandOptions {
   std::string strategy = "lean";
   double direct_angle = LeanOptions{}.direct_angle;
   bool no_slivers = false;
-  bool collar_after_1b = false;
+  bool collar_after_1b = LeanOptions{}.collar_after_1b;
   double sliver_angle = SliverOptions{}.min_dihedral;
   bool check = false;
   std::vector<std::string> formats;
@@ -533,10 +533,10 @@ void add_mesh_command(CLI::App& app, Context& context) {
                   "degrees (0: on every input)")
       ->check(finite_number(0, 180, false, "an angle from 0 to 180 degrees"))
       ->capture_default_str();
-  cmd->add_flag("--collar-after-1b", o->collar_after_1b,
+  cmd->add_flag("--collar-after-1b,!--no-collar-after-1b", o->collar_after_1b,
                 "lean, where the paper's steps run: first try Steps 0, 1a, 1b, 2c, 3 without 2a and "
-                "2b, kept where Lemma 7 holds after 2c (the paper's steps otherwise); no termination "
-                "proof, off by default");
+                "2b, kept where Lemma 7 holds after 2c, the paper's steps otherwise (default on; "
+                "--no-collar-after-1b: the paper's steps straight away)");
   cmd->add_flag("--no-slivers", o->no_slivers,
                 "Leave out the sliver stage after Step 3 (which splits tets with a dihedral "
                 "angle below --sliver-angle away from the collar)");

@@ -285,7 +285,8 @@ def _number(value, name):
 def _settings(kappa=_DEFAULTS["kappa"], split_parts=_DEFAULTS["split_parts"],
               collar="where-needed", max_vertices=_DEFAULTS["max_vertices"],
               threads=_DEFAULTS["threads"], domain="auto", strategy="lean",
-              direct_angle=_DEFAULTS["direct_angle"], box_margin=None,
+              direct_angle=_DEFAULTS["direct_angle"],
+              collar_after_1b=_DEFAULTS["collar_after_1b"], box_margin=None,
               face_witnesses="off-face", keep_2b_mesh=False, slivers=True,
               sliver_angle=_DEFAULTS["sliver_angle"], until=None, check=False,
               snapshots=False):
@@ -302,6 +303,7 @@ def _settings(kappa=_DEFAULTS["kappa"], split_parts=_DEFAULTS["split_parts"],
         "domain": _choice(domain, "domain", _DOMAINS),
         "strategy": _choice(strategy, "strategy", _STRATEGIES),
         "direct_angle": _number(direct_angle, "direct_angle"),
+        "collar_after_1b": bool(collar_after_1b),
         "box_margin": None if box_margin is None else _number(box_margin, "box_margin"),
         "face_witnesses": _choice(face_witnesses, "face_witnesses", _FACE_WITNESSES),
         "keep_2b_mesh": bool(keep_2b_mesh),
@@ -427,7 +429,8 @@ def tetrahedralize(points, faces=None, *, segments=None, face_markers=None, face
                    kappa=_DEFAULTS["kappa"], split_parts=_DEFAULTS["split_parts"],
                    collar="where-needed", max_vertices=_DEFAULTS["max_vertices"],
                    threads=_DEFAULTS["threads"], domain="auto", strategy="lean",
-                   direct_angle=_DEFAULTS["direct_angle"], box_margin=None,
+                   direct_angle=_DEFAULTS["direct_angle"],
+                   collar_after_1b=_DEFAULTS["collar_after_1b"], box_margin=None,
                    face_witnesses="off-face", keep_2b_mesh=False, slivers=True,
                    sliver_angle=_DEFAULTS["sliver_angle"], until=None,
                    snapshots=False, check=False, progress=None):
@@ -440,6 +443,7 @@ def tetrahedralize(points, faces=None, *, segments=None, face_markers=None, face
     split_parts (2 or 4), collar ("where-needed", "everywhere", "none"), max_vertices
     (0: none), threads (0: all cores), domain ("auto": the enclosed volume where there is
     one, else the box; "box"; "enclosed"), strategy ("lean", "paper"), direct_angle,
+    collar_after_1b (lean: Steps 0, 1a, 1b, 2c, 3 first where the paper's steps run),
     box_margin, face_witnesses ("off-face", "disjoint"), keep_2b_mesh, slivers (the sliver
     stage after Step 3, without until) and sliver_angle, until (a stage of STAGES: the
     paper's steps up to it). snapshots=True keeps the mesh after every stage;
@@ -463,7 +467,8 @@ def tetrahedralize(points, faces=None, *, segments=None, face_markers=None, face
     return _mesh(plc, dict(
         kappa=kappa, split_parts=split_parts, collar=collar, max_vertices=max_vertices,
         threads=threads, domain=domain, strategy=strategy, direct_angle=direct_angle,
-        box_margin=box_margin, face_witnesses=face_witnesses, keep_2b_mesh=keep_2b_mesh,
+        collar_after_1b=collar_after_1b, box_margin=box_margin, face_witnesses=face_witnesses,
+        keep_2b_mesh=keep_2b_mesh,
         slivers=slivers, sliver_angle=sliver_angle, until=until, snapshots=snapshots,
         check=check, progress=progress))
 
@@ -478,13 +483,13 @@ class Pipeline:
     stages: names from STAGES and SLIVER_STAGE, in that order, some left out, "0" first
     (default: the seven, and "slivers" unless slivers=False: what tetrahedralize() runs
     with strategy="paper"). The domain is decided as by tetrahedralize(). Keyword options:
-    tetrahedralize()'s, but strategy, direct_angle and until.
+    tetrahedralize()'s, but strategy, direct_angle, collar_after_1b and until.
     """
 
     def __init__(self, points, faces=None, *, stages=None, segments=None, face_markers=None,
                  face_holes=None, segment_markers=None, holes=None, regions=None,
                  progress=None, **options):
-        for name in ("strategy", "direct_angle", "until"):
+        for name in ("strategy", "direct_angle", "collar_after_1b", "until"):
             if name in options:
                 raise TypeError(f"Pipeline: no option {name!r} (the stages are given)")
         if isinstance(points, PLC):

@@ -147,6 +147,7 @@ std::string stats_json(const Pipeline& p, const MeshPlan& plan, const PlcInput& 
                .add("strategy", jstr(s.strategy))
                .add("slivers", jbool(o.slivers.enabled))
                .add("sliver_angle", jnum(o.slivers.min_dihedral))
+               .add("collar_after_1b", jbool(o.lean.collar_after_1b))
                .str());
   std::vector<std::string> abandoned;
   for (const StageReport& r : info.abandoned)
@@ -284,7 +285,7 @@ Settings settings_from_dict(const py::dict& d) {
   static const std::set<std::string> known = {
       "kappa", "split_parts", "collar", "max_vertices", "threads", "domain", "strategy",
       "direct_angle", "box_margin", "face_witnesses", "keep_2b_mesh", "until", "check",
-      "snapshots", "slivers", "sliver_angle"};
+      "snapshots", "slivers", "sliver_angle", "collar_after_1b"};
   for (const auto& [k, v] : d) {
     const std::string key = py::str(k);
     if (!known.count(key)) throw InputError("unknown option '" + key + "'");
@@ -313,6 +314,7 @@ Settings settings_from_dict(const py::dict& d) {
   else if (s.strategy == "paper") o.strategy = Strategy::paper;
   else throw InputError("strategy: expected 'lean' or 'paper', found '" + s.strategy + "'");
   o.lean.direct_angle = get<double>(d, "direct_angle");
+  o.lean.collar_after_1b = get<bool>(d, "collar_after_1b");
   if (!d["box_margin"].is_none()) o.box_margin = o.domain_box_margin = get<double>(d, "box_margin");
   s.face_witnesses = get<std::string>(d, "face_witnesses");
   if (s.face_witnesses != "off-face" && s.face_witnesses != "disjoint")
@@ -344,6 +346,7 @@ py::dict default_settings() {
   d["max_vertices"] = o.pipeline.max_vertices;
   d["threads"] = o.pipeline.threads;
   d["direct_angle"] = o.lean.direct_angle;
+  d["collar_after_1b"] = o.lean.collar_after_1b;
   d["box_margin"] = o.box_margin;
   d["domain_box_margin"] = o.domain_box_margin;
   d["max_threads"] = PipelineOptions::kMaxThreads;
