@@ -8,6 +8,7 @@
 #include "sharpmesh/modules/conformity.hpp"
 #include "sharpmesh/modules/quality_report.hpp"
 #include "sharpmesh/modules/regions.hpp"
+#include "tests/stages/mesher_test_util.hpp"
 #include "tools/gen/generators.hpp"
 
 #include <doctest/doctest.h>
@@ -16,14 +17,10 @@
 #include <string>
 
 using namespace sharpmesh;
+using sharpmesh::test::mesher_quality;
+using sharpmesh::test::quiet;
 
 namespace {
-
-MeshOptions quiet() {
-  MeshOptions o;
-  o.pipeline.log_progress = false;
-  return o;
-}
 
 // The mesh of `m` conforms, is a valid Delaunay tetrahedralization, and satisfies
 // Theorem 4 over the tets Step 3 refined (the domain's when domain_only).
@@ -32,9 +29,7 @@ void check_result(const Mesher& m, double kappa) {
   const ConformityReport c = check_conformity(store);
   INFO(c.summary());
   CHECK(c.conforms());
-  std::vector<char> excluded;
-  if (m.plan().domain_only) excluded = compute_regions(store).dropped_tet_flags(store.delaunay());
-  CHECK(quality_report(store, kappa, excluded).theorem4_holds());
+  CHECK(mesher_quality(m, kappa).theorem4_holds());
 }
 
 }  // namespace

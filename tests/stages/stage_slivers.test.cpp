@@ -7,6 +7,7 @@
 #include "sharpmesh/modules/quality_report.hpp"
 #include "sharpmesh/modules/regions.hpp"
 #include "sharpmesh/stages/mesher.hpp"
+#include "tests/stages/mesher_test_util.hpp"
 #include "tools/gen/generators.hpp"
 
 #include <doctest/doctest.h>
@@ -15,22 +16,11 @@
 #include <vector>
 
 using namespace sharpmesh;
+using sharpmesh::test::quiet;
 
 namespace {
 
-MeshOptions quiet() {
-  MeshOptions o;
-  o.pipeline.log_progress = false;
-  return o;
-}
-
-// The report over the tets the mesh is made of (the domain's when domain_only).
-QualityReport report(const Mesher& m, double kappa) {
-  const MeshStore& store = m.pipeline().store();
-  std::vector<char> excluded;
-  if (m.plan().domain_only) excluded = compute_regions(store).dropped_tet_flags(store.delaunay());
-  return quality_report(store, kappa, excluded);
-}
+QualityReport report(const Mesher& m, double kappa) { return test::mesher_quality(m, kappa); }
 
 const StageReport& last_report(const Mesher& m) { return m.pipeline().reports().back(); }
 
