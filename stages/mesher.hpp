@@ -13,7 +13,9 @@
 //    lean strategy therefore runs Step 3 right after Step 0 ("direct") when no input angle
 //    is below LeanOptions::direct_angle, watched by a cascade guard (a point inserted far
 //    closer to another vertex than the input's feature gap); if the guard fires, or the
-//    attempt fails otherwise, the paper's steps run on a fresh store. Either way the mesh is
+//    attempt fails otherwise, the paper's steps run on a fresh store. Where an input angle
+//    is small, it first runs Steps 0, 1a, 1b, 2c, 3 (LeanOptions::collar_after_1b), kept
+//    where Lemma 7 holds after 2c, with the same fallback. Either way the mesh is
 //    the Delaunay tetrahedralization of its points, conforming (checked after Step 3), with
 //    every tet of ratio above kappa near a collar (none: no collar) -- Theorem 4.
 #pragma once
