@@ -28,6 +28,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -187,6 +188,13 @@ class Delaunay3 {
   // finite or p equals another alive vertex's point; p == point(v) changes nothing.
   // Through the "no tets yet" state like remove() when the points span < 3 dimensions.
   void move(VertexId v, const Vec3& p);
+  // The finite tets remove(v) would create in place of v's star (vertex quadruples,
+  // positively oriented), computed exactly as remove() does, without changing anything:
+  // what a caller weighs before removing (a coarsening pass). Safe to call concurrently on
+  // a const object. Returns false (out empty) when remove(v) would leave the remaining
+  // vertices spanning less than 3 dimensions, or when there are no tets. Same
+  // std::invalid_argument as remove() for a vertex that is not alive.
+  bool removal_fill(VertexId v, std::vector<std::array<VertexId, 4>>& out) const;
   bool is_removed(VertexId v) const {
     return v < num_vertices_ && vertex_tet_[v] == kRemovedTet;
   }
@@ -286,6 +294,7 @@ class Delaunay3 {
   static constexpr VertexId kDeadMark = 0xFFFFFFFDu;  // v[0] of a dead tet
   // vertex_tet_ of a removed vertex (kNoTet and this are above every tet id).
   static constexpr TetId kRemovedTet = 0xFFFFFFFEu;
+  struct RemoveScratch;  // remove()'s per-thread buffers (delaunay3_remove.cpp)
 
  private:
   friend struct Delaunay3Access;  // detail helpers in delaunay3_*.cpp
@@ -338,6 +347,10 @@ class Delaunay3 {
   // Removes v from a mesh with tets; returns a former neighbour of v (a walk start near
   // v's point), or kNoVertex if the mesh went back to the "no tets yet" state.
   VertexId remove_from_tets(VertexId v);
+  // Steps 1-4 of a removal (v's star and link, the tets that fill the hole), into rs;
+  // nothing in the mesh changes. False when the remaining vertices would span < 3
+  // dimensions. rs is delaunay3_remove.cpp's per-thread scratch.
+  bool plan_removal(VertexId v, RemoveScratch& rs) const;
   // Visits the tets around v (infinite ones included) until visit(t) returns true; returns
   // that tet, or kNoTet. Defined (and instantiated) in delaunay3.cpp.
   template <class F>

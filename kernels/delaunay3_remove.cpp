@@ -32,7 +32,7 @@
 
 namespace sharpmesh {
 
-namespace {
+namespace detail::d3_remove {
 
 using namespace detail::d3;  // VertexId, TetId, Tet, kInf, kMask, kMark
 
@@ -98,9 +98,18 @@ class OrientedEdges {
   std::unordered_map<std::uint64_t, std::uint32_t> sparse_;
 };
 
-// Per-thread scratch of remove(): the link's Delaunay tetrahedralization and the buffers
-// (kept between calls, so a removal allocates nothing once they have grown).
-struct RemoveScratch {
+[[noreturn]] void broken(const char* what) {
+  throw std::logic_error(std::string("Delaunay3::remove: ") + what +
+                         " (the mesh is unchanged; is_valid() would fail on it)");
+}
+
+}  // namespace detail::d3_remove
+
+using namespace detail::d3_remove;
+
+// Per-thread scratch of remove() and removal_fill(): the link's Delaunay tetrahedralization
+// and the buffers (kept between calls, so a removal allocates nothing once they have grown).
+struct Delaunay3::RemoveScratch {
   Delaunay3 aux;                  // DT of the finite link vertices (ids = link positions)
   std::vector<TetId> star;        // v's tets (infinite ones included)
   std::vector<VertexId> link;     // v's neighbours, sorted (kInf, the largest id, last)
@@ -111,16 +120,20 @@ struct RemoveScratch {
   std::vector<NewTet> fresh;      // the tets that fill the hole
   std::vector<TetId> created;     // their slots in the mesh
   std::unordered_map<std::uint64_t, std::uint32_t> open_faces;  // flat-link case
+  bool on_hull = false;           // the infinite vertex is in the link
+  std::size_t finite_old = 0;     // finite tets of the star
 };
 
-RemoveScratch& remove_scratch() {
-  thread_local RemoveScratch s;
+namespace {
+
+Delaunay3::RemoveScratch& remove_scratch() {
+  thread_local Delaunay3::RemoveScratch s;
   return s;
 }
 
 // Leaves the per-thread tables clean on every exit (also when an exception leaves).
 struct ScratchGuard {
-  RemoveScratch& rs;
+  Delaunay3::RemoveScratch& rs;
   ~ScratchGuard() {
     rs.edges.finish();
     for (TetId t : rs.hole) rs.hole_of[t] = -1;
@@ -128,11 +141,6 @@ struct ScratchGuard {
     rs.open_faces.clear();
   }
 };
-
-[[noreturn]] void broken(const char* what) {
-  throw std::logic_error(std::string("Delaunay3::remove: ") + what +
-                         " (the mesh is unchanged; is_valid() would fail on it)");
-}
 
 }  // namespace
 
@@ -159,36 +167,22 @@ void Delaunay3::remove(VertexId v) {
   note_peak();
 }
 
-VertexId Delaunay3::remove_from_tets(VertexId v) {
+bool Delaunay3::removal_fill(VertexId v, std::vector<std::array<VertexId, 4>>& out) const {
+  check_alive_vertex(v, "remove");
+  out.clear();
+  if (num_alive_tets_ == 0) return false;
   RemoveScratch& rs = remove_scratch();
   const ScratchGuard guard{rs};
+  if (!plan_removal(v, rs)) return false;
+  for (const NewTet& N : rs.fresh)
+    if (N.v[3] != kInf) out.push_back({N.v[0], N.v[1], N.v[2], N.v[3]});
+  return true;
+}
 
-  // 1. The star: depth-first across the faces containing v, visited tets marked in the
-  //    top bit of n[0] (cleared before anything can throw past here).
+bool Delaunay3::plan_removal(VertexId v, RemoveScratch& rs) const {
+  // 1. The star (walk_star's per-thread marks: nothing in the mesh is touched).
   std::vector<TetId>& star = rs.star;
-  star.clear();
-  {
-    const TetId t0 = vertex_tet_[v];
-    tets_[t0].n[0] |= kMark;
-    try {
-      star.push_back(t0);
-      for (std::size_t k = 0; k < star.size(); ++k) {
-        const Tet& T = tets_[star[k]];
-        for (int j = 0; j < 4; ++j) {
-          if (T.v[j] == v) continue;  // the link face: leads out of the star
-          const TetId u = (T.n[j] & kMask) >> 2;
-          if (tets_[u].n[0] & kMark) continue;
-          tets_[u].n[0] |= kMark;
-          star.push_back(u);
-        }
-      }
-    } catch (...) {
-      for (TetId t = 0; t < num_tet_slots_; ++t)
-        if (is_alive(t)) tets_[t].n[0] &= kMask;
-      throw;
-    }
-    for (TetId t : star) tets_[t].n[0] &= kMask;
-  }
+  incident_tets(v, star, true);
 
   // 2. The link: its vertices (sorted, local id = position; kInf last) and its faces, each
   //    in its star tet's outward order, with the reference of the tet beyond it.
@@ -204,6 +198,8 @@ VertexId Delaunay3::remove_from_tets(VertexId v) {
   std::sort(link.begin(), link.end());
   link.erase(std::unique(link.begin(), link.end()), link.end());
   const bool on_hull = link.back() == kInf;
+  rs.on_hull = on_hull;
+  rs.finite_old = finite_old;
   const auto nl = static_cast<std::uint32_t>(link.size() - (on_hull ? 1 : 0));  // finite
   auto local = [&](VertexId w) {
     return static_cast<std::uint32_t>(std::lower_bound(link.begin(), link.end(), w) -
@@ -332,12 +328,7 @@ VertexId Delaunay3::remove_from_tets(VertexId v) {
     //     joined to the infinite vertex. If v was in every finite tet, the remaining
     //     vertices span less than 3 dimensions: back to the "no tets yet" state.
     if (!on_hull) broken("the link of an interior vertex is flat");
-    if (finite_old == num_finite_tets_) {
-      vertex_tet_[v] = kRemovedTet;
-      ++num_removed_;
-      restart_pending();
-      return kNoVertex;
-    }
+    if (finite_old == num_finite_tets_) return false;  // v is in every finite tet
     if (nl + 1 >= (1u << 21)) throw std::length_error("Delaunay3::remove: link too large");
     for (std::size_t s = 0; s < star.size(); ++s) {
       const Tet& T = tets_[star[s]];
@@ -382,6 +373,23 @@ VertexId Delaunay3::remove_from_tets(VertexId v) {
     if (!rs.open_faces.empty()) broken("the hole's triangulation is not closed");
   }
   if (matched != faces.size()) broken("the hole's tets do not meet every link face");
+  return true;
+}
+
+VertexId Delaunay3::remove_from_tets(VertexId v) {
+  RemoveScratch& rs = remove_scratch();
+  const ScratchGuard guard{rs};
+  if (!plan_removal(v, rs)) {  // the others span < 3 dimensions: the "no tets yet" state
+    vertex_tet_[v] = kRemovedTet;
+    ++num_removed_;
+    restart_pending();
+    return kNoVertex;
+  }
+  const std::vector<TetId>& star = rs.star;
+  const std::vector<LinkFace>& faces = rs.faces;
+  const std::vector<NewTet>& fresh = rs.fresh;
+  const std::vector<VertexId>& link = rs.link;
+  const std::size_t finite_old = rs.finite_old;
 
   // 5. Commit (nothing above changed the mesh). Room first, so that nothing below throws:
   //    the new tets take the star's slots (freed first), then the free list, then new ones.

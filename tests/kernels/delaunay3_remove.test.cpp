@@ -8,12 +8,14 @@
 #include <doctest/doctest.h>
 
 #include "delaunay3_fixture.hpp"
+#include "sharpmesh/kernels/predicates.hpp"
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -112,7 +114,42 @@ std::vector<VertexId> hull_vertices(const Delaunay3& dt) {
   return {s.begin(), s.end()};
 }
 
-// Removes each vertex of `which` from a copy of dt (one at a time) and compares.
+// The finite tets of `after` that `before` does not have (sorted quadruples).
+std::vector<Quad> created_tets(const Delaunay3& before, const Delaunay3& after) {
+  std::vector<Quad> a = quads(after), b = quads(before), out;
+  std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+  std::erase_if(out, [](const Quad& q) { return q[3] == kInf; });
+  return out;
+}
+
+// removal_fill(v) on dt (unchanged by it) lists exactly the finite tets remove(v) creates
+// in `removed`, each positively oriented.
+void check_fill(const Delaunay3& dt, VertexId v, const Delaunay3& removed) {
+  const auto before = quads(dt);
+  std::vector<Quad> fill;
+  const bool ok = dt.removal_fill(v, fill);
+  CHECK(quads(dt) == before);
+  if (removed.dimension() < 3) {
+    CHECK_FALSE(ok);
+    CHECK(fill.empty());
+    return;
+  }
+  REQUIRE(ok);
+  for (const Quad& q : fill)
+    CHECK(sharpmesh::orient3d(dt.point_data(q[0]), dt.point_data(q[1]), dt.point_data(q[2]),
+                              dt.point_data(q[3])) ==
+          sharpmesh::Sign::positive);
+  std::vector<Quad> sorted;
+  for (Quad q : fill) {
+    std::sort(q.begin(), q.end());
+    sorted.push_back(q);
+  }
+  std::sort(sorted.begin(), sorted.end());
+  CHECK(sorted == created_tets(dt, removed));
+}
+
+// Removes each vertex of `which` from a copy of dt (one at a time) and compares; also
+// checks removal_fill against what the removal created.
 void remove_each(const Delaunay3& dt, const std::vector<VertexId>& which) {
   for (VertexId v : which) {
     Delaunay3 d = dt;
@@ -121,6 +158,7 @@ void remove_each(const Delaunay3& dt, const std::vector<VertexId>& which) {
     CHECK(d.is_removed(v));
     CHECK(d.num_removed() == 1);
     CHECK_FRESH(d);
+    check_fill(dt, v, d);
   }
 }
 
