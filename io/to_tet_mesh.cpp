@@ -18,8 +18,13 @@ TetMesh to_tet_mesh(const MeshStore& store, const Regions& regions,
   m.point_kind.reserve(n);
   // The store works in the Plc's normalised coordinates; the mesh is written in the
   // input's (Plc::to_input: an exact power of two, the identity for ordinary inputs).
+  // Vertices the coarsening stage removed (MeshStore::is_removed) are left out and the
+  // others numbered densely, in id order.
   const Plc& plc = store.plc();
+  std::vector<std::uint32_t> id(n, ~std::uint32_t(0));
   for (Index v = 0; v < n; ++v) {
+    if (store.is_removed(v)) continue;
+    id[v] = static_cast<std::uint32_t>(m.points.size());
     m.points.push_back(plc.to_input(store.point(v)));
     const VertexRecord& r = store.vertex(v);
     m.point_owner_dim.push_back(static_cast<std::int8_t>(r.owner.dim));
@@ -31,14 +36,14 @@ TetMesh to_tet_mesh(const MeshStore& store, const Regions& regions,
   dt.for_each_finite_tet([&](Delaunay3::TetId t) {
     // Delaunay3's finite tets have orient3d(a,b,c,d) > 0; TetMesh wants the opposite
     // (right-handed), so two vertices swap.
-    m.tets.push_back(
-        {dt.tet_vertex(t, 0), dt.tet_vertex(t, 1), dt.tet_vertex(t, 3), dt.tet_vertex(t, 2)});
+    m.tets.push_back({id[dt.tet_vertex(t, 0)], id[dt.tet_vertex(t, 1)], id[dt.tet_vertex(t, 3)],
+                      id[dt.tet_vertex(t, 2)]});
   });
   m.tet_region = regions.tet_attributes(dt);  // the same enumeration order
   for (const MeshEdgeOnSegment& e : mesh_subsegment_edges(store))
-    m.edges.push_back({{e.v[0], e.v[1]}, static_cast<int>(e.segment)});
+    m.edges.push_back({{id[e.v[0]], id[e.v[1]]}, static_cast<int>(e.segment)});
   for (const MeshTriangleOnFace& f : face_triangles)
-    m.faces.push_back({{f.v[0], f.v[1], f.v[2]}, static_cast<int>(f.face)});
+    m.faces.push_back({{id[f.v[0]], id[f.v[1]], id[f.v[2]]}, static_cast<int>(f.face)});
   return m;
 }
 

@@ -114,8 +114,8 @@ void MeshStore::begin_stage(std::string_view name) {
 }
 
 void MeshStore::check_limit(std::size_t adding) const {
-  if (vertex_limit_ != 0 && num_vertices() + adding > vertex_limit_)
-    throw VertexLimitError(std::string(current_stage()), vertex_limit_, num_vertices(), adding);
+  if (vertex_limit_ != 0 && num_alive_vertices() + adding > vertex_limit_)
+    throw VertexLimitError(std::string(current_stage()), vertex_limit_, num_alive_vertices(), adding);
 }
 
 Vec3 MeshStore::request_point(const PointRequest& r) const {
@@ -620,6 +620,7 @@ void MeshStore::discard_face_and_volume_vertices() {
   std::vector<std::uint8_t> stages;
   keep.reserve(records_.size());
   for (Index v = 0; v < records_.size(); ++v) {
+    if (delaunay_.is_removed(v)) continue;
     const VertexRecord& r = records_[v];
     PointRequest q;
     switch (r.owner.dim) {
@@ -648,6 +649,18 @@ void MeshStore::discard_face_and_volume_vertices() {
   fresh.collar_.collared_segments_ = std::move(collar_.collared_segments_);
   fresh.collar_.collared_vertices_ = std::move(collar_.collared_vertices_);
   *this = std::move(fresh);
+}
+
+void MeshStore::remove_volume_vertex(Index v) {
+  if (v >= records_.size() || delaunay_.is_removed(v))
+    throw std::invalid_argument("MeshStore::remove_volume_vertex: vertex " + std::to_string(v) +
+                                (v >= records_.size() ? " out of range" : " already removed"));
+  const VertexRecord& r = records_[v];
+  if (r.owner.dim != FeatureDim::volume || r.kind != VertexKind::steiner)
+    throw std::invalid_argument("MeshStore::remove_volume_vertex: vertex " + std::to_string(v) +
+                                " is not a Steiner vertex of the volume (" +
+                                std::string(to_string(r.kind)) + ")");
+  delaunay_.remove(v);
 }
 
 void MeshStore::check_invariants() const {

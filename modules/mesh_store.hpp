@@ -265,6 +265,19 @@ class MeshStore {
   // order; records keep their stage. Requires empty collar records (std::logic_error).
   void discard_face_and_volume_vertices();
 
+  // --- Removal (the coarsening stage, stages/stage_coarsen.hpp) ------------------------
+  // Removes v, a Steiner vertex owned by the volume (VertexKind::steiner), from the 3D
+  // mesh (Delaunay3::remove: afterwards the tets are those of a fresh Delaunay
+  // tetrahedralization of the other points). No chain, face record or face mesh holds
+  // such a vertex and every simplex not incident to it stays Delaunay, so each subsegment
+  // and face triangle stays a mesh edge and triangle. v's id slot and record stay
+  // (is_removed(v) becomes true; later insertions get new ids). Throws
+  // std::invalid_argument, changing nothing, for any other vertex or a removed one.
+  void remove_volume_vertex(Index v);
+  bool is_removed(Index v) const { return delaunay_.is_removed(v); }
+  // Vertices that exist: num_vertices() (id slots) less the removed ones.
+  std::size_t num_alive_vertices() const { return delaunay_.num_alive_vertices(); }
+
   // --- Checks --------------------------------------------------------------------------
   // Throws std::logic_error saying what is wrong: the 3D mesh is not valid
   // (Delaunay3::is_valid), a record or a chain is inconsistent (order by t, owners,

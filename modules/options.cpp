@@ -69,6 +69,9 @@ void validate(const MeshOptions& options) {
   threshold("face_face_threshold", options.collar.face_face_threshold);
   threshold("segment_segment_threshold", options.collar.segment_segment_threshold);
   threshold("segment_face_threshold", options.collar.segment_face_threshold);
+  if (!(options.coarsen.min_dihedral > 0 && options.coarsen.min_dihedral <= 60))
+    throw InputError("option coarsen.min_dihedral must be an angle in (0, 60] degrees, got " +
+                     number(options.coarsen.min_dihedral));
   if (!(options.slivers.min_dihedral > 0 && options.slivers.min_dihedral <= 60))
     throw InputError("option slivers.min_dihedral must be an angle in (0, 60] degrees, got " +
                      number(options.slivers.min_dihedral));

@@ -113,6 +113,15 @@ struct SliverOptions {
   double budget = 0.5;
 };
 
+// The coarsening stage after Step 3, before the sliver stage (stages/stage_coarsen.hpp).
+struct CoarsenOptions {
+  bool enabled = true;
+  // A removal must not make the smallest dihedral angle among the tets it replaces
+  // smaller than min(this, the smallest before) (degrees, in (0, 60]): coarsening does
+  // not make slivers.
+  double min_dihedral = 10;
+};
+
 // What the mesh covers (docs/pipeline.md, "The domain").
 enum class Domain : std::uint8_t {
   automatic,  // the volume the input encloses where it encloses one (modules/enclosure.hpp),
@@ -181,6 +190,7 @@ struct MeshOptions {
   bool face_witnesses_disjoint = false;
   CollarOptions collar;
   QualityOptions quality;
+  CoarsenOptions coarsen;
   SliverOptions slivers;
   PipelineOptions pipeline;
 
@@ -199,7 +209,8 @@ struct MeshOptions {
 // Plc::Options::kMaxBoxMargin, lean.direct_angle outside [0, 180], lean.cascade_fraction
 // outside (0, 1],
 // progress_interval negative or not finite, kappa below 2 or not finite, a collar
-// threshold outside (0, 180], slivers.min_dihedral outside (0, 60], slivers.budget not
+// threshold outside (0, 180], coarsen.min_dihedral or slivers.min_dihedral outside
+// (0, 60], slivers.budget not
 // positive and finite).
 void validate(const MeshOptions& options);
 void validate(const PipelineOptions& options);

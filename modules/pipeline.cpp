@@ -95,7 +95,7 @@ const StageReport& Pipeline::step() {
   ProgressObserver observer;
   if (options_.log_progress || !progress_observers_.empty())
     observer = [this](const ProgressInfo& info) { progress(info); };
-  const RunContext context(name, options_, std::move(observer), store.num_vertices());
+  const RunContext context(name, options_, std::move(observer), store.num_alive_vertices());
 
   const std::size_t vertices_before = store.num_vertices();
   const auto start = std::chrono::steady_clock::now();
@@ -120,7 +120,7 @@ const StageReport& Pipeline::step() {
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.stage = name;
-  report.vertices = store.num_vertices();
+  report.vertices = store.num_alive_vertices();
   report.tets = store.delaunay().num_finite_tets();
   report.peak_rss_bytes = peak_rss_bytes();
   reports_.push_back(report);

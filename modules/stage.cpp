@@ -22,7 +22,7 @@ void RunContext::progress(const MeshStore& store, std::size_t queue_length) cons
   last_ = now;
   ProgressInfo info;
   info.stage = stage_;
-  info.vertices = store.num_vertices();
+  info.vertices = store.num_alive_vertices();
   info.inserted = info.vertices >= start_vertices_ ? info.vertices - start_vertices_ : 0;
   info.queue = queue_length;
   info.seconds = std::chrono::duration<double>(now - start_).count();

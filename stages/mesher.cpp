@@ -10,6 +10,7 @@
 #include "sharpmesh/stages/stage1b_fs1.hpp"
 #include "sharpmesh/stages/stage2c_collar.hpp"
 #include "sharpmesh/stages/stage3_quality.hpp"
+#include "sharpmesh/stages/stage_coarsen.hpp"
 #include "sharpmesh/stages/stage_slivers.hpp"
 
 #include <cmath>
@@ -133,16 +134,19 @@ Pipeline make_planned_pipeline(Plc plc, const MeshPlan& plan, const MeshOptions&
                                std::string_view until) {
   MeshOptions o = options;
   o.quality.skip_exterior = o.quality.skip_exterior || plan.domain_only;
+  const bool coarsen = o.coarsen.enabled && until.empty();
   const bool slivers = o.slivers.enabled && until.empty();
   if (plan.collar_after_1b && !plan.direct) {
     Pipeline p(std::move(plc), o.pipeline);
     p.add(make_stage0()).add(make_stage1a()).add(make_stage1b()).add(make_stage2c(o.collar));
     p.add(make_lemma7_guard()).add(make_stage3(o.quality));
+    if (coarsen) p.add(make_coarsen_stage(o.quality, o.coarsen));
     if (slivers) p.add(make_sliver_stage(o.quality, o.slivers));
     return p;
   }
   if (!plan.direct) {
     Pipeline p = make_default_pipeline(std::move(plc), o, until);
+    if (coarsen) p.add(make_coarsen_stage(o.quality, o.coarsen));
     if (slivers) p.add(make_sliver_stage(o.quality, o.slivers));
     return p;
   }
@@ -151,6 +155,7 @@ Pipeline make_planned_pipeline(Plc plc, const MeshPlan& plan, const MeshOptions&
   std::vector<std::unique_ptr<RefinementLevel>> levels = make_stage3_levels(o.quality);
   levels.push_back(make_cascade_guard(o.lean.cascade_fraction * plan.feature_gap));
   p.add(std::make_unique<RefinementStage>("3", std::move(levels)));
+  if (coarsen) p.add(make_coarsen_stage(o.quality, o.coarsen));
   if (slivers) p.add(make_sliver_stage(o.quality, o.slivers));
   return p;
 }

@@ -291,3 +291,34 @@ TEST_CASE("the vertex limit refuses an insertion before anything changes") {
   CHECK(store.num_vertices() == n + 1);
   CHECK(store.stage_names()[store.vertex(static_cast<Index>(n)).stage] == "x");
 }
+
+TEST_CASE("only volume Steiner vertices can be removed; the mesh is then a fresh one of the rest") {
+  MeshStore store(small_plc());
+  insert_plc_vertices(store);
+  const Index face_v = store.insert_on_face(0, Vec3(0.3, 0.3, 0)).vertex;
+  const Index seg_v = store.insert_on_segment(segment_between(store.plc(), 3, 4), 0.5).vertex;
+  const Index vol = store.insert_in_volume(Vec3(0.5, 0.5, 0.5)).vertex;
+  const Index vol2 = store.insert_in_volume(Vec3(0.4, 0.1, 0.3)).vertex;
+  const std::size_t n = store.num_vertices();
+  for (const Index v : {store.mesh_vertex(0), face_v, seg_v, static_cast<Index>(n)})
+    CHECK_THROWS_AS(store.remove_volume_vertex(v), std::invalid_argument);
+  CHECK(store.num_alive_vertices() == n);
+  store.remove_volume_vertex(vol);
+  CHECK(store.is_removed(vol));
+  CHECK_FALSE(store.is_removed(vol2));
+  CHECK(store.num_vertices() == n);
+  CHECK(store.num_alive_vertices() == n - 1);
+  CHECK_THROWS_AS(store.remove_volume_vertex(vol), std::invalid_argument);
+  CHECK_NOTHROW(store.check_invariants());
+  // The same tets as a store that never had the vertex.
+  MeshStore fresh(small_plc());
+  insert_plc_vertices(fresh);
+  fresh.insert_on_face(0, Vec3(0.3, 0.3, 0));
+  fresh.insert_on_segment(segment_between(fresh.plc(), 3, 4), 0.5);
+  fresh.insert_in_volume(Vec3(0.4, 0.1, 0.3));
+  CHECK(geometric_tets(store) == geometric_tets(fresh));
+  // The vertex limit counts the vertices that exist.
+  store.set_vertex_limit(n);
+  CHECK_NOTHROW(store.insert_in_volume(Vec3(0.6, 0.2, 0.4)));
+  CHECK_THROWS_AS(store.insert_in_volume(Vec3(0.1, 0.6, 0.4)), VertexLimitError);
+}

@@ -125,10 +125,10 @@ def test_sharp_case_gets_a_collar_and_theorem_4():
     assert m.stats["plan"]["strategy"] == "collar after 1b"
     assert m.stats["options"]["collar_after_1b"] is True
     assert [s["stage"] for s in m.stats["stages"]] == ["0", "1a", "1b", "2c", "lemma 7", "3",
-                                                      "slivers"]
+                                                      "coarsen", "slivers"]
     paper = sharpmesh.tetrahedralize(points, faces, collar_after_1b=False)
     assert paper.stats["plan"]["strategy"] == "paper"
-    assert [s["stage"] for s in paper.stats["stages"]] == list(sharpmesh.STAGES) + ["slivers"]
+    assert [s["stage"] for s in paper.stats["stages"]] == list(sharpmesh.STAGES) + ["coarsen", "slivers"]
     assert len(m.points) < len(paper.points)
     assert (m.point_kinds == sharpmesh.POINT_KINDS.index("collar")).any()
     assert m.stats["theorem4"]["theorem4"] is True
@@ -226,6 +226,7 @@ def test_same_mesh_as_the_tool_with_options(tmp_path):
     points, faces = needle(10)
     poly = write_poly(tmp_path / "n10.poly", points, faces)
     for options, flags in ((dict(slivers=False), ["--no-slivers"]),
+                           (dict(coarsen=False), ["--no-coarsen"]),
                            (dict(sliver_angle=5), ["--sliver-angle", 5]),
                            (dict(strategy="paper", until="2c"), ["--strategy", "paper", "--until", "2c"])):
         same_as_tool(tmp_path, sharpmesh.tetrahedralize(points, faces, **options), poly, *flags)

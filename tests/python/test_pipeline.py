@@ -20,7 +20,8 @@ from conftest import needle, pyramid
 def test_stages_one_by_one_equal_tetrahedralize_with_the_papers_steps():
     points, faces = pyramid()
     p = sharpmesh.Pipeline(points, faces)
-    assert p.stage_names == list(sharpmesh.STAGES) + [sharpmesh.SLIVER_STAGE] and not p.done
+    assert p.stage_names == list(sharpmesh.STAGES) + [sharpmesh.COARSEN_STAGE,
+                                                      sharpmesh.SLIVER_STAGE] and not p.done
     reports = p.run_until("2b")
     assert [r["stage"] for r in reports] == ["0", "1a", "1b", "2a", "2b"]
     mid = p.snapshot()
@@ -53,6 +54,7 @@ def test_pipeline_refuses_stages_out_of_order():
     points, faces = pyramid()
     for stages, match in ((["1a", "0"], "out of order"), (["0", "0"], "out of order"),
                           (["0", "3", "1a"], "out of order"), (["0", "slivers", "3"], "out of order"),
+                          (["0", "3", "slivers", "coarsen"], "out of order"),
                           ([], "first stage"),
                           (["1a"], "first stage"), (["0", "4"], "expected one of")):
         with pytest.raises(sharpmesh.InputError, match=match):

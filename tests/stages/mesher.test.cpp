@@ -101,8 +101,8 @@ TEST_CASE("a direct attempt that cascades gives way to the paper's steps, which 
   CHECK(m.abandoned().back().stage == "3");
   CHECK_FALSE(m.abandoned().back().completed);
   CHECK(m.fallback_reason().find("refinement cascade") != std::string::npos);
-  // 0, 1a, 1b, 2a, 2b, 2c, 3 on a fresh store, and the sliver stage
-  REQUIRE(m.pipeline().reports().size() == 8);
+  // 0, 1a, 1b, 2a, 2b, 2c, 3 on a fresh store, coarsening and the sliver stage
+  REQUIRE(m.pipeline().reports().size() == 9);
   CHECK(m.pipeline().reports().back().stage == "slivers");
   check_result(m, 2);
 }
@@ -150,7 +150,7 @@ TEST_CASE("collar after 1b: Steps 0, 1a, 1b, 2c, 3 where Lemma 7 holds after 2c,
   CHECK(m.abandoned().empty());
   std::vector<std::string> stages;
   for (const StageReport& r : m.pipeline().reports()) stages.push_back(r.stage);
-  CHECK(stages == std::vector<std::string>{"0", "1a", "1b", "2c", "lemma 7", "3", "slivers"});
+  CHECK(stages == std::vector<std::string>{"0", "1a", "1b", "2c", "lemma 7", "3", "coarsen", "slivers"});
   check_result(m, 2);
   MeshOptions off = quiet();
   off.lean.collar_after_1b = false;
@@ -171,7 +171,7 @@ TEST_CASE("collar after 1b gives way to the paper's steps where Lemma 7 fails wi
   CHECK(m.abandoned().back().stage == "lemma 7");
   CHECK_FALSE(m.abandoned().back().completed);
   CHECK(m.fallback_reason().find("Lemma 7 does not hold") != std::string::npos);
-  CHECK(m.pipeline().reports().size() == 8);  // the paper's seven and the sliver stage
+  CHECK(m.pipeline().reports().size() == 9);  // the paper's seven, coarsening, slivers
   check_result(m, 2);
   // On by default where the paper's steps run; never where the direct attempt runs.
   CHECK(plan_mesh(Plc::build(gen::example("wheel12")), quiet()).collar_after_1b);

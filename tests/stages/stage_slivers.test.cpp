@@ -86,7 +86,7 @@ TEST_CASE("the sliver stage leaves a mesh without slivers alone, and is left out
   CHECK(m.pipeline().store().num_vertices() == 34);  // the cube's 8 and the box's 26
   o.slivers.enabled = false;
   Mesher off = mesh(gen::cube(), o);
-  CHECK(last_report(off).stage == "3");
+  CHECK(last_report(off).stage == "coarsen");
   // --until asks for the paper's steps only.
   Mesher until = mesh(gen::cube(), quiet(), "3");
   CHECK(last_report(until).stage == "3");

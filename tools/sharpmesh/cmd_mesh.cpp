@@ -69,6 +69,7 @@ struct MeshCommandOptions {
   bool keep_box = false;
   std::string strategy = "lean";
   double direct_angle = LeanOptions{}.direct_angle;
+  bool no_coarsen = false;
   bool no_slivers = false;
   bool collar_after_1b = LeanOptions{}.collar_after_1b;
   double sliver_angle = SliverOptions{}.min_dihedral;
@@ -158,6 +159,7 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
      << ", \"face_witnesses\": " << json_string(o.face_witnesses)
      << ", \"drop_exterior\": " << json_bool(o.drop_exterior)
      << ", \"keep_box\": " << json_bool(o.keep_box) << ", \"strategy\": " << json_string(o.strategy)
+     << ", \"coarsen\": " << json_bool(!o.no_coarsen)
      << ", \"slivers\": " << json_bool(!o.no_slivers) << ", \"sliver_angle\": " << o.sliver_angle
      << ", \"collar_after_1b\": " << json_bool(o.collar_after_1b)
      << "},\n";
@@ -189,7 +191,7 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
     first = false;
   }
   os << "\n  ],\n";
-  os << "  \"vertices\": " << p.store().num_vertices() << ",\n";
+  os << "  \"vertices\": " << p.store().num_alive_vertices() << ",\n";
   os << "  \"tets\": " << p.store().delaunay().num_finite_tets() << ",\n";
   os << "  \"written\": {\"vertices\": " << sum.written_vertices
      << ", \"tets\": " << sum.written_tets << ", \"exterior_dropped\": " << json_bool(sum.dropped)
@@ -246,6 +248,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   options.domain = o.drop_exterior ? Domain::enclosed : o.keep_box ? Domain::box : Domain::automatic;
   options.strategy = o.strategy == "paper" ? Strategy::paper : Strategy::lean;
   options.lean.direct_angle = o.direct_angle;
+  options.coarsen.enabled = !o.no_coarsen;
   options.slivers.enabled = !o.no_slivers;
   options.lean.collar_after_1b = o.collar_after_1b;
   options.slivers.min_dihedral = o.sliver_angle;
@@ -346,7 +349,9 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
     sum.regions = &regions;
     sum.dropped = drop;
     const std::span<const StageReport> reports = pipeline.reports();
-    const bool after_step3 = error.empty() && !reports.empty() && (reports.back().stage == "3" || reports.back().stage == "slivers");
+    const std::string_view last = reports.empty() ? std::string_view() : reports.back().stage;
+    const bool after_step3 =
+        error.empty() && (last == "3" || last == "coarsen" || last == "slivers");
     if (after_step3 || !o.stats.empty()) {
       // Delaunay3::is_valid costs about as much as a stage: required after Step 3 only.
       ConformityOptions co;
@@ -537,6 +542,9 @@ void add_mesh_command(CLI::App& app, Context& context) {
                 "lean, where the paper's steps run: first try Steps 0, 1a, 1b, 2c, 3 without 2a and "
                 "2b, kept where Lemma 7 holds after 2c, the paper's steps otherwise (default on; "
                 "--no-collar-after-1b: the paper's steps straight away)");
+  cmd->add_flag("--no-coarsen", o->no_coarsen,
+                "Leave out the coarsening stage after Step 3 (which removes Steiner vertices of "
+                "the volume whose removal keeps every new tet within kappa and no flatter)");
   cmd->add_flag("--no-slivers", o->no_slivers,
                 "Leave out the sliver stage after Step 3 (which splits tets with a dihedral "
                 "angle below --sliver-angle away from the collar)");

@@ -9,12 +9,13 @@ complexes with arbitrarily small input angles (Rand & Walkington, IMR 2008).
 docs/python.md in the sharpmesh repository is the reference.
 """
 
-from ._api import (PLC, POINT_KINDS, SLIVER_STAGE, STAGES, InputError, Mesh, MeshingError,
-                   Pipeline, PrecisionError, VertexLimitError, read, tetrahedralize)
+from ._api import (COARSEN_STAGE, PLC, POINT_KINDS, SLIVER_STAGE, STAGES, InputError, Mesh,
+                   MeshingError, Pipeline, PrecisionError, VertexLimitError, read,
+                   tetrahedralize)
 from ._core import version as __version__
 
 __all__ = [
     "tetrahedralize", "read", "PLC", "Mesh", "Pipeline", "InputError", "PrecisionError",
-    "MeshingError", "VertexLimitError", "STAGES", "SLIVER_STAGE", "POINT_KINDS",
+    "MeshingError", "VertexLimitError", "STAGES", "COARSEN_STAGE", "SLIVER_STAGE", "POINT_KINDS",
     "__version__",
 ]

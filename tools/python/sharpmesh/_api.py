@@ -26,7 +26,9 @@ _DEFAULTS = _core.defaults()
 
 #: The paper's stages, in order (Rand & Walkington, Section 4; docs/pipeline.md).
 STAGES = tuple(_DEFAULTS["stages"])
-#: The stage that follows them by default (stages/stage_slivers.hpp).
+#: The stages that follow them by default: coarsening (stages/stage_coarsen.hpp), then
+#: the sliver stage (stages/stage_slivers.hpp).
+COARSEN_STAGE = "coarsen"
 SLIVER_STAGE = "slivers"
 _PIPELINE_STAGES = tuple(_DEFAULTS["pipeline_stages"])
 #: Meaning of Mesh.point_kinds values 0..3.
@@ -287,7 +289,7 @@ def _settings(kappa=_DEFAULTS["kappa"], split_parts=_DEFAULTS["split_parts"],
               threads=_DEFAULTS["threads"], domain="auto", strategy="lean",
               direct_angle=_DEFAULTS["direct_angle"],
               collar_after_1b=_DEFAULTS["collar_after_1b"], box_margin=None,
-              face_witnesses="off-face", keep_2b_mesh=False, slivers=True,
+              face_witnesses="off-face", keep_2b_mesh=False, coarsen=True, slivers=True,
               sliver_angle=_DEFAULTS["sliver_angle"], until=None, check=False,
               snapshots=False):
     limit = _DEFAULTS["max_vertex_limit"]
@@ -307,6 +309,7 @@ def _settings(kappa=_DEFAULTS["kappa"], split_parts=_DEFAULTS["split_parts"],
         "box_margin": None if box_margin is None else _number(box_margin, "box_margin"),
         "face_witnesses": _choice(face_witnesses, "face_witnesses", _FACE_WITNESSES),
         "keep_2b_mesh": bool(keep_2b_mesh),
+        "coarsen": bool(coarsen),
         "slivers": bool(slivers),
         "sliver_angle": _number(sliver_angle, "sliver_angle"),
         "until": None if until is None else _choice(until, "until", STAGES),
@@ -431,7 +434,7 @@ def tetrahedralize(points, faces=None, *, segments=None, face_markers=None, face
                    threads=_DEFAULTS["threads"], domain="auto", strategy="lean",
                    direct_angle=_DEFAULTS["direct_angle"],
                    collar_after_1b=_DEFAULTS["collar_after_1b"], box_margin=None,
-                   face_witnesses="off-face", keep_2b_mesh=False, slivers=True,
+                   face_witnesses="off-face", keep_2b_mesh=False, coarsen=True, slivers=True,
                    sliver_angle=_DEFAULTS["sliver_angle"], until=None,
                    snapshots=False, check=False, progress=None):
     """A quality conforming Delaunay tetrahedralization of a PLC (Rand & Walkington), as
@@ -444,8 +447,9 @@ def tetrahedralize(points, faces=None, *, segments=None, face_markers=None, face
     (0: none), threads (0: all cores), domain ("auto": the enclosed volume where there is
     one, else the box; "box"; "enclosed"), strategy ("lean", "paper"), direct_angle,
     collar_after_1b (lean: Steps 0, 1a, 1b, 2c, 3 first where the paper's steps run),
-    box_margin, face_witnesses ("off-face", "disjoint"), keep_2b_mesh, slivers (the sliver
-    stage after Step 3, without until) and sliver_angle, until (a stage of STAGES: the
+    box_margin, face_witnesses ("off-face", "disjoint"), keep_2b_mesh, coarsen (the
+    coarsening stage after Step 3, without until), slivers (the sliver stage after it,
+    without until) and sliver_angle, until (a stage of STAGES: the
     paper's steps up to it). snapshots=True keeps the mesh after every stage;
     check=True validates the result as `sharpmesh check` does (stats["check"]).
     progress(stage, counts) is called while stages run (counts: vertices, inserted,
@@ -468,7 +472,7 @@ def tetrahedralize(points, faces=None, *, segments=None, face_markers=None, face
         kappa=kappa, split_parts=split_parts, collar=collar, max_vertices=max_vertices,
         threads=threads, domain=domain, strategy=strategy, direct_angle=direct_angle,
         collar_after_1b=collar_after_1b, box_margin=box_margin, face_witnesses=face_witnesses,
-        keep_2b_mesh=keep_2b_mesh,
+        keep_2b_mesh=keep_2b_mesh, coarsen=coarsen,
         slivers=slivers, sliver_angle=sliver_angle, until=until, snapshots=snapshots,
         check=check, progress=progress))
 
@@ -480,9 +484,9 @@ class Pipeline:
         p = sharpmesh.Pipeline(points, faces, stages=["0", "1a", "2a", "2b", "2c", "3"])
         p.run_until("2b"); mid = p.snapshot(); p.run(); final = p.result()
 
-    stages: names from STAGES and SLIVER_STAGE, in that order, some left out, "0" first
-    (default: the seven, and "slivers" unless slivers=False: what tetrahedralize() runs
-    with strategy="paper"). The domain is decided as by tetrahedralize(). Keyword options:
+    stages: names from STAGES, COARSEN_STAGE and SLIVER_STAGE, in that order, some left
+    out, "0" first (default: the seven, "coarsen" unless coarsen=False and "slivers" unless
+    slivers=False: what tetrahedralize() runs with strategy="paper"). The domain is decided as by tetrahedralize(). Keyword options:
     tetrahedralize()'s, but strategy, direct_angle, collar_after_1b and until.
     """
 
@@ -499,7 +503,8 @@ class Pipeline:
                       face_holes=face_holes, segment_markers=segment_markers, holes=holes,
                       regions=regions)
         if stages is None:
-            stages = list(STAGES) + ([SLIVER_STAGE] if options.get("slivers", True) else [])
+            stages = (list(STAGES) + ([COARSEN_STAGE] if options.get("coarsen", True) else []) +
+                      ([SLIVER_STAGE] if options.get("slivers", True) else []))
         stages = list(stages)
         for s in stages:
             _choice(s, "stages", _PIPELINE_STAGES)

@@ -19,6 +19,7 @@
 #include "sharpmesh/stages/stage2b_lfs.hpp"
 #include "sharpmesh/stages/stage2c_collar.hpp"
 #include "sharpmesh/stages/stage3_quality.hpp"
+#include "sharpmesh/stages/stage_coarsen.hpp"
 #include "sharpmesh/stages/stage_slivers.hpp"
 
 #include <algorithm>
@@ -145,6 +146,7 @@ std::string stats_json(const Pipeline& p, const MeshPlan& plan, const PlcInput& 
                .add("drop_exterior", jbool(o.domain == Domain::enclosed))
                .add("keep_box", jbool(o.domain == Domain::box))
                .add("strategy", jstr(s.strategy))
+               .add("coarsen", jbool(o.coarsen.enabled))
                .add("slivers", jbool(o.slivers.enabled))
                .add("sliver_angle", jnum(o.slivers.min_dihedral))
                .add("collar_after_1b", jbool(o.lean.collar_after_1b))
@@ -167,7 +169,7 @@ std::string stats_json(const Pipeline& p, const MeshPlan& plan, const PlcInput& 
   std::vector<std::string> stages;
   for (const StageReport& r : p.reports()) stages.push_back(report_json(r));
   root.add("stages", jarray(stages));
-  root.add("vertices", jnum(std::uint64_t{p.store().num_vertices()}));
+  root.add("vertices", jnum(std::uint64_t{p.store().num_alive_vertices()}));
   root.add("tets", jnum(std::uint64_t{p.store().delaunay().num_finite_tets()}));
   root.add("written", JsonObject()
                           .add("vertices", jnum(std::uint64_t{sum.written_vertices}))
@@ -238,12 +240,15 @@ T get(const py::dict& d, const char* key) {
   }
 }
 
-// The stage after Step 3 that make_planned_pipeline adds (stages/stage_slivers.hpp).
+// The stages after Step 3 that make_planned_pipeline adds (stages/stage_coarsen.hpp,
+// stages/stage_slivers.hpp).
+constexpr const char* kCoarsenStage = "coarsen";
 constexpr const char* kSliverStage = "slivers";
 
-// The stages a Pipeline may run, in their order: the paper's, then the sliver stage.
+// The stages a Pipeline may run, in their order: the paper's, coarsening, slivers.
 std::vector<std::string> pipeline_stage_names() {
   std::vector<std::string> names = default_stage_names();
+  names.emplace_back(kCoarsenStage);
   names.emplace_back(kSliverStage);
   return names;
 }
@@ -260,6 +265,7 @@ std::unique_ptr<Stage> make_stage(const std::string& name, const MeshOptions& o)
                         o.face_witnesses_disjoint ? FaceWitnesses::disjoint : FaceWitnesses::off_face);
   if (name == "2c") return make_stage2c(o.collar);
   if (name == "3") return make_stage3(o.quality);
+  if (name == kCoarsenStage) return make_coarsen_stage(o.quality, o.coarsen);
   if (name == kSliverStage) return make_sliver_stage(o.quality, o.slivers);
   std::string known;
   for (const std::string& n : pipeline_stage_names()) known += (known.empty() ? "" : ", ") + n;
@@ -285,7 +291,7 @@ Settings settings_from_dict(const py::dict& d) {
   static const std::set<std::string> known = {
       "kappa", "split_parts", "collar", "max_vertices", "threads", "domain", "strategy",
       "direct_angle", "box_margin", "face_witnesses", "keep_2b_mesh", "until", "check",
-      "snapshots", "slivers", "sliver_angle", "collar_after_1b"};
+      "snapshots", "coarsen", "slivers", "sliver_angle", "collar_after_1b"};
   for (const auto& [k, v] : d) {
     const std::string key = py::str(k);
     if (!known.count(key)) throw InputError("unknown option '" + key + "'");
@@ -331,6 +337,7 @@ Settings settings_from_dict(const py::dict& d) {
       throw InputError("until: unknown stage \"" + s.until + "\" (stages: " + list + ")");
     }
   }
+  o.coarsen.enabled = get<bool>(d, "coarsen");
   o.slivers.enabled = get<bool>(d, "slivers");
   o.slivers.min_dihedral = get<double>(d, "sliver_angle");
   s.check = get<bool>(d, "check");
