@@ -23,7 +23,7 @@ class SliverStage : public Stage {
     QualityOptions q = quality_;
     q.sliver_angle = slivers_.min_dihedral;
     q.sliver_budget = static_cast<std::size_t>(
-        std::floor(slivers_.budget * static_cast<double>(store.num_vertices()))) + 64;
+        std::floor(slivers_.budget * static_cast<double>(store.num_alive_vertices()))) + 64;
     stage_.emplace("slivers", make_stage3_levels(q));
     StageReport report = stage_->run(store, context);
     report.add_counter("sliver budget", q.sliver_budget);
