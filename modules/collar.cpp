@@ -121,9 +121,15 @@ bool CollarRecords::is_collar_subsegment(const MeshStore& store, Index a, Index 
     s = store.plc().find_segment(store.vertex(a).owner.id, store.vertex(b).owner.id);
     if (s == kNoIndex) return false;
   }
-  if (!store.is_subsegment({s, a, b}) && !store.is_subsegment({s, b, a})) return false;
-  if (segment_collared(s)) return true;
-  for (Index v : {a, b})
+  if (store.is_subsegment({s, a, b})) return is_collar_subsegment(store, Subsegment{s, a, b});
+  if (store.is_subsegment({s, b, a})) return is_collar_subsegment(store, Subsegment{s, b, a});
+  return false;
+}
+
+bool CollarRecords::is_collar_subsegment(const MeshStore& store, const Subsegment& s) const {
+  if (segment_collared(s.segment) && !store.plc().faces_of_segment(s.segment).empty())
+    return true;
+  for (Index v : {s.a, s.b})
     if (store.is_plc_vertex(v) && vertex_collared(store.vertex(v).owner.id)) return true;
   return false;
 }

@@ -44,6 +44,7 @@
 namespace sharpmesh {
 
 class MeshStore;
+struct Subsegment;
 
 // Tag of a collar segment's constraint in its face mesh: this bit set, the piece id in the
 // low bits (segment constraints carry their Plc segment id, always below it).
@@ -120,10 +121,15 @@ class CollarRecords {
   // (sharing base_b and chain.back() with p: its base_a and chain.front()), or kNoIndex.
   Index next_strip(Index p) const { return adjacent_strip(p, true); }
   Index previous_strip(Index p) const { return adjacent_strip(p, false); }
-  // Whether mesh edge (a, b) is a subsegment protected by the collar (a collar simplex):
-  // a subsegment of a collared segment, or an end subsegment at a collared vertex (it
-  // bounds that vertex's sectors even when its segment is not collared). Step 3 splits
-  // only the other subsegments. Needs the store's chains.
+  // Whether subsegment s is protected by the collar (a collar simplex): a subsegment of a
+  // collared segment that lies in a face (the collar strips of its faces run beside it),
+  // or an end subsegment at a collared vertex (it bounds that vertex's sectors even when
+  // its segment is not collared). The inner subsegments of a collared segment in no face
+  // are not: no strip protects them, so Step 3 refines them by Ruppert's rule as those of
+  // an uncollared segment (docs/collar.md, "Segments in no face"). Step 3 splits only the
+  // subsegments that are not collar simplices.
+  bool is_collar_subsegment(const MeshStore& store, const Subsegment& s) const;
+  // The same for mesh edge (a, b): false when it is no subsegment. Needs the store's chains.
   bool is_collar_subsegment(const MeshStore& store, Index a, Index b) const;
 
   // The collar segments of the piece that have store vertex v as an endpoint (appended,

@@ -86,14 +86,6 @@ std::vector<Index> piece_vertices(const CollarPiece& p) {
   return v;
 }
 
-bool is_collar_subsegment(const MeshStore& store, const Subsegment& s) {
-  const CollarRecords& c = store.collar();
-  if (c.segment_collared(s.segment)) return true;
-  for (Index v : {s.a, s.b})
-    if (store.is_plc_vertex(v) && c.vertex_collared(store.vertex(v).owner.id)) return true;
-  return false;
-}
-
 double feature_distance(const Plc& plc, const FeatureRef& f, const Vec3& x) {
   switch (f.dim) {
     case FeatureDim::vertex:
@@ -147,7 +139,7 @@ std::vector<CollarSimplex> collar_simplices(const MeshStore& store) {
     if (plc.segment(s).box) continue;
     store.subsegments(s, subs);
     for (const Subsegment& sub : subs) {
-      if (!is_collar_subsegment(store, sub)) continue;
+      if (!store.collar().is_collar_subsegment(store, sub)) continue;
       CollarSimplex x;
       x.dim = 1;
       x.vertices = {sub.a, sub.b, kNoIndex};

@@ -161,17 +161,12 @@ QualityReport quality_report(const MeshStore& store, double kappa, std::span<con
       });
     }
     std::vector<Subsegment> subs;
-    // Collar subsegments: those of collared segments, and the end subsegments of other
-    // segments at a collared vertex (they bound its sectors; modules/collar_check.hpp).
-    auto at_collared_vertex = [&](Index v) {
-      return store.is_plc_vertex(v) && collar.vertex_collared(store.vertex(v).owner.id);
-    };
+    // Collar subsegments (CollarRecords::is_collar_subsegment).
     for (Index s = 0; s < store.plc().num_segments(); ++s) {
       if (store.segment_start(s) == kNoIndex) continue;
       store.subsegments(s, subs);
       for (const Subsegment& sub : subs) {
-        if (!collar.segment_collared(s) && !at_collared_vertex(sub.a) && !at_collared_vertex(sub.b))
-          continue;
+        if (!collar.is_collar_subsegment(store, sub)) continue;
         const Vec3 a = store.point(sub.a), b = store.point(sub.b);
         simplices.push_back({sub.a, sub.b, kNoIndex});
         boxes.push_back(ball_box(0.5 * (a + b), 0.5 * (b - a).norm()));

@@ -194,13 +194,7 @@ Vec3 request_position(const MeshStore& store, const PointRequest& r) {
 }
 
 bool is_protected_subsegment(const MeshStore& store, const Subsegment& s) {
-  const CollarRecords& collar = store.collar();
-  if (collar.segment_collared(s.segment)) return true;
-  // The end subsegment of an uncollared segment at a collared vertex bounds the sectors
-  // there (modules/collar_check.hpp counts it among the collar simplices too).
-  for (Index v : {s.a, s.b})
-    if (store.is_plc_vertex(v) && collar.vertex_collared(store.vertex(v).owner.id)) return true;
-  return false;
+  return store.collar().is_collar_subsegment(store, s);
 }
 
 namespace {

@@ -115,8 +115,8 @@ struct Stage3Shared {
 Vec3 request_position(const MeshStore& store, const PointRequest& r);
 
 // Whether subsegment s is protected by the collar (never split by Step 3; a collar simplex):
-// its segment is collared, or it is the end subsegment of a segment at a collared vertex
-// (a side of the sectors there; modules/collar_check.hpp uses the same definition).
+// CollarRecords::is_collar_subsegment (modules/collar.hpp: its segment is collared and lies
+// in a face, or it is the end subsegment of a segment at a collared vertex).
 bool is_protected_subsegment(const MeshStore& store, const Subsegment& s);
 
 class CollarLevel : public RefinementLevel {

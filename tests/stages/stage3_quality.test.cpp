@@ -12,6 +12,7 @@
 #include "sharpmesh/modules/mesh_export.hpp"
 #include "sharpmesh/modules/quality_report.hpp"
 #include "stage_test_util.hpp"
+#include "tools/gen/generators.hpp"
 
 #include <doctest/doctest.h>
 
@@ -556,4 +557,49 @@ TEST_CASE("skip_exterior: Step 3 refines the enclosed volume only, and all of it
   CHECK(kept.worst_ratio <= 2);
   CHECK(kept.tets < quality_report(store, 2).tets);
   CHECK(conformity(store).missing_edges == 0);
+}
+
+TEST_CASE("segments in no face leaving a face vertex at 3 degrees: Step 3 conforms with both collar policies") {
+  // Three standalone segments rising at 3 degrees from a square face: from a corner, from
+  // a vertex in the middle of an edge, from an isolated vertex inside the face. With the
+  // `everywhere` policy their segments are collared, but no face carries a strip beside
+  // them: face points of Step 3 landed in their diametral balls and subsegments went
+  // missing from the 3D mesh while only their end subsegments are collar simplices.
+  const Plc plc = Plc::build(gen::leaning_segments(3));
+  std::vector<Index> standalone;
+  for (Index s = 0; s < plc.num_segments(); ++s)
+    if (!plc.segment(s).box && plc.faces_of_segment(s).empty()) standalone.push_back(s);
+  REQUIRE(standalone.size() == 3);
+  for (const CollarPolicy policy : {CollarPolicy::everywhere, CollarPolicy::where_needed}) {
+    for (const int parts : {2, 4}) {
+      CAPTURE(policy_name(policy));
+      CAPTURE(parts);
+      MeshOptions o = step3_options(2, parts);
+      o.collar.policy = policy;
+      o.pipeline.max_vertices = 100000;  // ends far below (measured: about 4,000)
+      const Pipeline p = run_with_collar(plc, o);
+      const MeshStore& store = p.store();
+      REQUIRE(p.reports().back().completed);
+      check_conforms(store);
+      CHECK(quality_report(store, 2).theorem4_holds());
+      CHECK_NOTHROW(store.check_invariants());
+      // Only the end subsegments of the standalone segments at collared vertices are
+      // collar simplices (the three at the face with both policies).
+      std::vector<Subsegment> subs;
+      std::size_t collar_subsegments = 0;
+      auto collared_end = [&](Index v) {
+        return store.is_plc_vertex(v) && store.collar().vertex_collared(store.vertex(v).owner.id);
+      };
+      for (const Index s : standalone) {
+        store.subsegments(s, subs);
+        REQUIRE(subs.size() > 2);
+        for (const Subsegment& sub : subs) {
+          const bool c = store.collar().is_collar_subsegment(store, sub);
+          CHECK(c == (collared_end(sub.a) || collared_end(sub.b)));
+          collar_subsegments += c ? 1 : 0;
+        }
+      }
+      CHECK(collar_subsegments >= 3);
+    }
+  }
 }

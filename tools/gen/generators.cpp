@@ -445,6 +445,20 @@ PlcInput lshape_hole() {
   return input;
 }
 
+PlcInput leaning_segments(double angle_degrees) {
+  PlcInput input;
+  input.source = "gen:leaning_segments";
+  const double a = radians(angle_degrees);
+  const double len = 0.4, c = len * std::cos(a), h = len * std::sin(a);
+  const double d = c / std::sqrt(2.0);
+  input.points = {{0, 0, 0},     {0.5, 0, 0},        {1, 0, 0},         {1, 1, 0},
+                  {0, 1, 0},     {0.5, 0.6, 0},      {d, d, h},         {0.5, c, h},
+                  {0.5 + c, 0.6, h}};
+  add_facet(input, {0, 1, 2, 3, 4}, {{5}});
+  input.segments = {{0, 6, 0, 0}, {1, 7, 0, 0}, {5, 8, 0, 0}};
+  return input;
+}
+
 // ---- By name ------------------------------------------------------------------------
 
 namespace {

@@ -118,6 +118,13 @@ PlcInput coplanar_squares(double gap);
 // square hole [0.25,0.75]^2 (and its hole point): 10 vertices, 10 segments, 1 face.
 PlcInput lshape_hole();
 
+// The unit square face in z = 0, with a vertex in the middle of its edge y = 0 and an
+// isolated vertex (0.5, 0.6) inside it, and three standalone segments of length 0.4 rising
+// at `angle_degrees` (default 3) from the face: from the corner (0,0) along the diagonal,
+// from the edge vertex along +y, from the isolated vertex along +x. Encloses no volume:
+// 9 vertices, 8 segments, 1 face.
+PlcInput leaning_segments(double angle_degrees = 3.0);
+
 // ---- By name ------------------------------------------------------------------------
 
 // The named inputs, as `sharpmesh gen NAME` writes them: pyramid, cube, nested_cubes,
