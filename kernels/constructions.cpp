@@ -83,6 +83,27 @@ std::array<double, 6> dihedral_angles(const Vec3& a, const Vec3& b, const Vec3& 
           dihedral(b, c, a, d), dihedral(b, d, a, c), dihedral(c, d, a, b)};
 }
 
+double smallest_dihedral_cosine(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const Vec3* p[4] = {&a, &b, &c, &d};
+  Vec3 n[4];
+  for (int i = 0; i < 4; ++i) {
+    const Vec3& q0 = *p[(i + 1) % 4];
+    const Vec3& q1 = *p[(i + 2) % 4];
+    const Vec3& q2 = *p[(i + 3) % 4];
+    Vec3 m = (q1 - q0).cross(q2 - q0);
+    const double len = m.norm();
+    if (!(len > 0)) return 1;
+    m /= len;
+    const double side = (*p[i] - q0).dot(m);
+    if (!(side != 0)) return 1;
+    n[i] = side > 0 ? Vec3(-m) : m;  // away from vertex i
+  }
+  double worst = -1;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) worst = std::max(worst, -n[i].dot(n[j]));
+  return std::min(worst, 1.0);
+}
+
 Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
   const double len2 = ab.squaredNorm();

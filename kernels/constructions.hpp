@@ -41,6 +41,12 @@ double radius_edge_ratio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3
 std::array<double, 6> dihedral_angles(const Vec3& a, const Vec3& b, const Vec3& c,
                                       const Vec3& d);
 
+// The cosine of the smallest of the six dihedral angles, from the outward unit face
+// normals (cos = -n_i . n_j at the edge of faces i and j): no arc tangent, for comparing
+// tets by their smallest angle (a larger cosine is a smaller angle). 1 for a flat or
+// degenerate tetrahedron.
+double smallest_dihedral_cosine(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
 // Closest point of segment ab to p, and its distance (a == b is allowed).
 Vec3 closest_point_on_segment(const Vec3& p, const Vec3& a, const Vec3& b);
 double distance_point_segment(const Vec3& p, const Vec3& a, const Vec3& b);

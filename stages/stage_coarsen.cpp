@@ -13,10 +13,10 @@ namespace sharpmesh {
 
 namespace {
 
-double min_dihedral_degrees(const MeshStore& store, const std::array<Index, 4>& v) {
-  const auto a = dihedral_angles(store.point(v[0]), store.point(v[1]), store.point(v[2]),
-                                 store.point(v[3]));
-  return *std::min_element(a.begin(), a.end()) * (180.0 / std::numbers::pi);
+// The cosine of the tet's smallest dihedral angle (larger: flatter).
+double flatness(const MeshStore& store, const Index* v) {
+  return smallest_dihedral_cosine(store.point(v[0]), store.point(v[1]), store.point(v[2]),
+                                  store.point(v[3]));
 }
 
 bool is_candidate(const MeshStore& store, Index v) {
@@ -28,7 +28,8 @@ bool is_candidate(const MeshStore& store, Index v) {
 class CoarsenStage : public Stage {
  public:
   CoarsenStage(const QualityOptions& quality, const CoarsenOptions& coarsen)
-      : kappa_(quality.kappa), floor_(coarsen.min_dihedral) {}
+      : kappa_(quality.kappa),
+        floor_cos_(std::cos(coarsen.min_dihedral * (std::numbers::pi / 180))) {}
   std::string_view name() const override { return "coarsen"; }
 
   StageReport run(MeshStore& store, const RunContext& context) override {
@@ -56,27 +57,29 @@ class CoarsenStage : public Stage {
       ++counts_.weighings;
       if (!dt.removal_fill(v, fill)) continue;  // would leave < 3 dimensions
       bool ok = true;
-      double fill_min = 180;
-      for (const auto& t : fill) {
-        const std::array<Index, 4> q{t[0], t[1], t[2], t[3]};
-        if (!(radius_edge_ratio(store.point(q[0]), store.point(q[1]), store.point(q[2]),
-                                store.point(q[3])) <= kappa_)) {
+      for (const auto& t : fill)
+        if (!(radius_edge_ratio(store.point(t[0]), store.point(t[1]), store.point(t[2]),
+                                store.point(t[3])) <= kappa_)) {
           ok = false;
-          ++counts_.kept_quality;
           break;
         }
-        fill_min = std::min(fill_min, min_dihedral_degrees(store, q));
+      if (!ok) {
+        ++counts_.kept_quality;
+        continue;
       }
-      if (!ok) continue;
-      if (fill_min < floor_) {
+      // Angles compared through their cosines: the smallest fill angle must be at least
+      // min(floor, the smallest star angle).
+      double fill_flat = -1;
+      for (const auto& t : fill) fill_flat = std::max(fill_flat, flatness(store, t.data()));
+      if (fill_flat > floor_cos_) {
         dt.incident_tets(v, star);
-        double star_min = 180;
-        for (const Delaunay3::TetId t : star)
-          star_min = std::min(star_min, min_dihedral_degrees(store, {dt.tet_vertex(t, 0),
-                                                                    dt.tet_vertex(t, 1),
-                                                                    dt.tet_vertex(t, 2),
-                                                                    dt.tet_vertex(t, 3)}));
-        if (fill_min < star_min) {
+        double star_flat = -1;
+        for (const Delaunay3::TetId t : star) {
+          const Index q[4] = {dt.tet_vertex(t, 0), dt.tet_vertex(t, 1), dt.tet_vertex(t, 2),
+                              dt.tet_vertex(t, 3)};
+          star_flat = std::max(star_flat, flatness(store, q));
+        }
+        if (fill_flat > star_flat) {
           ++counts_.kept_dihedral;
           continue;
         }
@@ -110,7 +113,7 @@ class CoarsenStage : public Stage {
   }
 
   double kappa_;
-  double floor_;
+  double floor_cos_;  // cos(CoarsenOptions::min_dihedral)
   Counts counts_;
 };
 

@@ -233,3 +233,22 @@ TEST_CASE("constructions: plane frames are orthonormal and right-handed") {
   }
   CHECK_FALSE(sharpmesh::plane_frame(Vec3::Zero()).normal.allFinite());
 }
+
+TEST_CASE("constructions: the cosine of the smallest dihedral angle") {
+  const Vec3 a(1, 1, 1), b(1, -1, -1), c(-1, 1, -1), d(-1, -1, 1);
+  CHECK(sharpmesh::smallest_dihedral_cosine(a, b, c, d) == doctest::Approx(1.0 / 3.0).epsilon(1e-14));
+  const Vec3 o(0, 0, 0), x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+  CHECK(sharpmesh::smallest_dihedral_cosine(o, x, y, z) ==
+        doctest::Approx(1 / std::sqrt(3.0)).epsilon(1e-14));
+  CHECK(sharpmesh::smallest_dihedral_cosine(o, x, y, Vec3(1, 1, 0)) == 1);  // flat
+  CHECK(sharpmesh::smallest_dihedral_cosine(o, x, x, z) == 1);              // degenerate
+  // The cosine of the smallest of dihedral_angles, in any vertex order.
+  Rng rng(13);
+  for (int it = 0; it < 200; ++it) {
+    const Vec3 p = rng.point(1), q = rng.point(1), r = rng.point(1), w = rng.point(1);
+    const auto t = sharpmesh::dihedral_angles(p, q, r, w);
+    const double expect = std::cos(*std::min_element(t.begin(), t.end()));
+    CHECK(sharpmesh::smallest_dihedral_cosine(p, q, r, w) == doctest::Approx(expect).epsilon(1e-9));
+    CHECK(sharpmesh::smallest_dihedral_cosine(q, p, w, r) == doctest::Approx(expect).epsilon(1e-9));
+  }
+}

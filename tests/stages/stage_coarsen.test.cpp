@@ -33,30 +33,30 @@ const StageReport& stage_report(const Mesher& m, std::string_view name) {
   throw std::runtime_error("no stage " + std::string(name));
 }
 
-double min_dihedral(const MeshStore& s, const std::array<Index, 4>& v) {
-  const auto a = dihedral_angles(s.point(v[0]), s.point(v[1]), s.point(v[2]), s.point(v[3]));
-  return *std::min_element(a.begin(), a.end()) * 180 / std::numbers::pi;
+double flat(const MeshStore& s, const std::array<Index, 4>& v) {
+  return smallest_dihedral_cosine(s.point(v[0]), s.point(v[1]), s.point(v[2]), s.point(v[3]));
 }
 
-// Would removing v be allowed by the stage's rule (kappa, the dihedral floor)?
-bool removable(const MeshStore& s, Index v, double kappa, double floor) {
+// Would removing v be allowed by the stage's rule (kappa; the smallest angle of the new
+// tets at least min(floor, the smallest of the tets they replace), compared by cosines)?
+bool removable(const MeshStore& s, Index v, double kappa, double floor_degrees) {
   const Delaunay3& dt = s.delaunay();
   std::vector<std::array<Delaunay3::VertexId, 4>> fill;
   if (!dt.removal_fill(v, fill)) return false;
-  double fill_min = 180;
+  double fill_flat = -1;
   for (const auto& t : fill) {
     if (!(radius_edge_ratio(s.point(t[0]), s.point(t[1]), s.point(t[2]), s.point(t[3])) <= kappa))
       return false;
-    fill_min = std::min(fill_min, min_dihedral(s, {t[0], t[1], t[2], t[3]}));
+    fill_flat = std::max(fill_flat, flat(s, {t[0], t[1], t[2], t[3]}));
   }
-  if (fill_min >= floor) return true;
+  if (fill_flat <= std::cos(floor_degrees * std::numbers::pi / 180)) return true;
   std::vector<Delaunay3::TetId> star;
   dt.incident_tets(v, star);
-  double star_min = 180;
+  double star_flat = -1;
   for (const auto t : star)
-    star_min = std::min(star_min, min_dihedral(s, {dt.tet_vertex(t, 0), dt.tet_vertex(t, 1),
-                                                   dt.tet_vertex(t, 2), dt.tet_vertex(t, 3)}));
-  return fill_min >= star_min;
+    star_flat = std::max(star_flat, flat(s, {dt.tet_vertex(t, 0), dt.tet_vertex(t, 1),
+                                             dt.tet_vertex(t, 2), dt.tet_vertex(t, 3)}));
+  return fill_flat <= star_flat;
 }
 
 MeshOptions coarsen_only() {
