@@ -66,6 +66,11 @@ void validate(const MeshOptions& options) {
   if (!(options.collar.height_factor >= 0.5 && options.collar.height_factor <= 0.75))
     throw InputError("option collar height_factor must be in [0.5, 0.75], got " +
                      std::to_string(options.collar.height_factor));
+  if (!(options.collar.height_jitter >= 0 &&
+        options.collar.height_factor - options.collar.height_jitter >= 0.5 &&
+        options.collar.height_factor + options.collar.height_jitter <= 0.75))
+    throw InputError("option collar height_jitter must be >= 0 and keep height_factor -/+ it in "
+                     "[0.5, 0.75], got " + std::to_string(options.collar.height_jitter));
   threshold("face_face_threshold", options.collar.face_face_threshold);
   threshold("segment_segment_threshold", options.collar.segment_segment_threshold);
   threshold("segment_face_threshold", options.collar.segment_face_threshold);

@@ -76,6 +76,16 @@ struct CollarOptions {
   // subsegment then stops being a Delaunay edge). 0.55 keeps those points strictly outside
   // with a 10% margin; Lemma 7 is checked with it (docs/collar.md). In [0.5, 0.75].
   double height_factor = 0.55;
+  // Strips of two faces sharing a segment, placed by rules 1 and 2 at the same chain
+  // vertices and heights, make exactly coplanar and cocircular quadruples of collar points
+  // (isosceles trapezoids across the wedge): the 3D mesh gets tets of zero volume up to
+  // rounding there, near the collar where nothing splits them. The height factor of a
+  // collar point is height_factor + height_jitter x (+1 or -1 alternating along the chain)
+  // x a number in [-1, 1] that differs between the faces and sides at the segment, which
+  // breaks every such symmetry (docs/collar.md, "Flat tets across a wedge"). 0: the
+  // paper's heights. height_factor - height_jitter must stay >= 0.5 and
+  // height_factor + height_jitter <= 0.75.
+  double height_jitter = 0.025;
   // true: discard the face points of Step 2b and put the collar on a blank copy of the PLC
   // plus all segment vertices (the paper's practical variant, Section 5); false: keep the
   // Step 2b mesh (the variant the analysis covers).

@@ -96,9 +96,11 @@ struct FacePlan {
 class FacePlanner {
  public:
   FacePlanner(const MeshStore& store, const CollarPlacement& placement,
-              const std::vector<double>& radius, double height, Index f, FacePlan& plan)
+              const std::vector<double>& radius, double height, double jitter, Index f,
+              FacePlan& plan)
       : store_(store),
         height_(height),
+        jitter_(jitter),
         plc_(store.plc()),
         placement_(placement),
         radius_(radius),
@@ -201,15 +203,43 @@ class FacePlanner {
     const Vec3 d = (B - A).normalized();
     const Vec3 n = side_normal(s, side);
     auto len = [&](std::size_t i) { return (store_.point(v[i + 1]) - store_.point(v[i])).norm(); };
+    // The height factor at chain vertex i: height_ + jitter_ x (+-1 alternating) x c, with
+    // c in [-1, 1] distinct for each (face, side) at s (CollarOptions::height_jitter).
+    const std::span<const Index> faces = plc_.faces_of_segment(s);
+    const auto at = std::find(faces.begin(), faces.end(), f_);
+    const std::size_t slots = 2 * faces.size();
+    const std::size_t slot = 2 * static_cast<std::size_t>(at - faces.begin()) + (side > 0 ? 1 : 0);
+    const double c = slots > 1 ? 2.0 * static_cast<double>(slot) / static_cast<double>(slots - 1) - 1 : 0;
+    // Lemma 7's margins shrink with the wedge: scaled by (smallest angle between the faces
+    // at s / 90 degrees)^2, at most 1 (measured: 2.5% broke Lemma 7 (iii) at 15 degrees).
+    double wedge = kPi;
+    for (const Index g : faces)
+      for (const Index h : faces) {
+        if (g == h) continue;
+        for (const int sg : {+1, -1})
+          for (const int sh : {+1, -1}) {
+            const Vec3 a = sg * plc_.face(g).normal.cross(B - A).normalized();
+            const Vec3 b = sh * plc_.face(h).normal.cross(B - A).normalized();
+            wedge = std::min(wedge, std::acos(std::clamp(a.dot(b), -1.0, 1.0)));
+          }
+      }
+    const double scale = std::min(1.0, std::pow(wedge / (kPi / 2), 2));
+    // Alternating along the chain, but the rule-2 points take their neighbour's sign, so
+    // the strip's first and last collar segments keep the direction they have without
+    // jitter (where they meet the sectors at a right angle or more, Lemma 7 (i)).
+    auto factor = [&](std::size_t i) {
+      const std::size_t k = std::clamp<std::size_t>(i, 2, m >= 4 ? m - 2 : 2);
+      return height_ + jitter_ * scale * c * (k % 2 == 0 ? 1.0 : -1.0);
+    };
     std::vector<Index> idx(m + 1, kNoIndex);
-    idx[1] = rule2(v[0], v[1], d, height_ * len(1), n, s);
+    idx[1] = rule2(v[0], v[1], d, factor(1) * len(1), n, s);
     for (std::size_t i = 2; i + 1 < m; ++i) {
-      const Vec3 p = store_.point(v[i]) + height_ * std::max(len(i - 1), len(i)) * n;
+      const Vec3 p = store_.point(v[i]) + factor(i) * std::max(len(i - 1), len(i)) * n;
       ++plan_.rule1;
       idx[i] =
           plan_point(p, v[i], "rule-1", vertex_name(v[i]) + " of segment " + std::to_string(s));
     }
-    idx[m - 1] = rule2(v[m], v[m - 1], -d, height_ * len(m - 2), n, s);
+    idx[m - 1] = rule2(v[m], v[m - 1], -d, factor(m - 1) * len(m - 2), n, s);
     const PlcSegment& seg = plc_.segment(s);
     ends_[{s, side, seg.a}] = idx[1];
     ends_[{s, side, seg.b}] = idx[m - 1];
@@ -363,8 +393,10 @@ class FacePlanner {
 
   const MeshStore& store_;
   // Rules 1 and 2 put the collar at height_ times the subsegment length from the segment
-  // (the paper: one half; CollarOptions::height_factor).
+  // (the paper: one half; CollarOptions::height_factor), give or take jitter_ times it
+  // (CollarOptions::height_jitter).
   double height_;
+  double jitter_;
   const Plc& plc_;
   const CollarPlacement& placement_;
   const std::vector<double>& radius_;
@@ -814,7 +846,8 @@ StageReport Stage2cCollar::run(MeshStore& store, const RunContext& context) {
     for (Index f = range.begin(); f != range.end(); ++f) {
       if (!face_needs_collar(plc, placement, f)) continue;
       try {
-        FacePlanner(view, placement, radius, options_.height_factor, f, plans[f]).run();
+        FacePlanner(view, placement, radius, options_.height_factor, options_.height_jitter, f,
+                    plans[f]).run();
       } catch (const MeshingError& e) {
         plans[f].error = e.what();
       }

@@ -5,6 +5,7 @@
 
 #include "sharpmesh/modules/collar_check.hpp"
 #include "stage_test_util.hpp"
+#include "tools/gen/generators.hpp"
 
 #include <doctest/doctest.h>
 
@@ -663,5 +664,72 @@ TEST_CASE("2c at a hinge of a few degrees: Lemma 7 with arcs mirrored across the
         CHECK(differ == 0);
       }
     }
+  }
+}
+
+namespace {
+
+// Over every two strips of different faces on the same subsegment: how many make a
+// degenerate tet of their four collar points -- coplanar (|volume| / longest edge^3 below
+// 1e-12) and cocircular (the fourth point within 1e-9 relative of the circle through the
+// other three), which the 3D mesh can only turn into a tet of rounding volume.
+std::size_t cocircular_strip_pairs(const MeshStore& store) {
+  const auto& pieces = store.collar().pieces();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < pieces.size(); ++i)
+    for (std::size_t j = i + 1; j < pieces.size(); ++j) {
+      const CollarPiece& a = pieces[i];
+      const CollarPiece& b = pieces[j];
+      if (a.kind != CollarPieceKind::strip || b.kind != CollarPieceKind::strip ||
+          a.face == b.face || a.base_a != b.base_a || a.base_b != b.base_b)
+        continue;
+      const Vec3 p[4] = {store.point(a.chain.front()), store.point(a.chain.back()),
+                         store.point(b.chain.front()), store.point(b.chain.back())};
+      double longest = 0;
+      for (int u = 0; u < 4; ++u)
+        for (int w = u + 1; w < 4; ++w) longest = std::max(longest, (p[u] - p[w]).norm());
+      const double vol = std::abs((p[1] - p[0]).dot((p[2] - p[0]).cross(p[3] - p[0]))) / 6;
+      if (vol > 1e-12 * longest * longest * longest) continue;
+      // Circumcircle of p0, p1, p2 (in their plane).
+      const Vec3 u = p[1] - p[0], w = p[2] - p[0], nrm = u.cross(w);
+      const Vec3 c = p[0] + (u.squaredNorm() * w.cross(nrm) + w.squaredNorm() * nrm.cross(u)) /
+                                (2 * nrm.squaredNorm());
+      const double r = (p[0] - c).norm();
+      if (std::abs((p[3] - c).norm() - r) < 1e-9 * r) ++n;
+    }
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("2c's height jitter: no coplanar collar quadruple across a wedge, and Lemma 7 holds") {
+  // Strips of two faces on one subsegment, at the same heights, make isosceles trapezoids
+  // (coplanar and cocircular): flat tets near the collar. The jitter tilts them apart by
+  // an amount that shrinks with the wedge (Lemma 7's margins do).
+  struct Case {
+    std::string name;
+    Plc plc;
+    CollarPolicy policy;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"pyramid", load_plc("pyramid"), CollarPolicy::everywhere});
+  cases.push_back({"cube", load_plc("cube"), CollarPolicy::everywhere});
+  cases.push_back({"needle 15", Plc::build(gen::needle(15)), CollarPolicy::where_needed});
+  cases.push_back({"needle 1", Plc::build(gen::needle(1)), CollarPolicy::where_needed});
+  for (const Case& c : cases) {
+    CAPTURE(c.name);
+    CollarOptions flat = collar_options(c.policy);
+    flat.height_jitter = 0;
+    const Pipeline p0 = run_2c(c.plc, flat, 2);
+    const Pipeline p1 = run_2c(c.plc, collar_options(c.policy), 2);
+    const std::size_t before = cocircular_strip_pairs(p0.store());
+    const std::size_t after = cocircular_strip_pairs(p1.store());
+    MESSAGE(c.name << ": " << before << " cocircular strip pairs without the jitter, " << after
+                   << " with it");
+    CHECK(before > 0);
+    CHECK(after == 0);
+    const auto v = check_lemma7(p1.store());
+    CAPTURE(to_string(v));
+    CHECK(v.empty());
   }
 }

@@ -350,6 +350,9 @@ TEST_CASE("Lemma 8 holds whenever Step 3's collar queue is empty") {
   CAPTURE(cc.input);
   MeshOptions o = step3_options(2.0, cc.split_parts);
   o.collar.policy = cc.policy;
+  // The paper's heights on the cube: with CollarOptions::height_jitter its collar needs
+  // no split at all, and the observer would have nothing to check.
+  if (cc.input == "cube") o.collar.height_jitter = 0;
   Pipeline p = make_default_pipeline(load_plc(cc.input), o, "2b");
   p.add(make_stage2c(o.collar));
   auto stage = make_stage3(o.quality);

@@ -70,9 +70,10 @@ TEST_CASE("the sliver stage stops proposing slivers at its budget, and the mesh 
   const StageReport& r = last_report(m);
   REQUIRE(r.stage == "slivers");
   CHECK(r.counter("sliver budget") == 64);
-  // The proposal that reaches the budget may force a few lower-level splits more.
+  // The proposal that reaches the budget may force a few lower-level splits more (22 with the
+  // collar height jitter, measured).
   CHECK(r.counter("insertions counted against the sliver budget") >= 64);
-  CHECK(r.counter("insertions counted against the sliver budget") < 64 + 16);
+  CHECK(r.counter("insertions counted against the sliver budget") < 64 + 32);
   CHECK(r.counter("slivers left over the budget") > 0);
   CHECK(check_conformity(m.pipeline().store()).conforms());
   CHECK(report(m, 2).theorem4_holds());
