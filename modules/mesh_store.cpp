@@ -663,6 +663,18 @@ void MeshStore::remove_volume_vertex(Index v) {
   delaunay_.remove(v);
 }
 
+void MeshStore::move_volume_vertex(Index v, const Vec3& p) {
+  if (v >= records_.size() || delaunay_.is_removed(v))
+    throw std::invalid_argument("MeshStore::move_volume_vertex: vertex " + std::to_string(v) +
+                                (v >= records_.size() ? " out of range" : " removed"));
+  const VertexRecord& r = records_[v];
+  if (r.owner.dim != FeatureDim::volume || r.kind != VertexKind::steiner)
+    throw std::invalid_argument("MeshStore::move_volume_vertex: vertex " + std::to_string(v) +
+                                " is not a Steiner vertex of the volume (" +
+                                std::string(to_string(r.kind)) + ")");
+  delaunay_.move(v, p);
+}
+
 void MeshStore::check_invariants() const {
   auto fail = [](const std::string& why) { throw std::logic_error("MeshStore invariant: " + why); };
   if (records_.size() != delaunay_.num_vertices())

@@ -274,6 +274,12 @@ class MeshStore {
   // (is_removed(v) becomes true; later insertions get new ids). Throws
   // std::invalid_argument, changing nothing, for any other vertex or a removed one.
   void remove_volume_vertex(Index v);
+  // Moves v, a Steiner vertex owned by the volume, to p (Delaunay3::move: afterwards the
+  // tets are those of a fresh Delaunay tetrahedralization of the moved point set). The
+  // caller checks that the mesh still conforms (the point may encroach); moving it back
+  // restores the mesh exactly. Same std::invalid_argument as remove_volume_vertex, and
+  // Delaunay3::move's for a point equal to another vertex.
+  void move_volume_vertex(Index v, const Vec3& p);
   bool is_removed(Index v) const { return delaunay_.is_removed(v); }
   // Vertices that exist: num_vertices() (id slots) less the removed ones.
   std::size_t num_alive_vertices() const { return delaunay_.num_alive_vertices(); }

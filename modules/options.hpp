@@ -121,6 +121,10 @@ struct SliverOptions {
   // vertices (> 0): splitting slivers has no termination proof, so the stage stops
   // proposing them there (and drains what the lower levels still hold).
   double budget = 0.5;
+  // Before splitting: move each Steiner vertex of the volume at a sliver off it where the
+  // mesh stays conforming Delaunay and the changed tets stay within kappa and get less
+  // flat (stages/stage_slivers.hpp).
+  bool move = true;
 };
 
 // The coarsening stage after Step 3, before the sliver stage (stages/stage_coarsen.hpp).

@@ -1,4 +1,9 @@
-// The sliver stage (after Step 3; not one of the paper's steps): Step 3's levels again,
+// The sliver stage (after Step 3 and coarsening; not one of the paper's steps). First, with
+// SliverOptions::move, each Steiner vertex of the volume at a sliver is moved off it where
+// the point stays inside its old star, out of every collar simplex's circumball, every
+// subsegment and face triangle at its new neighbours stays a mesh simplex, and every tet
+// that changed is within kappa and less flat than the old star's flattest (a rejected move
+// is undone exactly). Then Step 3's levels again,
 // with the tetrahedra level also splitting slivers -- tets of ratio <= kappa with a
 // dihedral angle below SliverOptions::min_dihedral (QualityOptions::sliver_angle) -- at
 // their circumcenter, through the same chain: a circumcenter that encroaches a subsegment

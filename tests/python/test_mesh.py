@@ -227,6 +227,7 @@ def test_same_mesh_as_the_tool_with_options(tmp_path):
     poly = write_poly(tmp_path / "n10.poly", points, faces)
     for options, flags in ((dict(slivers=False), ["--no-slivers"]),
                            (dict(coarsen=False), ["--no-coarsen"]),
+                           (dict(sliver_moves=False), ["--no-sliver-moves"]),
                            (dict(sliver_angle=5), ["--sliver-angle", 5]),
                            (dict(strategy="paper", until="2c"), ["--strategy", "paper", "--until", "2c"])):
         same_as_tool(tmp_path, sharpmesh.tetrahedralize(points, faces, **options), poly, *flags)

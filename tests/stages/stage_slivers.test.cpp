@@ -108,3 +108,34 @@ TEST_CASE("the sliver stage refuses thresholds and budgets out of range") {
   s.min_dihedral = 60;
   CHECK(make_sliver_stage({}, s) != nullptr);
 }
+
+TEST_CASE("the sliver stage first moves volume vertices off slivers: only those move, the mesh conforms") {
+  MeshOptions with = quiet();
+  MeshOptions without = quiet();
+  without.slivers.move = false;
+  const Mesher m = mesh(gen::needle(15), with);
+  const Mesher n = mesh(gen::needle(15), without);
+  const StageReport& r = last_report(m);
+  REQUIRE(r.stage == "slivers");
+  CHECK(r.counter("sliver vertices moved") > 0);
+  CHECK(r.counter("sliver vertices weighed for a move") >= r.counter("sliver vertices moved"));
+  CHECK(last_report(n).counter("sliver vertices moved") == 0);
+  const MeshStore& a = m.pipeline().store();
+  const MeshStore& b = n.pipeline().store();
+  CHECK(check_conformity(a).conforms());
+  const QualityReport q = report(m, 2);
+  CHECK(q.theorem4_holds());
+  CHECK(q.min_dihedral_not_near_collar >= 10);
+  // The vertices before the stage: the same in both runs but for moved volume vertices.
+  std::size_t moved = 0;
+  for (Index v = 0; v < a.num_vertices() && v < b.num_vertices(); ++v) {
+    if (a.is_removed(v) || b.is_removed(v) || a.vertex(v).stage >= a.stage_names().size()) continue;
+    if (a.stage_names()[a.vertex(v).stage] == "slivers") continue;  // inserted by the stage
+    if (a.point(v) == b.point(v)) continue;
+    ++moved;
+    CHECK(a.vertex(v).owner.dim == FeatureDim::volume);
+    CHECK(a.vertex(v).kind == VertexKind::steiner);
+  }
+  CHECK(moved > 0);
+  CHECK(moved <= r.counter("sliver vertices moved"));
+}

@@ -71,6 +71,7 @@ struct MeshCommandOptions {
   double direct_angle = LeanOptions{}.direct_angle;
   bool no_coarsen = false;
   bool no_slivers = false;
+  bool no_sliver_moves = false;
   bool collar_after_1b = LeanOptions{}.collar_after_1b;
   double sliver_angle = SliverOptions{}.min_dihedral;
   bool check = false;
@@ -160,7 +161,8 @@ std::string stats_json(const MeshCommandOptions& o, const InputCounts& in, const
      << ", \"drop_exterior\": " << json_bool(o.drop_exterior)
      << ", \"keep_box\": " << json_bool(o.keep_box) << ", \"strategy\": " << json_string(o.strategy)
      << ", \"coarsen\": " << json_bool(!o.no_coarsen)
-     << ", \"slivers\": " << json_bool(!o.no_slivers) << ", \"sliver_angle\": " << o.sliver_angle
+     << ", \"slivers\": " << json_bool(!o.no_slivers)
+     << ", \"sliver_moves\": " << json_bool(!o.no_sliver_moves) << ", \"sliver_angle\": " << o.sliver_angle
      << ", \"collar_after_1b\": " << json_bool(o.collar_after_1b)
      << "},\n";
   os << "  \"plan\": {\"domain\": " << json_string(plan.domain_only ? "enclosed" : "box")
@@ -250,6 +252,7 @@ int run_mesh(const MeshCommandOptions& o, const Context& context) {
   options.lean.direct_angle = o.direct_angle;
   options.coarsen.enabled = !o.no_coarsen;
   options.slivers.enabled = !o.no_slivers;
+  options.slivers.move = !o.no_sliver_moves;
   options.lean.collar_after_1b = o.collar_after_1b;
   options.slivers.min_dihedral = o.sliver_angle;
   validate(options);
@@ -548,6 +551,9 @@ void add_mesh_command(CLI::App& app, Context& context) {
   cmd->add_flag("--no-slivers", o->no_slivers,
                 "Leave out the sliver stage after Step 3 (which splits tets with a dihedral "
                 "angle below --sliver-angle away from the collar)");
+  cmd->add_flag("--no-sliver-moves", o->no_sliver_moves,
+                "The sliver stage splits slivers only, without first moving the Steiner "
+                "vertices of the volume off them");
   cmd->add_option("--sliver-angle", o->sliver_angle,
                   "The sliver stage splits tets with a dihedral angle below this many degrees "
                   "whose circumcenter is not near the collar")

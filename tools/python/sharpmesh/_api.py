@@ -290,7 +290,7 @@ def _settings(kappa=_DEFAULTS["kappa"], split_parts=_DEFAULTS["split_parts"],
               direct_angle=_DEFAULTS["direct_angle"],
               collar_after_1b=_DEFAULTS["collar_after_1b"], box_margin=None,
               face_witnesses="off-face", keep_2b_mesh=False, coarsen=True, slivers=True,
-              sliver_angle=_DEFAULTS["sliver_angle"], until=None, check=False,
+              sliver_moves=True, sliver_angle=_DEFAULTS["sliver_angle"], until=None, check=False,
               snapshots=False):
     limit = _DEFAULTS["max_vertex_limit"]
     return {
@@ -311,6 +311,7 @@ def _settings(kappa=_DEFAULTS["kappa"], split_parts=_DEFAULTS["split_parts"],
         "keep_2b_mesh": bool(keep_2b_mesh),
         "coarsen": bool(coarsen),
         "slivers": bool(slivers),
+        "sliver_moves": bool(sliver_moves),
         "sliver_angle": _number(sliver_angle, "sliver_angle"),
         "until": None if until is None else _choice(until, "until", STAGES),
         "check": bool(check),
@@ -435,7 +436,7 @@ def tetrahedralize(points, faces=None, *, segments=None, face_markers=None, face
                    direct_angle=_DEFAULTS["direct_angle"],
                    collar_after_1b=_DEFAULTS["collar_after_1b"], box_margin=None,
                    face_witnesses="off-face", keep_2b_mesh=False, coarsen=True, slivers=True,
-                   sliver_angle=_DEFAULTS["sliver_angle"], until=None,
+                   sliver_moves=True, sliver_angle=_DEFAULTS["sliver_angle"], until=None,
                    snapshots=False, check=False, progress=None):
     """A quality conforming Delaunay tetrahedralization of a PLC (Rand & Walkington), as
     the tool's `sharpmesh mesh` makes it; returns a Mesh.
@@ -449,9 +450,9 @@ def tetrahedralize(points, faces=None, *, segments=None, face_markers=None, face
     collar_after_1b (lean: Steps 0, 1a, 1b, 2c, 3 first where the paper's steps run),
     box_margin, face_witnesses ("off-face", "disjoint"), keep_2b_mesh, coarsen (the
     coarsening stage after Step 3, without until), slivers (the sliver stage after it,
-    without until) and sliver_angle, until (a stage of STAGES: the
-    paper's steps up to it). snapshots=True keeps the mesh after every stage;
-    check=True validates the result as `sharpmesh check` does (stats["check"]).
+    without until), sliver_moves (its moves before splits) and sliver_angle, until (a
+    stage of STAGES: the paper's steps up to it). snapshots=True keeps the mesh after
+    every stage; check=True validates the result as `sharpmesh check` does (stats["check"]).
     progress(stage, counts) is called while stages run (counts: vertices, inserted,
     queue, seconds, rate, completed) and after each stage (completed=True).
 
@@ -473,7 +474,8 @@ def tetrahedralize(points, faces=None, *, segments=None, face_markers=None, face
         threads=threads, domain=domain, strategy=strategy, direct_angle=direct_angle,
         collar_after_1b=collar_after_1b, box_margin=box_margin, face_witnesses=face_witnesses,
         keep_2b_mesh=keep_2b_mesh, coarsen=coarsen,
-        slivers=slivers, sliver_angle=sliver_angle, until=until, snapshots=snapshots,
+        slivers=slivers, sliver_moves=sliver_moves, sliver_angle=sliver_angle, until=until,
+        snapshots=snapshots,
         check=check, progress=progress))
 
 

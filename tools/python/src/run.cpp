@@ -148,6 +148,7 @@ std::string stats_json(const Pipeline& p, const MeshPlan& plan, const PlcInput& 
                .add("strategy", jstr(s.strategy))
                .add("coarsen", jbool(o.coarsen.enabled))
                .add("slivers", jbool(o.slivers.enabled))
+               .add("sliver_moves", jbool(o.slivers.move))
                .add("sliver_angle", jnum(o.slivers.min_dihedral))
                .add("collar_after_1b", jbool(o.lean.collar_after_1b))
                .str());
@@ -291,7 +292,7 @@ Settings settings_from_dict(const py::dict& d) {
   static const std::set<std::string> known = {
       "kappa", "split_parts", "collar", "max_vertices", "threads", "domain", "strategy",
       "direct_angle", "box_margin", "face_witnesses", "keep_2b_mesh", "until", "check",
-      "snapshots", "coarsen", "slivers", "sliver_angle", "collar_after_1b"};
+      "snapshots", "coarsen", "slivers", "sliver_moves", "sliver_angle", "collar_after_1b"};
   for (const auto& [k, v] : d) {
     const std::string key = py::str(k);
     if (!known.count(key)) throw InputError("unknown option '" + key + "'");
@@ -339,6 +340,7 @@ Settings settings_from_dict(const py::dict& d) {
   }
   o.coarsen.enabled = get<bool>(d, "coarsen");
   o.slivers.enabled = get<bool>(d, "slivers");
+  o.slivers.move = get<bool>(d, "sliver_moves");
   o.slivers.min_dihedral = get<double>(d, "sliver_angle");
   s.check = get<bool>(d, "check");
   s.snapshots = get<bool>(d, "snapshots");
