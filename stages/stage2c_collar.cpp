@@ -95,10 +95,36 @@ struct FacePlan {
 
 class FacePlanner {
  public:
+  // Per face, its segments with the sides the face lies on (bit 1: left of a -> b about the
+  // face normal, bit 2: right), sorted: what collect_sides finds for each face.
+  using SideTable = std::vector<std::vector<std::pair<Index, std::uint8_t>>>;
+  static SideTable side_table(const Plc& plc) {
+    SideTable out(plc.num_faces());
+    for (Index f = 0; f < plc.num_faces(); ++f) {
+      auto& v = out[f];
+      for (const auto& t : plc.face_triangles(f))
+        for (int i = 0; i < 3; ++i) {
+          const Index a = t[i], b = t[(i + 1) % 3];
+          const Index s = plc.find_segment(a, b);
+          if (s != kNoIndex) v.emplace_back(s, plc.segment(s).a == a ? 1 : 2);
+        }
+      std::sort(v.begin(), v.end());
+      std::vector<std::pair<Index, std::uint8_t>> merged;
+      for (const auto& [s, bit] : v)
+        if (!merged.empty() && merged.back().first == s)
+          merged.back().second |= bit;
+        else
+          merged.emplace_back(s, bit);
+      v = std::move(merged);
+    }
+    return out;
+  }
+
   FacePlanner(const MeshStore& store, const CollarPlacement& placement,
-              const std::vector<double>& radius, double height, double jitter, Index f,
-              FacePlan& plan)
+              const std::vector<double>& radius, double height, double jitter,
+              const SideTable& sides, Index f, FacePlan& plan)
       : store_(store),
+        all_sides_(sides),
         height_(height),
         jitter_(jitter),
         plc_(store.plc()),
@@ -212,12 +238,21 @@ class FacePlanner {
     const double c = slots > 1 ? 2.0 * static_cast<double>(slot) / static_cast<double>(slots - 1) - 1 : 0;
     // Lemma 7's margins shrink with the wedge: scaled by (smallest angle between the faces
     // at s / 90 degrees)^2, at most 1 (measured: 2.5% broke Lemma 7 (iii) at 15 degrees).
+    // The smallest angle between the directions into two faces at s (each face on the
+    // sides it lies on: opposite spokes of a wheel are coplanar but 180 degrees apart).
+    auto mask_of = [&](Index g) -> std::uint8_t {
+      const auto& v = all_sides_[g];
+      const auto it = std::lower_bound(v.begin(), v.end(), std::make_pair(s, std::uint8_t(0)));
+      return it != v.end() && it->first == s ? it->second : 0;
+    };
     double wedge = kPi;
     for (const Index g : faces)
       for (const Index h : faces) {
         if (g == h) continue;
+        const std::uint8_t mg = mask_of(g), mh = mask_of(h);
         for (const int sg : {+1, -1})
           for (const int sh : {+1, -1}) {
+            if (!(mg & side_bit(sg)) || !(mh & side_bit(sh))) continue;
             const Vec3 a = sg * plc_.face(g).normal.cross(B - A).normalized();
             const Vec3 b = sh * plc_.face(h).normal.cross(B - A).normalized();
             wedge = std::min(wedge, std::acos(std::clamp(a.dot(b), -1.0, 1.0)));
@@ -392,6 +427,7 @@ class FacePlanner {
   }
 
   const MeshStore& store_;
+  const SideTable& all_sides_;
   // Rules 1 and 2 put the collar at height_ times the subsegment length from the segment
   // (the paper: one half; CollarOptions::height_factor), give or take jitter_ times it
   // (CollarOptions::height_jitter).
@@ -842,12 +878,13 @@ StageReport Stage2cCollar::run(MeshStore& store, const RunContext& context) {
   const Index nf = plc.num_faces();
   std::vector<FacePlan> plans(nf);
   const MeshStore& view = store;
+  const FacePlanner::SideTable sides = FacePlanner::side_table(plc);
   tbb::parallel_for(tbb::blocked_range<Index>(0, nf), [&](const tbb::blocked_range<Index>& range) {
     for (Index f = range.begin(); f != range.end(); ++f) {
       if (!face_needs_collar(plc, placement, f)) continue;
       try {
-        FacePlanner(view, placement, radius, options_.height_factor, options_.height_jitter, f,
-                    plans[f]).run();
+        FacePlanner(view, placement, radius, options_.height_factor, options_.height_jitter,
+                    sides, f, plans[f]).run();
       } catch (const MeshingError& e) {
         plans[f].error = e.what();
       }
