@@ -110,11 +110,12 @@ class Mesher {
 Mesher mesh(const PlcInput& input, const MeshOptions& options, std::string_view until = {});
 
 // The pipeline the plan runs (without the direct attempt's fallback): [0, direct 3] or the
-// paper's steps up to `until`, with skip_exterior set by the plan, and then the sliver
-// stage (stages/stage_slivers.hpp) where MeshOptions::slivers.enabled and `until` is
-// empty. Step 3 of a direct pipeline carries the cascade guard (make_cascade_guard); a
-// collar-after-1b pipeline is 0, 1a, 1b, 2c, the Lemma 7 guard (make_lemma7_guard), 3 (and
-// the sliver stage).
+// paper's steps up to `until`, with skip_exterior set by the plan, and then the
+// coarsening stage (stages/stage_coarsen.hpp) where MeshOptions::coarsen.enabled and the
+// sliver stage (stages/stage_slivers.hpp) where MeshOptions::slivers.enabled, both only
+// when `until` is empty. Step 3 of a direct pipeline carries the cascade guard
+// (make_cascade_guard); a collar-after-1b pipeline is 0, 1a, 1b, 2c, the Lemma 7 guard
+// (make_lemma7_guard), 3 (and the two stages after it).
 Pipeline make_planned_pipeline(Plc plc, const MeshPlan& plan, const MeshOptions& options,
                                std::string_view until = {});
 
