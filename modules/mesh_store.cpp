@@ -651,27 +651,23 @@ void MeshStore::discard_face_and_volume_vertices() {
   *this = std::move(fresh);
 }
 
-void MeshStore::remove_volume_vertex(Index v) {
-  if (v >= records_.size() || delaunay_.is_removed(v))
-    throw std::invalid_argument("MeshStore::remove_volume_vertex: vertex " + std::to_string(v) +
-                                (v >= records_.size() ? " out of range" : " already removed"));
+void MeshStore::check_volume_steiner(Index v, const char* what) const {
+  const std::string f = std::string("MeshStore::") + what + ": vertex " + std::to_string(v);
+  if (v >= records_.size()) throw std::invalid_argument(f + " out of range");
+  if (delaunay_.is_removed(v)) throw std::invalid_argument(f + " was removed");
   const VertexRecord& r = records_[v];
   if (r.owner.dim != FeatureDim::volume || r.kind != VertexKind::steiner)
-    throw std::invalid_argument("MeshStore::remove_volume_vertex: vertex " + std::to_string(v) +
-                                " is not a Steiner vertex of the volume (" +
+    throw std::invalid_argument(f + " is not a Steiner vertex of the volume (" +
                                 std::string(to_string(r.kind)) + ")");
+}
+
+void MeshStore::remove_volume_vertex(Index v) {
+  check_volume_steiner(v, "remove_volume_vertex");
   delaunay_.remove(v);
 }
 
 void MeshStore::move_volume_vertex(Index v, const Vec3& p) {
-  if (v >= records_.size() || delaunay_.is_removed(v))
-    throw std::invalid_argument("MeshStore::move_volume_vertex: vertex " + std::to_string(v) +
-                                (v >= records_.size() ? " out of range" : " removed"));
-  const VertexRecord& r = records_[v];
-  if (r.owner.dim != FeatureDim::volume || r.kind != VertexKind::steiner)
-    throw std::invalid_argument("MeshStore::move_volume_vertex: vertex " + std::to_string(v) +
-                                " is not a Steiner vertex of the volume (" +
-                                std::string(to_string(r.kind)) + ")");
+  check_volume_steiner(v, "move_volume_vertex");
   delaunay_.move(v, p);
 }
 

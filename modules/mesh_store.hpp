@@ -302,6 +302,8 @@ class MeshStore {
   };
 
   void check_limit(std::size_t adding) const;
+  // std::invalid_argument naming `what` unless v is an alive Steiner vertex of the volume.
+  void check_volume_steiner(Index v, const char* what) const;
   void check_request(const PointRequest& r) const;
   SegmentSlot find_slot(Index s, double t, Index hint) const;
   void check_slot(Index s, double t, const Vec3& p, const SegmentSlot& slot) const;
